@@ -1,0 +1,108 @@
+// The services through which blocks reach a robot (DESIGN.md "Services"). The world in
+// sim/ implements them for each robot; tests implement them with fakes. Blocks see nothing
+// else of a robot.
+//
+// Reads are pulls (`position()`); notifications are pushed by the world into the robot's
+// diagram instance on a named channel (see kChannel* below), which starts a wave at every
+// block subscribed to it.
+#pragma once
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "engine/fire_context.h"
+#include "engine/time.h"
+#include "engine/value.h"
+
+namespace formica {
+
+/// Notification channels the world posts to a robot's diagram instance.
+inline constexpr const char* kChannelGps = "gps";          // payload: vec2 position
+inline constexpr const char* kChannelCompass = "compass";  // payload: number heading (rad)
+inline constexpr const char* kChannelLaser = "laser";      // payload: nothing; read the scan
+inline constexpr const char* kChannelBumper = "bumper";    // payload: {segment: int, pressed: bool}
+/// Radio messages arrive on "radio:<topic>"; payload: the value published.
+inline std::string radio_channel(const std::string& topic) { return "radio:" + topic; }
+inline constexpr const char* kChannelOperator = "operator";  // payload: nothing; read axes
+inline constexpr const char* kChannelDriveFault = "drive_fault";  // payload: string
+
+/// Result of a drive command, as MRDS answers SetDrivePower.
+enum class DriveResult { Ok, OutOfRange, NotFinite, Disabled };
+
+class DriveService {
+ public:
+  virtual ~DriveService() = default;
+  /// Wheel powers in [-1, 1]. Outside the range, or non-finite, the command is refused
+  /// (a fault) and the drive holds still.
+  virtual DriveResult set_power(double left, double right) = 0;
+  virtual void set_enabled(bool enabled) = 0;
+  virtual bool enabled() const = 0;
+  /// AllStop: zero power and disable.
+  virtual void stop() = 0;
+};
+
+class GpsService {
+ public:
+  virtual ~GpsService() = default;
+  /// World position (x, z) of the antenna; nothing during a dropout.
+  virtual std::optional<std::pair<double, double>> position() const = 0;
+};
+
+class CompassService {
+ public:
+  virtual ~CompassService() = default;
+  /// Heading in radians, from +Z towards +X, wrapped to (-pi, pi].
+  virtual double heading() const = 0;
+};
+
+struct LaserScan {
+  Time stamp = 0;
+  double first_angle = 0;  // rad, relative to the robot's heading; positive towards +X side
+  double angle_step = 0;   // rad between consecutive rays
+  double max_range = 8.0;  // m; a miss reads exactly this
+  std::vector<double> ranges;  // m
+};
+
+class RangefinderService {
+ public:
+  virtual ~RangefinderService() = default;
+  /// The latest complete scan (empty ranges before the first one or while failed).
+  virtual const LaserScan& scan() const = 0;
+};
+
+class BumperService {
+ public:
+  virtual ~BumperService() = default;
+  virtual int segment_count() const = 0;
+  virtual bool pressed(int segment) const = 0;
+};
+
+class RadioService {
+ public:
+  virtual ~RadioService() = default;
+  /// Delivered to every other robot subscribed to the topic, no earlier than the next
+  /// microstep.
+  virtual void publish(const std::string& topic, const Value& value) = 0;
+};
+
+class OperatorService {
+ public:
+  virtual ~OperatorService() = default;
+  virtual double axis(const std::string& name) const = 0;  // in [-1, 1]; 0 if unknown
+  virtual bool button(const std::string& name) const = 0;
+};
+
+/// What one robot offers. Any pointer may be null: a block needing a missing service
+/// reports a fault event when it fires.
+struct RobotServices : ServiceHub {
+  DriveService* drive = nullptr;
+  GpsService* gps = nullptr;
+  CompassService* compass = nullptr;
+  RangefinderService* laser = nullptr;
+  BumperService* bumpers = nullptr;
+  RadioService* radio = nullptr;
+  OperatorService* operator_input = nullptr;
+};
+
+}  // namespace formica

@@ -1,0 +1,7 @@
+find_package(CLI11 2.1 REQUIRED CONFIG)
+add_library(formica_cli STATIC commands.cpp)
+formica_target(formica_cli)
+target_link_libraries(formica_cli PUBLIC formica_sim CLI11::CLI11)
+add_executable(formica main.cpp)
+formica_target(formica)
+target_link_libraries(formica PRIVATE formica_cli)

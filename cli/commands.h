@@ -1,0 +1,33 @@
+// The `formica` command's subcommands, as functions that tests can call directly.
+#pragma once
+
+#include <iosfwd>
+#include <map>
+#include <string>
+#include <vector>
+
+namespace formica::cli {
+
+/// `formica check FILE...`: prints every diagnostic; returns 1 on any error.
+int check(const std::vector<std::string>& files, bool werror, std::ostream& out);
+
+struct RunOptions {
+  std::string file;
+  double duration = 10.0;
+  std::string trace_path;
+  std::map<std::string, std::string> params;  // name -> JSON literal
+  std::vector<std::string> inputs;            // "name=JSON@t"
+  bool quiet = false;
+};
+/// `formica run DIAGRAM`: runs a diagram on its own and prints what its outputs produced.
+int run_diagram(const RunOptions& options, std::ostream& out, std::ostream& err);
+
+/// `formica blocks [--markdown]`: the block catalog, from the descriptors.
+int blocks(bool markdown, std::ostream& out);
+std::string blocks_markdown();
+/// `formica diagnostics [--markdown]`: every diagnostic code.
+std::string diagnostics_markdown();
+/// `formica dot DIAGRAM`: the compiled diagram as GraphViz DOT.
+int dot(const std::string& file, std::ostream& out, std::ostream& err);
+
+}  // namespace formica::cli

@@ -1,0 +1,1 @@
+formica_library(formica_engine DEPS nlohmann_json::nlohmann_json)

@@ -1,0 +1,79 @@
+// DiagramSpec: a diagram file as parsed, with positions, and no behaviour (stage 1 of 3:
+// parse -> DiagramSpec, compile -> Schedule, run -> instance state).
+#pragma once
+
+#include <map>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "engine/diagnostics.h"
+#include "engine/types.h"
+#include "engine/value.h"
+
+namespace formica {
+
+/// A block parameter as written: a literal, or a "$name" reference to a diagram parameter.
+struct ParamSpec {
+  std::string name;
+  Value literal;          // when not a reference
+  std::string reference;  // "L" for "$L"
+  SourceLoc loc;
+  bool is_reference() const { return !reference.empty(); }
+};
+
+struct BlockSpec {
+  std::string id;
+  std::string type;
+  std::string doc;
+  std::vector<ParamSpec> params;
+  SourceLoc loc;       // the block object
+  SourceLoc type_loc;  // its "type" value
+};
+
+struct Endpoint {
+  std::string block;  // "inputs"/"outputs" for the diagram's own interface
+  std::string port;
+};
+
+struct WireSpec {
+  Endpoint from;
+  Endpoint to;
+  SourceLoc from_loc;
+  SourceLoc to_loc;
+};
+
+/// A declared parameter, input, output or variable of a diagram.
+struct DeclSpec {
+  std::string name;
+  Type type;
+  Value value;  // default of a parameter, initial value of a variable
+  std::string unit;
+  std::string doc;
+  SourceLoc loc;
+};
+
+struct DiagramSpec {
+  std::string format;
+  std::string name;
+  std::string doc;
+  std::string file;  // path as loaded; sub-diagram types resolve relative to it
+  std::vector<DeclSpec> params;
+  std::vector<DeclSpec> inputs;
+  std::vector<DeclSpec> outputs;
+  std::vector<DeclSpec> variables;
+  std::vector<BlockSpec> blocks;
+  std::vector<WireSpec> wires;
+  std::map<std::string, std::pair<double, double>> view;  // layout only
+  SourceLoc loc;
+
+  const BlockSpec* find_block(std::string_view id) const;
+  const DeclSpec* find_param(std::string_view n) const;
+};
+
+inline constexpr const char* kDiagramFormat = "formica-diagram/1";
+inline constexpr const char* kInputsId = "inputs";
+inline constexpr const char* kOutputsId = "outputs";
+
+}  // namespace formica

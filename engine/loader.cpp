@@ -1,0 +1,397 @@
+#include "engine/loader.h"
+
+#include <cctype>
+#include <set>
+
+namespace formica {
+
+using json = nlohmann::ordered_json;
+
+bool is_valid_id(std::string_view id) {
+  if (id.empty() || id.size() > 128) return false;
+  if (!(std::isalpha(static_cast<unsigned char>(id[0])) || id[0] == '_')) return false;
+  for (char c : id) {
+    if (!(std::isalnum(static_cast<unsigned char>(c)) || c == '_')) return false;
+  }
+  return true;
+}
+
+bool parse_endpoint(std::string_view text, Endpoint& out) {
+  size_t dot = text.find('.');
+  if (dot == std::string_view::npos || text.find('.', dot + 1) != std::string_view::npos) {
+    return false;
+  }
+  out.block = std::string(text.substr(0, dot));
+  out.port = std::string(text.substr(dot + 1));
+  return is_valid_id(out.block) && is_valid_id(out.port);
+}
+
+std::optional<Value> value_from_json(const json& j) {
+  switch (j.type()) {
+    case json::value_t::boolean: return Value(j.get<bool>());
+    case json::value_t::number_integer: return Value(j.get<int64_t>());
+    case json::value_t::number_unsigned: {
+      auto u = j.get<uint64_t>();
+      if (u > static_cast<uint64_t>(INT64_MAX)) return Value(static_cast<double>(u));
+      return Value(static_cast<int64_t>(u));
+    }
+    case json::value_t::number_float: return Value(j.get<double>());
+    case json::value_t::string: return Value(j.get<std::string>());
+    case json::value_t::array: {
+      ValueList items;
+      bool any_number = false;
+      for (const auto& e : j) {
+        auto v = value_from_json(e);
+        if (!v) return std::nullopt;
+        any_number |= v->is_number();
+        items.push_back(std::move(*v));
+      }
+      if (any_number) {
+        for (auto& v : items) {
+          if (v.is_int()) v = Value(v.as_number());
+        }
+      }
+      return Value::list(std::move(items));
+    }
+    case json::value_t::object: {
+      std::vector<std::pair<std::string, Type>> fields;
+      std::vector<Value> values;
+      for (const auto& [k, e] : j.items()) {
+        auto v = value_from_json(e);
+        if (!v) return std::nullopt;
+        fields.emplace_back(k, v->type());
+        values.push_back(std::move(*v));
+      }
+      return Value::record(Type::record("", fields), std::move(values));
+    }
+    default: return std::nullopt;
+  }
+}
+
+json value_to_json(const Value& v) {
+  if (v.is_bool()) return v.as_bool();
+  if (v.is_int()) return v.as_int();
+  if (v.is_number()) return v.as_number();
+  if (v.is_string()) return v.as_string();
+  if (v.is_list()) {
+    json a = json::array();
+    for (const auto& e : v.as_list()) a.push_back(value_to_json(e));
+    return a;
+  }
+  if (v.is_record()) {
+    json o = json::object();
+    const auto& r = v.as_record();
+    const auto& fs = r.type.fields();
+    for (size_t i = 0; i < r.fields.size(); ++i) o[fs[i].name] = value_to_json(r.fields[i]);
+    return o;
+  }
+  return nullptr;
+}
+
+namespace {
+
+const char* json_kind(const json& j) {
+  switch (j.type()) {
+    case json::value_t::object: return "an object";
+    case json::value_t::array: return "a list";
+    case json::value_t::string: return "a string";
+    case json::value_t::boolean: return "a boolean";
+    case json::value_t::null: return "null";
+    default: return "a number";
+  }
+}
+
+struct Reader {
+  const JsonDocument& doc;
+  Diagnostics& diags;
+
+  SourceLoc at(const std::string& pointer) const { return doc.loc(pointer); }
+  SourceLoc key_at(const std::string& pointer) const { return doc.key_loc(pointer); }
+
+  bool expect(const json& j, json::value_t type, const std::string& pointer, const char* what) {
+    bool ok = j.type() == type ||
+              (type == json::value_t::number_float && j.is_number());
+    if (!ok) {
+      diags.add("E008", at(pointer), std::string(what) + " must be " +
+                                         json_kind(type == json::value_t::object   ? json::object()
+                                                   : type == json::value_t::array  ? json::array()
+                                                   : type == json::value_t::string ? json("")
+                                                                                   : json(0)) +
+                                         ", not " + json_kind(j));
+    }
+    return ok;
+  }
+
+  void check_keys(const json& obj, const std::string& pointer,
+                  const std::vector<std::string>& allowed, const char* what) {
+    for (const auto& [key, value] : obj.items()) {
+      if (std::find(allowed.begin(), allowed.end(), key) != allowed.end()) continue;
+      diags.add("E009", key_at(pointer + "/" + json_pointer_escape(key)),
+                "unknown key '" + key + "' in " + what, did_you_mean(key, allowed));
+    }
+  }
+
+  std::string string_field(const json& obj, const std::string& pointer, const char* key) {
+    auto it = obj.find(key);
+    if (it == obj.end()) return {};
+    if (!it->is_string()) {
+      diags.add("E008", at(pointer + "/" + key),
+                std::string("'") + key + "' must be a string, not " + json_kind(*it));
+      return {};
+    }
+    return it->get<std::string>();
+  }
+
+  std::optional<Type> type_field(const json& obj, const std::string& pointer) {
+    auto it = obj.find("type");
+    if (it == obj.end()) {
+      diags.add("E035", at(pointer), "declaration without a 'type'",
+                "write e.g. \"type\": \"number\"");
+      return std::nullopt;
+    }
+    if (!it->is_string()) {
+      diags.add("E008", at(pointer + "/type"), "'type' must be a string");
+      return std::nullopt;
+    }
+    auto t = Type::parse(it->get<std::string>());
+    if (!t) {
+      diags.add("E037", at(pointer + "/type"), "unknown type '" + it->get<std::string>() + "'",
+                "types are bool, int, number, string, list<T>, vec2, pose, or {field: type, ...}");
+    }
+    return t;
+  }
+
+  // params, inputs, outputs, variables: objects of name -> declaration.
+  std::vector<DeclSpec> declarations(const json& root, const char* section, const char* value_key,
+                                     const char* bad_code, bool value_required) {
+    std::vector<DeclSpec> out;
+    auto it = root.find(section);
+    if (it == root.end()) return out;
+    std::string base = std::string("/") + section;
+    if (!expect(*it, json::value_t::object, base, section)) return out;
+    for (const auto& [name, decl] : it->items()) {
+      std::string pointer = base + "/" + json_pointer_escape(name);
+      if (!is_valid_id(name)) {
+        diags.add("E013", key_at(pointer), "invalid name '" + name + "'",
+                  "names are letters, digits and underscores");
+        continue;
+      }
+      if (!expect(decl, json::value_t::object, pointer, "a declaration")) continue;
+      std::vector<std::string> keys = {"type", "doc", "unit", "min", "max"};
+      if (value_key) keys.emplace_back(value_key);
+      check_keys(decl, pointer, keys, "a declaration");
+      DeclSpec d;
+      d.name = name;
+      d.loc = key_at(pointer);
+      d.doc = string_field(decl, pointer, "doc");
+      d.unit = string_field(decl, pointer, "unit");
+      auto t = type_field(decl, pointer);
+      if (!t) continue;
+      d.type = *t;
+      if (value_key) {
+        auto v = decl.find(value_key);
+        if (v == decl.end()) {
+          if (value_required) {
+            diags.add(bad_code, at(pointer),
+                      std::string("'") + name + "' needs a '" + value_key + "' value",
+                      std::string("add \"") + value_key + "\": <a " + d.type.short_str() + ">");
+            continue;
+          }
+        } else {
+          auto value = value_from_json(*v);
+          if (!value || !assignable(value->type(), d.type)) {
+            diags.add(bad_code, at(pointer + "/" + value_key),
+                      std::string("'") + value_key + "' of '" + name + "' is " +
+                          (value ? value->type().short_str() : "null") + ", not " +
+                          d.type.short_str());
+            continue;
+          }
+          d.value = widen(*value, d.type);
+        }
+      }
+      out.push_back(std::move(d));
+    }
+    return out;
+  }
+};
+
+}  // namespace
+
+std::optional<DiagramSpec> diagram_from_json(const JsonDocument& doc, std::string_view base_pointer,
+                                             Diagnostics& diags) {
+  const json& root = base_pointer.empty() ? doc.root : doc.root.at(json::json_pointer(std::string(base_pointer)));
+  Reader r{doc, diags};
+  std::string base(base_pointer);
+  if (!root.is_object()) {
+    diags.add("E008", doc.loc(base), std::string("a diagram must be a JSON object, not ") +
+                                         json_kind(root));
+    return std::nullopt;
+  }
+  DiagramSpec spec;
+  spec.file = doc.file;
+  spec.loc = doc.loc(base);
+  r.check_keys(root, base,
+               {"format", "name", "doc", "params", "inputs", "outputs", "variables", "blocks",
+                "wires", "view"},
+               "a diagram");
+
+  auto format = root.find("format");
+  if (format == root.end()) {
+    diags.add("E003", doc.loc(base), "the diagram has no \"format\"",
+              std::string("start the file with \"format\": \"") + kDiagramFormat + "\"");
+  } else if (!format->is_string() || format->get<std::string>() != kDiagramFormat) {
+    diags.add("E003", doc.loc(base + "/format"),
+              "unsupported format " + format->dump() + "",
+              std::string("this version of Formica reads \"") + kDiagramFormat + "\"");
+  } else {
+    spec.format = kDiagramFormat;
+  }
+  spec.name = r.string_field(root, base, "name");
+  spec.doc = r.string_field(root, base, "doc");
+
+  spec.params = r.declarations(root, "params", "default", "E035", true);
+  spec.inputs = r.declarations(root, "inputs", nullptr, "E061", false);
+  spec.outputs = r.declarations(root, "outputs", nullptr, "E061", false);
+  spec.variables = r.declarations(root, "variables", "initial", "E071", true);
+
+  if (auto blocks = root.find("blocks"); blocks != root.end()) {
+    if (r.expect(*blocks, json::value_t::array, base + "/blocks", "'blocks'")) {
+      std::set<std::string> seen;
+      for (size_t i = 0; i < blocks->size(); ++i) {
+        const json& b = (*blocks)[i];
+        std::string pointer = base + "/blocks/" + std::to_string(i);
+        if (!r.expect(b, json::value_t::object, pointer, "a block")) continue;
+        r.check_keys(b, pointer, {"id", "type", "doc", "params"}, "a block");
+        BlockSpec block;
+        block.loc = doc.loc(pointer);
+        block.id = r.string_field(b, pointer, "id");
+        block.type = r.string_field(b, pointer, "type");
+        block.doc = r.string_field(b, pointer, "doc");
+        block.type_loc = b.contains("type") ? doc.loc(pointer + "/type") : block.loc;
+        if (!b.contains("id")) {
+          diags.add("E011", block.loc, "block " + std::to_string(i) + " has no \"id\"",
+                    "give it a short readable id, e.g. \"id\": \"target\"");
+          continue;
+        }
+        SourceLoc id_loc = doc.loc(pointer + "/id");
+        if (!is_valid_id(block.id) || block.id == kInputsId || block.id == kOutputsId) {
+          diags.add("E013", id_loc, "invalid block id '" + block.id + "'",
+                    "ids are letters, digits and underscores; 'inputs' and 'outputs' are reserved",
+                    block.id);
+          continue;
+        }
+        if (!seen.insert(block.id).second) {
+          diags.add("E012", id_loc, "duplicate block id '" + block.id + "'",
+                    "each block in a diagram needs its own id", block.id);
+          continue;
+        }
+        if (!b.contains("type")) {
+          diags.add("E014", block.loc, "block '" + block.id + "' has no \"type\"",
+                    "e.g. \"type\": \"math.add\"", block.id);
+          continue;
+        }
+        if (auto params = b.find("params"); params != b.end()) {
+          if (r.expect(*params, json::value_t::object, pointer + "/params", "'params'")) {
+            for (const auto& [name, value] : params->items()) {
+              std::string ppointer = pointer + "/params/" + json_pointer_escape(name);
+              ParamSpec p;
+              p.name = name;
+              p.loc = doc.loc(ppointer);
+              if (value.is_string() && value.get<std::string>().size() > 1 &&
+                  value.get<std::string>()[0] == '$' && value.get<std::string>()[1] != '$') {
+                p.reference = value.get<std::string>().substr(1);
+              } else if (value.is_string() && value.get<std::string>().rfind("$$", 0) == 0) {
+                p.literal = Value(value.get<std::string>().substr(1));  // "$$x" is the text "$x"
+              } else {
+                auto v = value_from_json(value);
+                if (!v) {
+                  diags.add("E031", p.loc, "parameter '" + name + "' of block '" + block.id +
+                                               "' is null", "give a value or leave it out",
+                            block.id);
+                  continue;
+                }
+                p.literal = std::move(*v);
+              }
+              block.params.push_back(std::move(p));
+            }
+          }
+        }
+        spec.blocks.push_back(std::move(block));
+      }
+    }
+  }
+
+  if (auto wires = root.find("wires"); wires != root.end()) {
+    if (r.expect(*wires, json::value_t::array, base + "/wires", "'wires'")) {
+      for (size_t i = 0; i < wires->size(); ++i) {
+        const json& w = (*wires)[i];
+        std::string pointer = base + "/wires/" + std::to_string(i);
+        if (!r.expect(w, json::value_t::object, pointer, "a wire")) continue;
+        r.check_keys(w, pointer, {"from", "to", "doc"}, "a wire");
+        WireSpec wire;
+        bool ok = true;
+        for (const char* end : {"from", "to"}) {
+          auto it = w.find(end);
+          SourceLoc loc = it == w.end() ? doc.loc(pointer) : doc.loc(pointer + "/" + end);
+          Endpoint e;
+          if (it == w.end() || !it->is_string() || !parse_endpoint(it->get<std::string>(), e)) {
+            diags.add("E023", loc,
+                      std::string("wire ") + std::to_string(i) + ": '" + end + "' " +
+                          (it == w.end()       ? "is missing"
+                           : !it->is_string()  ? "must be a string"
+                                               : "'" + it->get<std::string>() + "' is not block.port"),
+                      "write wire ends as \"block.port\", e.g. \"tick.out\"");
+            ok = false;
+            continue;
+          }
+          (std::string_view(end) == "from" ? wire.from : wire.to) = e;
+          (std::string_view(end) == "from" ? wire.from_loc : wire.to_loc) = loc;
+        }
+        if (ok) spec.wires.push_back(std::move(wire));
+      }
+    }
+  }
+
+  if (auto view = root.find("view"); view != root.end()) {
+    if (r.expect(*view, json::value_t::object, base + "/view", "'view'")) {
+      for (const auto& [id, pos] : view->items()) {
+        if (pos.is_array() && pos.size() == 2 && pos[0].is_number() && pos[1].is_number()) {
+          spec.view[id] = {pos[0].get<double>(), pos[1].get<double>()};
+        } else {
+          diags.add("E008", doc.loc(base + "/view/" + json_pointer_escape(id)),
+                    "view position of '" + id + "' must be [x, y]");
+        }
+      }
+    }
+  }
+  return spec;
+}
+
+std::optional<DiagramSpec> load_diagram_text(std::string_view text, const std::string& file,
+                                             Diagnostics& diags) {
+  auto doc = parse_json(text, file, diags);
+  if (!doc) return std::nullopt;
+  return diagram_from_json(*doc, "", diags);
+}
+
+std::optional<DiagramSpec> load_diagram_file(const std::string& path, Diagnostics& diags) {
+  auto doc = read_json_file(path, diags);
+  if (!doc) return std::nullopt;
+  return diagram_from_json(*doc, "", diags);
+}
+
+const BlockSpec* DiagramSpec::find_block(std::string_view id) const {
+  for (const auto& b : blocks) {
+    if (b.id == id) return &b;
+  }
+  return nullptr;
+}
+
+const DeclSpec* DiagramSpec::find_param(std::string_view n) const {
+  for (const auto& p : params) {
+    if (p.name == n) return &p;
+  }
+  return nullptr;
+}
+
+}  // namespace formica

@@ -1,0 +1,73 @@
+// Schedule: a compiled diagram (stage 2 of 3). Flattened, topologically sorted, every port
+// resolved to a slot. Immutable once built and shared by every instance that runs it.
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "engine/block_info.h"
+#include "engine/types.h"
+#include "engine/value.h"
+
+namespace formica {
+
+inline constexpr uint32_t kNoSlot = 0xffffffffu;
+
+struct CompiledBlock {
+  const BlockInfo* info = nullptr;
+  FireFn fire = nullptr;  // copied from info: one less indirection in the wave loop
+  FireRule rule = FireRule::All;
+  bool has_deferred = false;
+  uint16_t in_count = 0;
+  uint16_t out_count = 0;
+  uint32_t in_begin = 0;     // into Schedule::input_slots
+  uint32_t out_begin = 0;    // first slot of its outputs; outputs are contiguous
+  uint32_t param_begin = 0;  // into Schedule::params, in the order of info->params
+  uint32_t state_offset = 0;
+  uint32_t var_base = 0;  // first variable of the diagram this block came from
+  const void* config = nullptr;
+};
+
+/// Everything about a block that the wave loop does not need.
+struct BlockMeta {
+  std::string path;  // "formation/follower/target"
+  std::vector<PortInfo> inputs;   // static ports, then dynamic ones
+  std::vector<PortInfo> outputs;  // types resolved at compile time
+  std::vector<bool> output_used;  // some input reads this output
+};
+
+struct VariableInfo {
+  std::string path;  // "follower/count"
+  Type type;
+  Value initial;
+};
+
+struct Schedule {
+  std::string name;
+  std::vector<CompiledBlock> blocks;  // in topological order; ties broken by path
+  std::vector<BlockMeta> meta;        // parallel to blocks
+  std::vector<uint32_t> input_slots;  // per block input: the producing output's slot, or kNoSlot
+  std::vector<unsigned char> input_deferred;  // parallel to input_slots
+  std::vector<uint32_t> slot_block;   // per slot: the block producing it
+  std::vector<Value> params;
+  std::vector<VariableInfo> variables;
+  size_t slot_count = 0;
+  size_t state_size = 0;
+  size_t state_align = alignof(std::max_align_t);
+  /// waves[b]: the blocks a wave started at block b may reach, in schedule order.
+  std::vector<std::vector<uint32_t>> waves;
+  /// updates[b]: the blocks of waves[b] (and b) that have an update function.
+  std::vector<std::vector<uint32_t>> updates;
+  /// The root diagram's interface: boundary blocks by name.
+  std::vector<std::pair<std::string, uint32_t>> inputs;
+  std::vector<std::pair<std::string, uint32_t>> outputs;
+  std::vector<std::shared_ptr<const void>> configs;  // owns CompiledBlock::config
+
+  int find_block(std::string_view path) const;
+  int find_input(std::string_view name) const;
+  int find_output(std::string_view name) const;
+};
+
+}  // namespace formica

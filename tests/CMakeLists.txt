@@ -1,0 +1,30 @@
+find_package(GTest REQUIRED)
+pkg_check_modules(PUGIXML IMPORTED_TARGET pugixml)
+include(GoogleTest)
+
+# One test program per area, so that each area builds and runs on its own.
+function(formica_tests area lib)
+  file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${area}/*_test.cpp)
+  if(NOT sources)
+    return()
+  endif()
+  set(name formica_${area}_tests)
+  add_executable(${name} ${sources})
+  formica_target(${name})
+  target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  target_link_libraries(${name} PRIVATE ${lib} GTest::gtest GTest::gtest_main GTest::gmock ZLIB::ZLIB)
+  if(PUGIXML_FOUND)
+    target_link_libraries(${name} PRIVATE PkgConfig::PUGIXML)
+    target_compile_definitions(${name} PRIVATE FORMICA_HAVE_PUGIXML=1)
+  endif()
+  target_compile_definitions(${name} PRIVATE
+    FORMICA_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+    FORMICA_BINARY_DIR="${PROJECT_BINARY_DIR}"
+    FORMICA_VPL_CORPUS="${PROJECT_SOURCE_DIR}/../shared/vpl-corpus")
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+endfunction()
+
+formica_tests(engine formica_blocks)
+formica_tests(blocks formica_blocks)
+formica_tests(sim formica_sim)
+formica_tests(cli formica_cli)
