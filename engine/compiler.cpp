@@ -48,6 +48,14 @@ const BlockInfo& alias_info() {
   return info;
 }
 
+// Diagrams on the stack of sub-diagrams are compared by canonical path: "./x.diagram.json"
+// and "/abs/x.diagram.json" are the same file when a diagram uses itself.
+std::string canonical_key(const std::string& path) {
+  std::error_code ec;
+  auto canonical = std::filesystem::weakly_canonical(path, ec);
+  return ec ? path : canonical.lexically_normal().string();
+}
+
 }  // namespace
 
 struct CompileNode {
@@ -75,6 +83,7 @@ struct CompileNode {
   std::shared_ptr<const void> config;
   bool removed = false;  // aliases eliminated after typing
   bool dead = false;     // can never fire (unwired required input)
+  bool broken_wire = false;  // a wire into it was reported: no W026 or E062 about its inputs
   bool setup_failed = false;
   bool setup_done = false;
 
@@ -106,6 +115,7 @@ class Compiler {
   struct LocalBlock {
     int node = -1;  // a plain block
     bool is_sub = false;
+    bool failed = false;  // not made (unknown type, recursion): reported, and so are its wires
     SubInterface sub;
   };
 
@@ -294,6 +304,8 @@ std::optional<Value> Compiler::resolve_param(const ParamSpec& p, const DiagramSp
   for (size_t i = 0; i < spec.params.size(); ++i) {
     if (spec.params[i].name == p.reference) {
       used[i] = true;
+      // No value: the declaration is invalid, and reported where it is written.
+      if (param_values[i].is_nothing()) return std::nullopt;
       return param_values[i];
     }
   }
@@ -384,9 +396,11 @@ void Compiler::flatten(const DiagramSpec& spec, const std::string& prefix,
           hint = "not a block type (see `formica blocks`) nor a diagram file beside this one";
         }
         diags_.add("E010", b.type_loc, "unknown block type '" + b.type + "'", hint, path);
+        local[b.id] = LocalBlock{.failed = true};
         continue;
       }
-      if (std::find(stack.begin(), stack.end(), file) != stack.end()) {
+      const std::string key = canonical_key(file);
+      if (std::find(stack.begin(), stack.end(), key) != stack.end()) {
         std::string chain;
         for (const auto& f : stack) chain += std::filesystem::path(f).filename().string() + " -> ";
         diags_.add("E060", b.type_loc,
@@ -394,12 +408,13 @@ void Compiler::flatten(const DiagramSpec& spec, const std::string& prefix,
                        std::filesystem::path(file).filename().string(),
                    "a diagram cannot contain itself; loop with flow.wait or a variable instead",
                    path);
+        local[b.id] = LocalBlock{.failed = true};
         continue;
       }
       const DiagramSpec* sub = load_sub(file);
-      if (!sub) continue;  // its own errors are reported
-      if (stack.size() > 64) {
-        diags_.add("E060", b.type_loc, "diagrams nested more than 64 deep", {}, path);
+      if (!sub || stack.size() > 64) {
+        if (sub) diags_.add("E060", b.type_loc, "diagrams nested more than 64 deep", {}, path);
+        local[b.id] = LocalBlock{.failed = true};  // a failed load reported its own errors
         continue;
       }
       // The sub-diagram's parameters: declared defaults, overridden by the block's params.
@@ -422,7 +437,7 @@ void Compiler::flatten(const DiagramSpec& spec, const std::string& prefix,
         }
       }
       size_t first = nodes_.size();
-      stack.push_back(file);
+      stack.push_back(key);
       flatten(*sub, path + "/", sub_values, false, stack);
       stack.pop_back();
       LocalBlock lb;
@@ -555,6 +570,8 @@ void Compiler::flatten(const DiagramSpec& spec, const std::string& prefix,
     } else if (auto it = local.find(w.from.block); it == local.end()) {
       diags_.add("E020", w.from_loc, "wire " + text + " starts at unknown block '" + w.from.block + "'",
                  did_you_mean(w.from.block, ids, "a block id"));
+    } else if (it->second.failed) {
+      // The block's own error is reported.
     } else if (it->second.is_sub) {
       auto out = it->second.sub.outputs.find(w.from.port);
       if (out == it->second.sub.outputs.end()) {
@@ -598,6 +615,9 @@ void Compiler::flatten(const DiagramSpec& spec, const std::string& prefix,
       if (it == outputs.end()) {
         diags_.add("E061", w.to_loc, "the diagram has no output '" + w.to.port + "'",
                    did_you_mean(w.to.port, interface_names(outputs), "a declared output"));
+        // A misspelt output: the one it probably meant is not also "never driven".
+        std::string meant = closest_name(w.to.port, interface_names(outputs));
+        if (!meant.empty()) nodes_[outputs[meant]].broken_wire = true;
       } else {
         to_node = it->second;
         to_port = 0;
@@ -608,6 +628,8 @@ void Compiler::flatten(const DiagramSpec& spec, const std::string& prefix,
     } else if (auto it = local.find(w.to.block); it == local.end()) {
       diags_.add("E020", w.to_loc, "wire " + text + " ends at unknown block '" + w.to.block + "'",
                  did_you_mean(w.to.block, ids, "a block id"));
+    } else if (it->second.failed) {
+      // The block's own error is reported.
     } else if (it->second.is_sub) {
       auto in = it->second.sub.inputs.find(w.to.port);
       if (in == it->second.sub.inputs.end()) {
@@ -641,7 +663,16 @@ void Compiler::flatten(const DiagramSpec& spec, const std::string& prefix,
     } else {
       diags_.add("E020", w.to_loc, "wire " + text + " ends at a comment", {}, prefix + w.to.block);
     }
-    if (from_node >= 0 && to_node >= 0) connect(from_node, from_port, to_node, to_port, w.to_loc, text);
+    if (from_node >= 0 && to_node >= 0) {
+      connect(from_node, from_port, to_node, to_port, w.to_loc, text);
+      continue;
+    }
+    // The wire's error is reported: do not also warn that the input it feeds is unwired.
+    if (to_node < 0) {
+      auto it = local.find(w.to.block);
+      if (it != local.end() && it->second.node >= 0) to_node = it->second.node;
+    }
+    if (to_node >= 0) nodes_[to_node].broken_wire = true;
   }
 
   for (size_t i = 0; i < spec.params.size(); ++i) {
@@ -796,7 +827,9 @@ void Compiler::setup_all(const std::vector<int>& order) {
   // A required input left unwired: under the all-inputs rule the block never fires.
   for (int i : order) {
     CompileNode& n = nodes_[i];
-    if (n.role != CompileNode::Role::Block || n.info->rule != FireRule::All) continue;
+    if (n.role != CompileNode::Role::Block || n.info->rule != FireRule::All || n.broken_wire) {
+      continue;
+    }
     for (size_t k = 0; k < n.inputs.size(); ++k) {
       if (n.in_from[k].node >= 0 || n.inputs[k].optional || n.inputs[k].deferred) continue;
       diags_.add("W026", n.loc,
@@ -813,7 +846,7 @@ void Compiler::setup_all(const std::vector<int>& order) {
                       (n.role == CompileNode::Role::Alias &&
                        n.path.find(std::string(kOutputsId) + ".") != std::string::npos &&
                        n.path.rfind(std::string(kInputsId) + ".") == std::string::npos));
-    if (is_output && n.in_from[0].node < 0) {
+    if (is_output && n.in_from[0].node < 0 && !n.broken_wire) {
       size_t dot = n.path.rfind('.');
       diags_.add("E062", n.loc,
                  "output '" + n.path.substr(dot + 1) + "' (" + n.path + ") is never driven",
@@ -887,6 +920,11 @@ std::shared_ptr<Schedule> Compiler::build(const std::vector<int>& sorted, const 
       s->input_deferred.push_back(n.inputs[k].deferred ? 1 : 0);
       b.has_deferred |= n.inputs[k].deferred && src.node >= 0;
     }
+    b.ready_begin = static_cast<uint32_t>(s->ready_slots.size());
+    for (uint32_t k = b.in_begin; k < b.in_begin + b.in_count; ++k) {
+      if (s->input_slots[k] != kNoSlot && !s->input_deferred[k]) s->ready_slots.push_back(s->input_slots[k]);
+    }
+    b.ready_count = static_cast<uint16_t>(s->ready_slots.size() - b.ready_begin);
     b.param_begin = static_cast<uint32_t>(s->params.size());
     for (const auto& p : n.params) s->params.push_back(p);
     if (n.info->state_ops.size > 0) {
@@ -1052,11 +1090,7 @@ std::shared_ptr<const Schedule> Compiler::run(const DiagramSpec& root, const Com
     }
   }
   std::vector<std::string> stack;
-  if (!root.file.empty()) {
-    std::error_code ec;
-    stack.push_back(std::filesystem::weakly_canonical(root.file, ec).lexically_normal().string());
-    if (ec) stack.back() = root.file;
-  }
+  if (!root.file.empty()) stack.push_back(canonical_key(root.file));
   flatten(root, "", values, true, stack);
   std::vector<int> order;
   if (!sort(order)) return nullptr;

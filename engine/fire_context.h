@@ -3,6 +3,7 @@
 // compile time; nothing looks up a name.
 #pragma once
 
+#include <cmath>
 #include <cstdint>
 #include <string>
 #include <string_view>
@@ -68,9 +69,27 @@ class FireContext {
   double num(int i) const { return in(i).as_number(); }
 
   // Outputs ------------------------------------------------------------------------------
+  /// Sends a value on output o. The engine guarantees that no NaN or infinity travels on a
+  /// wire: a non-finite number (or a record or list holding one) is not sent, and the block
+  /// raises the fault "value.non_finite" instead.
   void emit(int o, Value v) {
+    if (!v.finite()) {
+      non_finite(o, v);
+      return;
+    }
     uint32_t s = block_.out_begin + static_cast<uint32_t>(o);
     inst_.slots[s] = std::move(v);
+    inst_.present[s] = inst_.epoch;
+    if (inst_.trace) trace_emit(o);
+  }
+  /// emit() for a number, without building a Value first.
+  void emit_number(int o, double d) {
+    if (!std::isfinite(d)) {
+      non_finite(o, Value(d));
+      return;
+    }
+    uint32_t s = block_.out_begin + static_cast<uint32_t>(o);
+    inst_.slots[s].set_number(d);
     inst_.present[s] = inst_.epoch;
     if (inst_.trace) trace_emit(o);
   }
@@ -114,6 +133,7 @@ class FireContext {
  private:
   uint32_t slot(int i) const { return inst_.schedule->input_slots[block_.in_begin + i]; }
   void trace_emit(int o);
+  void non_finite(int o, const Value& v);
 
   InstanceState& inst_;
   const CompiledBlock& block_;

@@ -38,6 +38,12 @@ void FireContext::fault(std::string_view code, std::string message) {
   inst_.runtime->raise_fault(inst_, f);
 }
 
+void FireContext::non_finite(int o, const Value& v) {
+  const auto& meta = inst_.schedule->meta[index_];
+  fault("value.non_finite", "output '" + meta.outputs[static_cast<size_t>(o)].name +
+                                "' would carry a non-finite number (" + v.str() + ")");
+}
+
 void FireContext::schedule(Time delay, Value payload, uint64_t tag) {
   inst_.runtime->schedule_event(inst_, index_, delay, std::move(payload), tag);
 }
@@ -262,35 +268,22 @@ void Runtime::wave(InstanceState& inst, uint32_t source, const Value& payload, u
   }
   const uint32_t* slots = s.input_slots.data();
   const unsigned char* deferred = s.input_deferred.data();
+  const uint32_t* ready_slots = s.ready_slots.data();
   const uint32_t* present = inst.present.data();
   for (uint32_t b : s.waves[source]) {
     const CompiledBlock& cb = s.blocks[b];
     if (!cb.fire) continue;
-    const uint32_t begin = cb.in_begin;
-    const uint32_t end = begin + cb.in_count;
+    // ready_slots lists the connected same-wave inputs only, so the firing rule is one
+    // tight loop (a block in a wave list has at least one).
+    const uint32_t* k = ready_slots + cb.ready_begin;
+    const uint32_t* end = k + cb.ready_count;
     bool ready;
     if (cb.rule == FireRule::All) {
-      ready = true;
-      bool any = false;
-      for (uint32_t k = begin; k < end; ++k) {
-        uint32_t slot = slots[k];
-        if (slot == kNoSlot || deferred[k]) continue;
-        if (present[slot] != epoch) {
-          ready = false;
-          break;
-        }
-        any = true;
-      }
-      ready = ready && any;
+      while (k != end && present[*k] == epoch) ++k;
+      ready = k == end && cb.ready_count > 0;
     } else {
-      ready = false;
-      for (uint32_t k = begin; k < end; ++k) {
-        uint32_t slot = slots[k];
-        if (slot != kNoSlot && !deferred[k] && present[slot] == epoch) {
-          ready = true;
-          break;
-        }
-      }
+      while (k != end && present[*k] != epoch) ++k;
+      ready = k != end;
     }
     if (!ready) continue;
     FireContext c(inst, b);

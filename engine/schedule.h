@@ -22,6 +22,8 @@ struct CompiledBlock {
   bool has_deferred = false;
   uint16_t in_count = 0;
   uint16_t out_count = 0;
+  uint16_t ready_count = 0;  // connected same-wave inputs
+  uint32_t ready_begin = 0;  // into Schedule::ready_slots
   uint32_t in_begin = 0;     // into Schedule::input_slots
   uint32_t out_begin = 0;    // first slot of its outputs; outputs are contiguous
   uint32_t param_begin = 0;  // into Schedule::params, in the order of info->params
@@ -50,6 +52,7 @@ struct Schedule {
   std::vector<BlockMeta> meta;        // parallel to blocks
   std::vector<uint32_t> input_slots;  // per block input: the producing output's slot, or kNoSlot
   std::vector<unsigned char> input_deferred;  // parallel to input_slots
+  std::vector<uint32_t> ready_slots;  // per block: slots of its connected same-wave inputs
   std::vector<uint32_t> slot_block;   // per slot: the block producing it
   std::vector<Value> params;
   std::vector<VariableInfo> variables;

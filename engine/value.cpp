@@ -6,16 +6,16 @@
 namespace formica {
 
 Type Value::type() const {
-  switch (v_.index()) {
-    case 1: return Type::boolean();
-    case 2: return Type::integer();
-    case 3: return Type::number();
-    case 4: return Type::string();
-    case 5: {
+  switch (tag_) {
+    case Tag::Bool: return Type::boolean();
+    case Tag::Int: return Type::integer();
+    case Tag::Number: return Type::number();
+    case Tag::String: return Type::string();
+    case Tag::List: {
       const auto& items = as_list();
       return Type::list(items.empty() ? Type::any() : items.front().type());
     }
-    case 6: return as_record().type;
+    case Tag::Record: return as_record().type;
     default: return Type::any();
   }
 }
@@ -46,19 +46,19 @@ std::string quote(const std::string& s) {
 }  // namespace
 
 std::string Value::str() const {
-  switch (v_.index()) {
-    case 0: return "nothing";
-    case 1: return as_bool() ? "true" : "false";
-    case 2: return std::to_string(as_int());
-    case 3: return number_str(std::get<double>(v_));
-    case 4: return quote(as_string());
-    case 5: {
+  switch (tag_) {
+    case Tag::Nothing: return "nothing";
+    case Tag::Bool: return as_bool() ? "true" : "false";
+    case Tag::Int: return std::to_string(as_int());
+    case Tag::Number: return number_str(d_);
+    case Tag::String: return quote(as_string());
+    case Tag::List: {
       std::string s = "[";
       const auto& items = as_list();
       for (size_t i = 0; i < items.size(); ++i) s += (i ? ", " : "") + items[i].str();
       return s + "]";
     }
-    case 6: {
+    case Tag::Record: {
       const auto& r = as_record();
       std::string s = "{";
       const auto& fs = r.type.fields();
@@ -77,15 +77,32 @@ bool Value::operator==(const Value& other) const {
     if (is_int() && other.is_int()) return as_int() == other.as_int();
     return as_number() == other.as_number();
   }
-  if (v_.index() != other.v_.index()) return false;
-  switch (v_.index()) {
-    case 0: return true;
-    case 1: return as_bool() == other.as_bool();
-    case 4: return as_string() == other.as_string();
-    case 5: return as_list() == other.as_list();
-    case 6: return as_record().fields == other.as_record().fields;
+  if (tag_ != other.tag_) return false;
+  switch (tag_) {
+    case Tag::Nothing: return true;
+    case Tag::Bool: return as_bool() == other.as_bool();
+    case Tag::String: return as_string() == other.as_string();
+    case Tag::List: return as_list() == other.as_list();
+    case Tag::Record: return as_record().fields == other.as_record().fields;
+    default: return false;
   }
-  return false;
+}
+
+bool Value::finite() const {
+  switch (tag_) {
+    case Tag::Number: return std::isfinite(d_);
+    case Tag::List:
+      for (const auto& v : as_list()) {
+        if (!v.finite()) return false;
+      }
+      return true;
+    case Tag::Record:
+      for (const auto& v : as_record().fields) {
+        if (!v.finite()) return false;
+      }
+      return true;
+    default: return true;
+  }
 }
 
 Value widen(const Value& v, const Type& to) {

@@ -6,7 +6,6 @@
 #include <memory>
 #include <string>
 #include <string_view>
-#include <variant>
 #include <vector>
 
 #include "engine/types.h"
@@ -24,57 +23,77 @@ struct RecordValue {
 class Value {
  public:
   Value() = default;  // "nothing": the value of a pure trigger
-  Value(bool b) : v_(b) {}                    // NOLINT(google-explicit-constructor)
-  Value(int i) : v_(static_cast<int64_t>(i)) {}  // NOLINT
-  Value(int64_t i) : v_(i) {}                 // NOLINT
-  Value(double d) : v_(d) {}                  // NOLINT
-  Value(const char* s) : v_(std::make_shared<const std::string>(s)) {}  // NOLINT
-  Value(std::string s) : v_(std::make_shared<const std::string>(std::move(s))) {}  // NOLINT
-  static Value list(ValueList items) { return Value(std::make_shared<const ValueList>(std::move(items))); }
+  Value(bool b) : tag_(Tag::Bool) { b_ = b; }              // NOLINT(google-explicit-constructor)
+  Value(int i) : tag_(Tag::Int) { i_ = i; }                // NOLINT
+  Value(int64_t i) : tag_(Tag::Int) { i_ = i; }            // NOLINT
+  Value(double d) : tag_(Tag::Number) { d_ = d; }          // NOLINT
+  Value(const char* s) : Value(std::string(s)) {}          // NOLINT
+  Value(std::string s)                                      // NOLINT
+      : tag_(Tag::String), heap_(std::make_shared<const std::string>(std::move(s))) {}
+  static Value list(ValueList items) {
+    Value v;
+    v.tag_ = Tag::List;
+    v.heap_ = std::make_shared<const ValueList>(std::move(items));
+    return v;
+  }
   static Value record(Type type, std::vector<Value> fields) {
-    return Value(std::make_shared<const RecordValue>(RecordValue{std::move(type), std::move(fields)}));
+    Value v;
+    v.tag_ = Tag::Record;
+    v.heap_ = std::make_shared<const RecordValue>(RecordValue{std::move(type), std::move(fields)});
+    return v;
   }
   static Value vec2(double x, double z) { return record(Type::vec2(), {x, z}); }
   static Value pose(double x, double z, double heading) {
     return record(Type::pose(), {x, z, heading});
   }
 
-  bool is_nothing() const { return v_.index() == 0; }
-  bool is_bool() const { return v_.index() == 1; }
-  bool is_int() const { return v_.index() == 2; }
-  bool is_number() const { return v_.index() == 3; }
-  bool is_numeric() const { return is_int() || is_number(); }
-  bool is_string() const { return v_.index() == 4; }
-  bool is_list() const { return v_.index() == 5; }
-  bool is_record() const { return v_.index() == 6; }
+  bool is_nothing() const { return tag_ == Tag::Nothing; }
+  bool is_bool() const { return tag_ == Tag::Bool; }
+  bool is_int() const { return tag_ == Tag::Int; }
+  bool is_number() const { return tag_ == Tag::Number; }
+  bool is_numeric() const { return tag_ == Tag::Int || tag_ == Tag::Number; }
+  bool is_string() const { return tag_ == Tag::String; }
+  bool is_list() const { return tag_ == Tag::List; }
+  bool is_record() const { return tag_ == Tag::Record; }
 
-  bool as_bool() const { return std::get<bool>(v_); }
-  int64_t as_int() const { return std::get<int64_t>(v_); }
+  // Accessors assume the kind (the loader typed every port); a wrong kind is a programmer
+  // error, caught by the sanitizer build's assertions in debug and never by a user file.
+  bool as_bool() const { return b_; }
+  int64_t as_int() const { return i_; }
   /// A number, widening an int.
-  double as_number() const {
-    if (const double* d = std::get_if<double>(&v_)) return *d;
-    return static_cast<double>(std::get<int64_t>(v_));
-  }
-  const std::string& as_string() const { return *std::get<4>(v_); }
-  const ValueList& as_list() const { return *std::get<5>(v_); }
-  const RecordValue& as_record() const { return *std::get<6>(v_); }
+  double as_number() const { return tag_ == Tag::Number ? d_ : static_cast<double>(i_); }
+  const std::string& as_string() const { return *static_cast<const std::string*>(heap_.get()); }
+  const ValueList& as_list() const { return *static_cast<const ValueList*>(heap_.get()); }
+  const RecordValue& as_record() const { return *static_cast<const RecordValue*>(heap_.get()); }
   /// Field i of a record value.
   const Value& field(size_t i) const { return as_record().fields[i]; }
+
+  /// Assigns a number in place: the hot path of arithmetic blocks (no heap, no dispatch).
+  void set_number(double d) {
+    if (heap_) heap_.reset();
+    tag_ = Tag::Number;
+    d_ = d;
+  }
 
   /// The type of this value (records carry theirs; an empty list is list<any>).
   Type type() const;
   /// Human-readable: 1.5, 3, true, "text", [1, 2], {x: 1, z: 2}
   std::string str() const;
+  /// Every number in it (fields and items too) is finite.
+  bool finite() const;
 
   bool operator==(const Value& other) const;
   bool operator!=(const Value& other) const { return !(*this == other); }
 
  private:
-  using Storage = std::variant<std::monostate, bool, int64_t, double, std::shared_ptr<const std::string>,
-                               std::shared_ptr<const ValueList>, std::shared_ptr<const RecordValue>>;
-  explicit Value(std::shared_ptr<const ValueList> l) : v_(std::move(l)) {}
-  explicit Value(std::shared_ptr<const RecordValue> r) : v_(std::move(r)) {}
-  Storage v_;
+  enum class Tag : unsigned char { Nothing, Bool, Int, Number, String, List, Record };
+  Tag tag_ = Tag::Nothing;
+  union {
+    bool b_;
+    int64_t i_;
+    double d_ = 0;
+  };
+  std::shared_ptr<const void> heap_;  // string, list or record; immutable and shared
 };
 
 /// Converts a value to a port's type where the language allows it (int -> number).
