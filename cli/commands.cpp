@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "blocks/library.h"
+#include "engine/cases.h"
 #include "engine/compiler.h"
 #include "engine/json_source.h"
 #include "engine/loader.h"
@@ -117,6 +118,25 @@ int run_diagram(const RunOptions& options, std::ostream& out, std::ostream& err)
   out << "ran " << fixed(options.duration, 3) << " s: " << runtime.waves() << " waves, "
       << messages << " output messages, " << faults << " unhandled faults\n";
   return 0;
+}
+
+int test_cases(const std::vector<std::string>& files, std::ostream& out) {
+  size_t passed = 0;
+  size_t failed = 0;
+  bool errors = false;
+  for (const auto& file : files) {
+    Diagnostics diags;
+    auto results = run_case_file(file, standard_library(), diags);
+    out << format_diagnostics(diags);
+    errors = errors || diags.has_errors();
+    for (const auto& r : results) {
+      out << (r.passed ? "pass  " : "FAIL  ") << file << ": " << r.name << "\n";
+      for (const auto& f : r.failures) out << "        " << f << "\n";
+      (r.passed ? passed : failed)++;
+    }
+  }
+  out << passed << " passed, " << failed << " failed\n";
+  return failed > 0 || errors ? 1 : 0;
 }
 
 std::string blocks_markdown() {

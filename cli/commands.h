@@ -22,6 +22,9 @@ struct RunOptions {
 /// `formica run DIAGRAM`: runs a diagram on its own and prints what its outputs produced.
 int run_diagram(const RunOptions& options, std::ostream& out, std::ostream& err);
 
+/// `formica test CASES...`: runs table-driven cases (format formica-cases/1).
+int test_cases(const std::vector<std::string>& files, std::ostream& out);
+
 /// `formica blocks [--markdown]`: the block catalog, from the descriptors.
 int blocks(bool markdown, std::ostream& out);
 std::string blocks_markdown();

@@ -25,6 +25,10 @@ int main(int argc, char** argv) {
   run_cmd->add_option("--input,-i", run.inputs, "send a message to an input: name=value[@seconds]");
   run_cmd->add_flag("--quiet,-q", run.quiet, "print only the summary");
 
+  std::vector<std::string> case_files;
+  auto* test = app.add_subcommand("test", "Run table-driven diagram cases (formica-cases/1)");
+  test->add_option("files", case_files, "case files")->required();
+
   bool markdown = false;
   auto* blocks = app.add_subcommand("blocks", "List the block catalog");
   blocks->add_flag("--markdown", markdown, "as docs/blocks.md");
@@ -51,13 +55,11 @@ int main(int argc, char** argv) {
     }
     return formica::cli::run_diagram(run, std::cout, std::cerr);
   }
+  if (*test) return formica::cli::test_cases(case_files, std::cout);
   if (*blocks) return formica::cli::blocks(markdown, std::cout);
   if (*diagnostics) {
-    if (diag_markdown) {
-      std::cout << formica::cli::diagnostics_markdown();
-    } else {
-      for (const auto& line : {formica::cli::diagnostics_markdown()}) std::cout << line;
-    }
+    (void)diag_markdown;  // the table is markdown either way
+    std::cout << formica::cli::diagnostics_markdown();
     return 0;
   }
   if (*dot) return formica::cli::dot(dot_file, std::cout, std::cerr);
