@@ -1,0 +1,100 @@
+// A JSON reader that remembers where every value came from.
+//
+// Every Formica diagnostic names file:line:column, and nlohmann-json does not keep the
+// positions of values, so this reader parses the text itself, builds the same
+// nlohmann::ordered_json tree, and keeps a compact position index beside it. It accepts
+// exactly RFC 8259 JSON (no comments, no trailing commas, no NaN) plus a leading UTF-8 BOM,
+// and rejects duplicate keys, which nlohmann silently resolves to the last one.
+//
+//   Diagnostics diags;
+//   auto doc = read_json_file("diagrams/follower.diagram.json", diags);
+//   if (doc) diags.add("E009", doc->key_loc("/blocks/3/paramz"), "unknown key 'paramz'");
+#pragma once
+
+#include <cstdint>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "engine/diagnostics.h"
+
+namespace formica {
+
+/// A position in a source file, both counting from 1 (0 means unknown). The column counts
+/// Unicode code points, not bytes, so that it matches the caret an editor shows on lines
+/// with non-ASCII names or docs; a tab counts as one column.
+struct JsonPos {
+  int line = 0;
+  int column = 0;
+  friend bool operator==(const JsonPos&, const JsonPos&) = default;
+};
+
+/// A parsed JSON file and where each of its values starts.
+struct JsonDocument {
+  nlohmann::ordered_json root;  // object keys keep file order
+  std::string file;             // as given to the reader
+
+  /// Where the value at a JSON pointer starts ("/blocks/3/params/L"; "" is the root). For a
+  /// string that is its opening quote. A pointer that does not resolve gives the position of
+  /// its nearest ancestor that does, so that "missing key" diagnostics point at the object.
+  JsonPos position(std::string_view pointer) const;
+  /// Where the key of an object member starts (its opening quote): key_position("/params/L")
+  /// is where "L" is written. For an array element or the root this is the value's position;
+  /// for a pointer that does not resolve, the nearest ancestor's position().
+  JsonPos key_position(std::string_view pointer) const;
+  /// {file, line, column, pointer} for a diagnostic about the value at pointer.
+  SourceLoc loc(std::string_view pointer) const;
+  /// {file, line, column, pointer} for a diagnostic about the key at pointer.
+  SourceLoc key_loc(std::string_view pointer) const;
+
+ private:
+  friend class JsonParser;
+  // A tree of positions mirroring root, instead of a map from pointer strings, so that no
+  // pointer is built while parsing (a deep file would make that quadratic in memory). It
+  // is walked independently of root: editing root afterwards cannot make a lookup read out
+  // of bounds, edited parts simply keep their parsed positions.
+  enum class Kind : uint8_t { Scalar, Array, Object };
+  struct Node {
+    JsonPos value;
+    JsonPos key;             // object members only
+    uint32_t key_begin = 0;  // the member's key, unescaped, in keys_
+    uint32_t key_size = 0;
+    uint32_t first = 0;  // containers: children in file order at children_[first, first+count)
+    uint32_t count = 0;  // objects also: member ordinals sorted by key at by_key_[first, ...)
+    Kind kind = Kind::Scalar;
+  };
+
+  // Resolves as much of pointer as exists; returns the deepest node and whether all of it did.
+  uint32_t resolve(std::string_view pointer, bool* complete) const;
+
+  std::vector<Node> nodes_;  // pre-order; node 0 is the root
+  std::vector<uint32_t> children_;
+  std::vector<uint32_t> by_key_;  // parallel to children_ (unused for arrays)
+  std::string keys_;              // every member key, unescaped, back to back
+};
+
+/// Limits that keep a hostile or mistaken file (a binary, a generated monster) from
+/// exhausting memory or time. The defaults match E005 and E006 in the code table.
+struct JsonLimits {
+  size_t max_bytes = 64u << 20;
+  int max_depth = 256;  // arrays and objects nested in each other; the root container is 1
+};
+
+/// Reads and parses a JSON file. On failure adds one or more diagnostics and returns nullopt:
+/// E007 cannot read, E006 too large, E002 empty, E004 not UTF-8 text (NUL bytes or invalid
+/// UTF-8), E005 nested deeper than max_depth, E001 malformed JSON (including duplicate keys)
+/// at the position where parsing stopped, saying what was expected.
+std::optional<JsonDocument> read_json_file(const std::string& path, Diagnostics& diags,
+                                           const JsonLimits& limits = {});
+
+/// Parses text as if read from file (used only in positions and messages).
+std::optional<JsonDocument> parse_json(std::string_view text, const std::string& file,
+                                       Diagnostics& diags, const JsonLimits& limits = {});
+
+/// Escapes one key for use as a JSON pointer token: "~" becomes "~0", "/" becomes "~1".
+///   "/params/" + json_pointer_escape("a/b")  ->  "/params/a~1b"
+std::string json_pointer_escape(std::string_view key);
+
+}  // namespace formica
