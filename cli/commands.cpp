@@ -12,6 +12,8 @@
 #include "engine/loader.h"
 #include "engine/runtime.h"
 #include "engine/trace.h"
+#include "sim/runner.h"
+#include "sim/scenario.h"
 
 namespace formica::cli {
 
@@ -137,6 +139,34 @@ int test_cases(const std::vector<std::string>& files, std::ostream& out) {
   }
   out << passed << " passed, " << failed << " failed\n";
   return failed > 0 || errors ? 1 : 0;
+}
+
+int run_scenario(const ScenarioOptions& options, std::ostream& out, std::ostream& err) {
+  Diagnostics diags;
+  auto spec = sim::load_scenario_file(options.file, diags);
+  if (!spec || diags.has_errors()) {
+    err << format_diagnostics(diags);
+    return 1;
+  }
+  if (options.duration) spec->duration = from_seconds(*options.duration);
+  if (options.seed) spec->world.seed = *options.seed;
+  sim::ScenarioRunner runner(*spec, standard_library(), diags);
+  err << format_diagnostics(diags);
+  if (!runner.ok()) return 1;
+  runner.run();
+  if (!options.out_dir.empty()) {
+    std::string problem = runner.write_outputs(options.out_dir);
+    if (!problem.empty()) {
+      err << "error: " << problem << "\n";
+      return 1;
+    }
+  }
+  auto summary = runner.summary();
+  if (!options.quiet) out << summary.dump(2) << "\n";
+  if (!options.out_dir.empty()) {
+    out << "wrote " << options.out_dir << "/{trajectory.csv, events.jsonl, summary.json}\n";
+  }
+  return 0;
 }
 
 std::string blocks_markdown() {

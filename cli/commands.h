@@ -3,6 +3,7 @@
 
 #include <iosfwd>
 #include <map>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -19,6 +20,17 @@ struct RunOptions {
   std::vector<std::string> inputs;            // "name=JSON@t"
   bool quiet = false;
 };
+struct ScenarioOptions {
+  std::string file;
+  std::string out_dir;
+  std::optional<double> duration;
+  std::optional<uint64_t> seed;
+  bool quiet = false;
+};
+/// `formica run SCENARIO --out DIR`: runs a scenario headless; writes trajectory.csv,
+/// events.jsonl and summary.json; prints the summary and the expectations' verdicts.
+int run_scenario(const ScenarioOptions& options, std::ostream& out, std::ostream& err);
+
 /// `formica run DIAGRAM`: runs a diagram on its own and prints what its outputs produced.
 int run_diagram(const RunOptions& options, std::ostream& out, std::ostream& err);
 

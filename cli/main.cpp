@@ -24,6 +24,11 @@ int main(int argc, char** argv) {
   run_cmd->add_option("--param,-p", params, "override a diagram parameter: name=value");
   run_cmd->add_option("--input,-i", run.inputs, "send a message to an input: name=value[@seconds]");
   run_cmd->add_flag("--quiet,-q", run.quiet, "print only the summary");
+  std::string out_dir;
+  double scenario_duration = -1;
+  int64_t seed = -1;
+  run_cmd->add_option("--out,-o", out_dir, "scenarios: where to write the outputs");
+  run_cmd->add_option("--seed", seed, "scenarios: override the seed")->check(CLI::NonNegativeNumber);
 
   std::vector<std::string> case_files;
   auto* test = app.add_subcommand("test", "Run table-driven diagram cases (formica-cases/1)");
@@ -44,6 +49,17 @@ int main(int argc, char** argv) {
   CLI11_PARSE(app, argc, argv);
 
   if (*check) return formica::cli::check(check_files, werror, std::cout);
+  if (*run_cmd && run.file.size() > 14 &&
+      run.file.compare(run.file.size() - 14, 14, ".scenario.json") == 0) {
+    formica::cli::ScenarioOptions so;
+    so.file = run.file;
+    so.out_dir = out_dir;
+    if (run_cmd->count("--duration")) so.duration = run.duration;
+    if (seed >= 0) so.seed = static_cast<uint64_t>(seed);
+    so.quiet = run.quiet;
+    (void)scenario_duration;
+    return formica::cli::run_scenario(so, std::cout, std::cerr);
+  }
   if (*run_cmd) {
     for (const auto& p : params) {
       auto eq = p.find('=');

@@ -61,6 +61,17 @@ const std::vector<DiagnosticCode>& diagnostic_codes() {
       // Variables
       {"E070", Severity::Error, "unknown variable", "A flow.variable block or a state.X reference names no declared variable."},
       {"E071", Severity::Error, "invalid variable declaration", "A variable needs a known type and an initial value of that type."},
+      // Scenarios (formica-scenario/1)
+      {"E100", Severity::Error, "unknown robot model", "The robot's \"model\" is not one the world provides (pioneer3dx)."},
+      {"E101", Severity::Error, "robot inside an obstacle", "A robot's start pose overlaps an obstacle's footprint."},
+      {"E102", Severity::Error, "overlapping robots", "Two robots start with overlapping footprints."},
+      {"E103", Severity::Error, "robot diagram not found", "The file named by a robot's \"diagram\" does not exist."},
+      {"E104", Severity::Error, "invalid world setting", "A physics step, duration or rate that is not positive, or a setting outside its range."},
+      {"E105", Severity::Error, "unknown scenario event", "A timeline event whose \"do\" is not one the world knows."},
+      {"E106", Severity::Error, "unknown robot or obstacle", "A timeline entry or expectation names a robot or obstacle the scenario does not have."},
+      {"E107", Severity::Error, "duplicate name", "Two robots, or two obstacles, share a name."},
+      {"E108", Severity::Error, "invalid obstacle", "An obstacle with an unknown shape or a non-positive size or mass."},
+      {"E109", Severity::Error, "robot diagram has errors", "The diagram of a robot does not compile; its own diagnostics follow."},
       // Notes
       {"N001", Severity::Note, "too many diagnostics", "Collection stopped after 500 diagnostics."},
   };
