@@ -327,12 +327,18 @@ void ScenarioRunner::run(std::optional<Time> until) {
     record(0);
     next_row_ = spec_.control_period;
   }
+  using clock = std::chrono::steady_clock;
   while (world_->now() < end) {
+    auto t0 = clock::now();
     world_->step();
     Time t = world_->now();
     apply_due(t);
     drain_world();
+    auto t1 = clock::now();
     runtime_->run_until(t);
+    auto t2 = clock::now();
+    world_seconds_ += std::chrono::duration<double>(t1 - t0).count();
+    diagram_seconds_ += std::chrono::duration<double>(t2 - t1).count();
     if (t >= next_row_) {
       record(t);
       next_row_ += spec_.control_period;

@@ -69,6 +69,10 @@ class ScenarioRunner {
   std::string trajectory_csv() const;
   std::string events_jsonl() const;
 
+  /// Wall seconds spent stepping the world and running the diagrams' waves.
+  double world_seconds() const { return world_seconds_; }
+  double diagram_seconds() const { return diagram_seconds_; }
+
   // Used by the per-robot services.
   void publish(int from_robot, const std::string& topic, const Value& v);
 
@@ -93,6 +97,8 @@ class ScenarioRunner {
   int operator_robot_ = -1;
   Time next_row_ = 0;
   double wall_seconds_ = 0;
+  double world_seconds_ = 0;
+  double diagram_seconds_ = 0;
   int collisions_ = 0;
   double min_robot_clearance_ = INFINITY;
   double min_obstacle_clearance_ = INFINITY;
