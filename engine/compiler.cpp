@@ -81,8 +81,8 @@ struct CompileNode {
   std::vector<Source> in_from;  // per input
   std::vector<Type> in_types;   // per input, the producer's type
   std::shared_ptr<const void> config;
-  bool removed = false;  // aliases eliminated after typing
-  bool dead = false;     // can never fire (unwired required input)
+  bool removed = false;      // aliases eliminated after typing
+  bool dead = false;         // can never fire (unwired required input)
   bool broken_wire = false;  // a wire into it was reported: no W026 or E062 about its inputs
   bool setup_failed = false;
   bool setup_done = false;
@@ -382,6 +382,14 @@ void Compiler::flatten(const DiagramSpec& spec, const std::string& prefix,
   std::vector<std::pair<int, std::string>> notifies;  // node, output name
   for (const auto& b : spec.blocks) {
     std::string path = prefix + b.id;
+    if (b.type.empty()) {
+      // The loader reports a missing type (E014); a spec made in code may not have.
+      if (!diags_.has_errors()) {
+        diags_.add("E014", b.loc, "block '" + b.id + "' has no type", {}, path);
+      }
+      local[b.id] = LocalBlock{.failed = true};
+      continue;
+    }
     const BlockInfo* info = registry_.find(b.type);
     if (info && info->is_layout_only) {
       local[b.id] = LocalBlock{};
@@ -701,16 +709,23 @@ bool Compiler::sort(std::vector<int>& order) {
       consumers[src.node].push_back(static_cast<int>(i));
     }
   }
-  std::set<std::pair<std::string, int>> ready;
+  // Rank every node by path once; the ready set then orders plain integers.
+  std::vector<int> by_path(nodes_.size());
+  for (size_t i = 0; i < nodes_.size(); ++i) by_path[i] = static_cast<int>(i);
+  std::sort(by_path.begin(), by_path.end(),
+            [&](int a, int b) { return nodes_[a].path < nodes_[b].path; });
+  std::vector<int> rank(nodes_.size());
+  for (size_t r = 0; r < by_path.size(); ++r) rank[by_path[r]] = static_cast<int>(r);
+  std::set<int> ready;  // ranks
   for (size_t i = 0; i < nodes_.size(); ++i) {
-    if (pending[i] == 0) ready.emplace(nodes_[i].path, static_cast<int>(i));
+    if (pending[i] == 0) ready.insert(rank[i]);
   }
   while (!ready.empty()) {
-    int n = ready.begin()->second;
+    int n = by_path[*ready.begin()];
     ready.erase(ready.begin());
     order.push_back(n);
     for (int c : consumers[n]) {
-      if (--pending[c] == 0) ready.emplace(nodes_[c].path, c);
+      if (--pending[c] == 0) ready.insert(rank[c]);
     }
   }
   if (order.size() == nodes_.size()) return true;

@@ -123,11 +123,12 @@ struct Reader {
   }
 
   void check_keys(const json& obj, const std::string& pointer,
-                  const std::vector<std::string>& allowed, const char* what) {
+                  std::initializer_list<std::string_view> allowed, const char* what) {
     for (const auto& [key, value] : obj.items()) {
       if (std::find(allowed.begin(), allowed.end(), key) != allowed.end()) continue;
+      std::vector<std::string> names(allowed.begin(), allowed.end());
       diags.add("E009", key_at(pointer + "/" + json_pointer_escape(key)),
-                "unknown key '" + key + "' in " + what, did_you_mean(key, allowed));
+                "unknown key '" + key + "' in " + what, did_you_mean(key, names));
     }
   }
 
@@ -142,10 +143,11 @@ struct Reader {
     return it->get<std::string>();
   }
 
-  std::optional<Type> type_field(const json& obj, const std::string& pointer) {
+  std::optional<Type> type_field(const json& obj, const std::string& pointer,
+                                 const char* missing_code) {
     auto it = obj.find("type");
     if (it == obj.end()) {
-      diags.add("E035", at(pointer), "declaration without a 'type'",
+      diags.add(missing_code, at(pointer), "declaration without a 'type'",
                 "write e.g. \"type\": \"number\"");
       return std::nullopt;
     }
@@ -155,8 +157,13 @@ struct Reader {
     }
     auto t = Type::parse(it->get<std::string>());
     if (!t) {
+      std::string hint =
+          "types are bool, int, number, string, list<T>, vec2, pose, or {field: type, ...}";
+      std::string best = closest_name(it->get<std::string>(),
+                                      {"any", "bool", "int", "number", "string", "vec2", "pose"});
+      if (!best.empty()) hint = "did you mean '" + best + "'? " + hint;
       diags.add("E037", at(pointer + "/type"), "unknown type '" + it->get<std::string>() + "'",
-                "types are bool, int, number, string, list<T>, vec2, pose, or {field: type, ...}");
+                hint);
     }
     return t;
   }
@@ -177,25 +184,28 @@ struct Reader {
         continue;
       }
       if (!expect(decl, json::value_t::object, pointer, "a declaration")) continue;
-      std::vector<std::string> keys = {"type", "doc", "unit", "min", "max"};
-      if (value_key) keys.emplace_back(value_key);
-      check_keys(decl, pointer, keys, "a declaration");
+      if (value_key) {
+        check_keys(decl, pointer, {"type", "doc", "unit", "min", "max", value_key}, "a declaration");
+      } else {
+        check_keys(decl, pointer, {"type", "doc", "unit", "min", "max"}, "a declaration");
+      }
       DeclSpec d;
       d.name = name;
       d.loc = key_at(pointer);
       d.doc = string_field(decl, pointer, "doc");
       d.unit = string_field(decl, pointer, "unit");
-      auto t = type_field(decl, pointer);
-      if (!t) continue;
-      d.type = *t;
-      if (value_key) {
+      // An invalid declaration is still declared, as type any without a value, so that its
+      // uses are not reported again as undeclared (the compiler skips what has no value).
+      auto t = type_field(decl, pointer, bad_code);
+      d.type = t ? *t : Type::any();
+      if (t && value_key) {
         auto v = decl.find(value_key);
         if (v == decl.end()) {
           if (value_required) {
             diags.add(bad_code, at(pointer),
-                      std::string("'") + name + "' needs a '" + value_key + "' value",
-                      std::string("add \"") + value_key + "\": <a " + d.type.short_str() + ">");
-            continue;
+                      std::string("'") + name + "' needs " + (value_key[0] == 'i' ? "an" : "a") +
+                          " '" + value_key + "' value",
+                      std::string("add \"") + value_key + "\": <" + d.type.short_str() + ">");
           }
         } else {
           auto value = value_from_json(*v);
@@ -204,9 +214,9 @@ struct Reader {
                       std::string("'") + value_key + "' of '" + name + "' is " +
                           (value ? value->type().short_str() : "null") + ", not " +
                           d.type.short_str());
-            continue;
+          } else {
+            d.value = widen(*value, d.type);
           }
-          d.value = widen(*value, d.type);
         }
       }
       out.push_back(std::move(d));
@@ -285,10 +295,12 @@ std::optional<DiagramSpec> diagram_from_json(const JsonDocument& doc, std::strin
                     "each block in a diagram needs its own id", block.id);
           continue;
         }
-        if (!b.contains("type")) {
-          diags.add("E014", block.loc, "block '" + block.id + "' has no \"type\"",
+        // A block without a type is kept, typeless, so that its wires are not reported too.
+        if (!b.contains("type") || (b.at("type").is_string() && block.type.empty())) {
+          diags.add("E014", block.type_loc,
+                    "block '" + block.id + "' has " + (b.contains("type") ? "an empty" : "no") +
+                        " \"type\"",
                     "e.g. \"type\": \"math.add\"", block.id);
-          continue;
         }
         if (auto params = b.find("params"); params != b.end()) {
           if (r.expect(*params, json::value_t::object, pointer + "/params", "'params'")) {
