@@ -143,6 +143,22 @@ std::map<std::string, Value> BlockHarness::advance(double at_seconds) {
   return recorder_->last;
 }
 
+void BlockHarness::set_services(ServiceHub* services) {
+  if (runtime_) runtime_->instance(0).services = services;
+}
+
+std::map<std::string, Value> BlockHarness::notify(const std::string& channel, Value payload,
+                                                  double at_seconds) {
+  if (!runtime_) return {};
+  Time at = from_seconds(at_seconds);
+  runtime_->run_until(at - 1);
+  recorder_->last.clear();
+  runtime_->notify(0, runtime_->channel(channel), at, payload);
+  runtime_->run_until(at);
+  now_ = at_seconds;
+  return recorder_->last;
+}
+
 const std::vector<BlockHarness::Emission>& BlockHarness::emissions() const {
   return recorder_->emissions;
 }

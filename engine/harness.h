@@ -42,6 +42,10 @@ class BlockHarness {
                                     double at_seconds = -1);
   /// Runs events up to `at_seconds` without feeding inputs (Wait, Timer, Clock).
   std::map<std::string, Value> advance(double at_seconds);
+  /// The services the block sees (a robot's, or a test's fakes).
+  void set_services(ServiceHub* services);
+  /// Posts a notification on a channel ("gps", "bumper", ...) at `at_seconds` and runs it.
+  std::map<std::string, Value> notify(const std::string& channel, Value payload, double at_seconds);
   /// Every (time, port, value) the block emitted so far.
   struct Emission {
     double t;

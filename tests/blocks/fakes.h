@@ -1,0 +1,110 @@
+// Fakes of every robot service (blocks/services.h), for block tests without a world.
+#pragma once
+
+#include <map>
+#include <string>
+#include <vector>
+
+#include "blocks/services.h"
+
+namespace formica::testing {
+
+class FakeDrive : public DriveService {
+ public:
+  DriveResult set_power(double l, double r) override {
+    ++commands;
+    if (!std::isfinite(l) || !std::isfinite(r)) return refuse(DriveResult::NotFinite);
+    if (std::fabs(l) > 1 || std::fabs(r) > 1) return refuse(DriveResult::OutOfRange);
+    if (!enabled_) return refuse(DriveResult::Disabled);
+    left = l;
+    right = r;
+    return DriveResult::Ok;
+  }
+  void set_enabled(bool e) override { enabled_ = e; }
+  bool enabled() const override { return enabled_; }
+  void stop() override {
+    left = right = 0;
+    enabled_ = false;
+    ++stops;
+  }
+  double left = 0;
+  double right = 0;
+  int commands = 0;
+  int stops = 0;
+
+ private:
+  // A refused command holds the drive still, as MRDS did.
+  DriveResult refuse(DriveResult r) {
+    left = right = 0;
+    return r;
+  }
+  bool enabled_ = true;
+};
+
+class FakeGps : public GpsService {
+ public:
+  std::optional<std::pair<double, double>> position() const override { return fix; }
+  std::optional<std::pair<double, double>> fix = std::make_pair(1.5, -2.0);
+};
+
+class FakeCompass : public CompassService {
+ public:
+  double heading() const override { return value; }
+  double value = 0.25;
+};
+
+class FakeLaser : public RangefinderService {
+ public:
+  const LaserScan& scan() const override { return latest; }
+  LaserScan latest;
+};
+
+class FakeBumpers : public BumperService {
+ public:
+  int segment_count() const override { return static_cast<int>(state.size()); }
+  bool pressed(int s) const override { return state.at(static_cast<size_t>(s)); }
+  std::vector<bool> state = std::vector<bool>(5, false);
+};
+
+class FakeRadio : public RadioService {
+ public:
+  void publish(const std::string& topic, const Value& v) override { sent.emplace_back(topic, v); }
+  std::vector<std::pair<std::string, Value>> sent;
+};
+
+class FakeOperator : public OperatorService {
+ public:
+  double axis(const std::string& n) const override {
+    auto it = axes.find(n);
+    return it == axes.end() ? 0 : it->second;
+  }
+  bool button(const std::string& n) const override {
+    auto it = buttons.find(n);
+    return it != buttons.end() && it->second;
+  }
+  std::map<std::string, double> axes;
+  std::map<std::string, bool> buttons;
+};
+
+/// Every fake, wired into one RobotServices hub.
+struct FakeRobot {
+  FakeDrive drive;
+  FakeGps gps;
+  FakeCompass compass;
+  FakeLaser laser;
+  FakeBumpers bumpers;
+  FakeRadio radio;
+  FakeOperator op;
+  RobotServices hub;
+  FakeRobot() {
+    hub.drive = &drive;
+    hub.gps = &gps;
+    hub.compass = &compass;
+    hub.laser = &laser;
+    hub.bumpers = &bumpers;
+    hub.radio = &radio;
+    hub.operator_input = &op;
+  }
+};
+
+}  // namespace formica::testing

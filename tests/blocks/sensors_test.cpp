@@ -1,0 +1,228 @@
+// sensor, actuator and comms blocks against fake services (tests/blocks/fakes.h).
+// Expected values come from the fakes' settings, or are computed here by hand.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "blocks/library.h"
+#include "engine/harness.h"
+#include "fakes.h"
+
+namespace formica {
+namespace {
+
+using formica::testing::FakeRobot;
+using json = nlohmann::ordered_json;
+
+bool faulted(const BlockHarness& h, const std::string& code) {
+  for (const auto& f : h.faults()) {
+    if (f.code == code) return true;
+  }
+  return false;
+}
+
+TEST(SensorGps, NotificationAndReadGiveThePosition) {
+  FakeRobot robot;
+  BlockHarness h("sensor.gps");
+  ASSERT_TRUE(h.ok()) << format_diagnostics(h.diagnostics());
+  h.set_services(&robot.hub);
+  auto out = h.notify(kChannelGps, Value(), 0.2);
+  ASSERT_TRUE(out.count("position"));
+  EXPECT_EQ(out["position"], Value::vec2(1.5, -2.0));  // the fake's fix
+  EXPECT_EQ(out["x"], Value(1.5));
+  EXPECT_EQ(out["z"], Value(-2.0));
+  robot.gps.fix = std::make_pair(3.0, 4.0);
+  out = h.fire({{"read", Value(true)}});
+  EXPECT_EQ(out["position"], Value::vec2(3.0, 4.0));
+}
+
+TEST(SensorGps, DropoutIsAFaultNotAStaleFix) {
+  FakeRobot robot;
+  robot.gps.fix.reset();
+  BlockHarness h("sensor.gps");
+  h.set_services(&robot.hub);
+  auto out = h.notify(kChannelGps, Value(), 0.2);
+  EXPECT_FALSE(out.count("position"));
+  EXPECT_TRUE(faulted(h, "gps.no_fix"));
+}
+
+TEST(SensorGps, NoServiceIsAFault) {
+  BlockHarness h("sensor.gps");
+  auto out = h.fire({{"read", Value(true)}});
+  EXPECT_TRUE(out.empty() || !out.count("position"));
+  EXPECT_TRUE(faulted(h, "service.missing"));
+}
+
+TEST(SensorCompass, GivesTheHeading) {
+  FakeRobot robot;
+  BlockHarness h("sensor.compass");
+  h.set_services(&robot.hub);
+  EXPECT_EQ(h.notify(kChannelCompass, Value(), 0.1)["heading"], Value(0.25));
+}
+
+LaserScan scan_with(std::vector<double> ranges) {
+  LaserScan s;
+  s.first_angle = -M_PI / 2;
+  s.angle_step = M_PI / static_cast<double>(ranges.size() - 1);
+  s.max_range = 8;
+  s.ranges = std::move(ranges);
+  return s;
+}
+
+TEST(SensorLaser, ScanRecordAndRanges) {
+  FakeRobot robot;
+  robot.laser.latest = scan_with({8, 8, 2.5, 8, 8});
+  BlockHarness h("sensor.laser");
+  h.set_services(&robot.hub);
+  auto out = h.notify(kChannelLaser, Value(), 0.25);
+  ASSERT_TRUE(out.count("scan"));
+  const Value& scan = out["scan"];
+  EXPECT_EQ(scan.field(0).as_list().size(), 5u);
+  EXPECT_DOUBLE_EQ(scan.field(1).as_number(), -M_PI / 2);
+  EXPECT_DOUBLE_EQ(scan.field(2).as_number(), M_PI / 4);  // 180 degrees over 4 gaps
+  EXPECT_EQ(out["ranges"].as_list()[2], Value(2.5));
+}
+
+TEST(SensorLaser, EmptyScanIsAFault) {
+  FakeRobot robot;
+  BlockHarness h("sensor.laser");
+  h.set_services(&robot.hub);
+  h.notify(kChannelLaser, Value(), 0.25);
+  EXPECT_TRUE(faulted(h, "laser.no_scan"));
+}
+
+Value scan_value(const LaserScan& s) {
+  ValueList r(s.ranges.begin(), s.ranges.end());
+  static const Type t = Type::record("scan", {{"ranges", Type::list(Type::number())},
+                                              {"first_angle", Type::number()},
+                                              {"angle_step", Type::number()},
+                                              {"max_range", Type::number()}});
+  return Value::record(t, {Value::list(r), s.first_angle, s.angle_step, s.max_range});
+}
+
+TEST(SensorLaserSector, ClosestWithinTheSectorOnly) {
+  // Rays at -90, -45, 0, 45, 90 degrees. The closest overall (1.0 at -90) lies outside
+  // the sector [-50, 50] degrees, so the answer is 3.0 at +45 degrees.
+  LaserScan s = scan_with({1.0, 4.0, 5.0, 3.0, 8.0});
+  BlockHarness h("sensor.laser_sector", json{{"from", -50 * M_PI / 180}, {"to", 50 * M_PI / 180}});
+  ASSERT_TRUE(h.ok()) << format_diagnostics(h.diagnostics());
+  auto out = h.fire({{"scan", scan_value(s)}});
+  EXPECT_EQ(out["range"], Value(3.0));
+  EXPECT_NEAR(out["angle"].as_number(), M_PI / 4, 1e-12);
+}
+
+TEST(SensorLaserSector, ToBeforeFromIsALoadError) {
+  BlockHarness h("sensor.laser_sector", json{{"from", 0.5}, {"to", -0.5}});
+  EXPECT_FALSE(h.ok());
+  EXPECT_TRUE(h.diagnostics().contains("E032"));
+}
+
+TEST(SensorLaserClosest, ClosestRayOfTheScan) {
+  LaserScan s = scan_with({1.0, 4.0, 0.5, 3.0, 8.0});
+  BlockHarness h("sensor.laser_closest");
+  auto out = h.fire({{"scan", scan_value(s)}});
+  EXPECT_EQ(out["range"], Value(0.5));
+  EXPECT_NEAR(out["angle"].as_number(), 0.0, 1e-12);  // ray 2 of 5 is straight ahead
+  EXPECT_EQ(out["index"], Value(int64_t{2}));
+}
+
+TEST(SensorBumpers, PressAndReleaseNotifications) {
+  FakeRobot robot;
+  BlockHarness h("sensor.bumpers");
+  h.set_services(&robot.hub);
+  static const Type event = Type::record("bumper_event", {{"segment", Type::integer()}, {"pressed", Type::boolean()}});
+  robot.bumpers.state[2] = true;
+  auto out = h.notify(kChannelBumper, Value::record(event, {Value(int64_t{2}), Value(true)}), 1.0);
+  EXPECT_EQ(out["any"], Value(true));
+  EXPECT_EQ(out["press"], Value(int64_t{2}));
+  EXPECT_FALSE(out.count("release"));
+  EXPECT_EQ(out["pressed"].as_list()[2], Value(true));
+  robot.bumpers.state[2] = false;
+  out = h.notify(kChannelBumper, Value::record(event, {Value(int64_t{2}), Value(false)}), 2.0);
+  EXPECT_EQ(out["any"], Value(false));
+  EXPECT_EQ(out["release"], Value(int64_t{2}));
+}
+
+TEST(SensorOperator, AxesAndButtonsByName) {
+  FakeRobot robot;
+  robot.op.axes["forward"] = 0.75;
+  robot.op.buttons["line"] = true;
+  BlockHarness h("sensor.operator", json{{"axes", {"forward", "turn"}}, {"buttons", {"line"}}});
+  ASSERT_TRUE(h.ok()) << format_diagnostics(h.diagnostics());
+  h.set_services(&robot.hub);
+  auto out = h.notify(kChannelOperator, Value(), 0.5);
+  EXPECT_EQ(out["forward"], Value(0.75));
+  EXPECT_EQ(out["turn"], Value(0.0));  // an axis the operator never moved reads 0
+  EXPECT_EQ(out["line"], Value(true));
+}
+
+TEST(ActuatorSetPower, AcceptedCommandReachesTheDrive) {
+  FakeRobot robot;
+  BlockHarness h("actuator.set_power");
+  h.set_services(&robot.hub);
+  auto out = h.fire({{"left", Value(0.5)}, {"right", Value(-0.25)}});
+  EXPECT_EQ(out["done"], Value(true));
+  EXPECT_EQ(robot.drive.left, 0.5);
+  EXPECT_EQ(robot.drive.right, -0.25);
+}
+
+TEST(ActuatorSetPower, OutOfRangeIsAFaultAndTheDriveHoldsStill) {
+  FakeRobot robot;
+  BlockHarness h("actuator.set_power");
+  h.set_services(&robot.hub);
+  h.fire({{"left", Value(0.5)}, {"right", Value(0.5)}});
+  auto out = h.fire({{"left", Value(1.5)}, {"right", Value(0.5)}});
+  EXPECT_FALSE(out.count("done"));
+  EXPECT_TRUE(faulted(h, "drive.out_of_range"));
+  EXPECT_EQ(robot.drive.left, 0.0);
+  EXPECT_EQ(robot.drive.right, 0.0);
+}
+
+TEST(ActuatorSetPower, DisabledDriveIsAFault) {
+  FakeRobot robot;
+  robot.drive.set_enabled(false);
+  BlockHarness h("actuator.set_power");
+  h.set_services(&robot.hub);
+  h.fire({{"left", Value(0.5)}, {"right", Value(0.5)}});
+  EXPECT_TRUE(faulted(h, "drive.disabled"));
+}
+
+TEST(ActuatorStopAndEnable, AllStopThenEnable) {
+  FakeRobot robot;
+  BlockHarness stop("actuator.stop");
+  stop.set_services(&robot.hub);
+  EXPECT_EQ(stop.fire({{"in", Value(true)}})["done"], Value(true));
+  EXPECT_FALSE(robot.drive.enabled());
+  EXPECT_EQ(robot.drive.stops, 1);
+  BlockHarness enable("actuator.enable");
+  enable.set_services(&robot.hub);
+  EXPECT_EQ(enable.fire({{"enable", Value(true)}})["done"], Value(true));
+  EXPECT_TRUE(robot.drive.enabled());
+}
+
+TEST(CommsPublish, SendsOnTheTopic) {
+  FakeRobot robot;
+  BlockHarness h("comms.publish", json{{"topic", "pose/leader"}}, standard_library(), {{"in", "pose"}});
+  ASSERT_TRUE(h.ok()) << format_diagnostics(h.diagnostics());
+  h.set_services(&robot.hub);
+  h.fire({{"in", Value::pose(1, 2, 0.5)}});
+  ASSERT_EQ(robot.radio.sent.size(), 1u);
+  EXPECT_EQ(robot.radio.sent[0].first, "pose/leader");
+  EXPECT_EQ(robot.radio.sent[0].second, Value::pose(1, 2, 0.5));
+}
+
+TEST(CommsReceive, EmitsWhatArrivesOnItsTopicOnly) {
+  BlockHarness h("comms.receive", json{{"topic", "pose/leader"}, {"type", "pose"}});
+  ASSERT_TRUE(h.ok()) << format_diagnostics(h.diagnostics());
+  EXPECT_EQ(h.notify(radio_channel("pose/leader"), Value::pose(3, 4, 0), 0.1)["out"], Value::pose(3, 4, 0));
+  EXPECT_TRUE(h.notify(radio_channel("pose/other"), Value::pose(9, 9, 0), 0.2).empty());
+}
+
+TEST(CommsReceive, UnknownTypeIsALoadError) {
+  BlockHarness h("comms.receive", json{{"topic", "x"}, {"type", "poze"}});
+  EXPECT_FALSE(h.ok());
+  EXPECT_TRUE(h.diagnostics().contains("E037"));
+}
+
+}  // namespace
+}  // namespace formica
