@@ -52,6 +52,12 @@ BlockInfo calculate_info() {
       .output("out", Type::any(), "the result, typed when the diagram loads")
       .param("expression", Type::string(), Value(), "", "e.g. \"value.x * 2 + state.offset\"")
       .on_setup([](SetupContext& s) {
+        // Unwired, it never fires (W026) and `value` has no type: check only the syntax, not
+        // types that would fail for want of a wire.
+        if (!s.connected(0)) {
+          return expr::check_syntax(s.param(0).as_string(), s.diagnostics(), s.param_loc(0),
+                                    s.path());
+        }
         auto program = expr::compile(s.param(0).as_string(), scope_for(s, s.input_type(0)),
                                      s.diagnostics(), s.param_loc(0), s.path());
         if (!program) return false;
@@ -119,6 +125,10 @@ BlockInfo if_info() {
         IfConfig config;
         bool ok = true;
         for (const auto& text : condition_texts(s.param(0))) {
+          if (!s.connected(0)) {  // as in flow.calculate: it never fires, so check the syntax
+            ok &= expr::check_syntax(text, s.diagnostics(), s.param_loc(0), s.path());
+            continue;
+          }
           auto program = expr::compile(text, scope_for(s, s.input_type(0)), s.diagnostics(),
                                        s.param_loc(0), s.path());
           if (!program) {

@@ -1,6 +1,7 @@
 // The table of every diagnostic code. Codes are stable: never renumber, only add.
 // docs/diagnostics.md is generated from this table (`formica diagnostics --markdown`), and
-// tests/engine/diagnostic_codes_test.cpp fails if any code here has no test producing it.
+// DiagnosticCodes.EveryCodeHasATest (tests/engine/diagnostics_test.cpp) fails if any code here
+// has no test producing it: a file in tests/data/bad/ named after it, or a generated case.
 #include "engine/diagnostics.h"
 
 namespace formica {

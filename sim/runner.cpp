@@ -23,10 +23,14 @@ const Type& bumper_event_type() {
   return t;
 }
 
-double seconds(Time t) { return to_seconds(t); }
+double seconds(Time t) {
+  return to_seconds(t);
+}
 
 // Rounded for files people read; the trajectory hash uses the exact bits.
-double round6(double v) { return std::round(v * 1e6) / 1e6; }
+double round6(double v) {
+  return std::round(v * 1e6) / 1e6;
+}
 
 std::string csv_number(double v) {
   if (std::isnan(v)) return "";
@@ -94,7 +98,9 @@ struct ScenarioRunner::RobotState : public OperatorService, public RadioService 
 
 ScenarioRunner::ScenarioRunner(const ScenarioSpec& spec, const BlockRegistry& registry,
                                Diagnostics& diags)
-    : spec_(spec), world_(std::make_unique<World>(spec.world)), runtime_(std::make_unique<Runtime>()) {
+    : spec_(spec),
+      world_(std::make_unique<World>(spec.world)),
+      runtime_(std::make_unique<Runtime>()) {
   for (const auto& o : spec_.obstacles) obstacles_.push_back(world_->add_obstacle(o.def));
   // Diagrams are compiled once per (file, parameters): four followers share one schedule.
   std::map<std::pair<std::string, std::string>, std::shared_ptr<const Schedule>> cache;
@@ -153,37 +159,39 @@ ScenarioRunner::ScenarioRunner(const ScenarioSpec& spec, const BlockRegistry& re
 
   std::map<InstanceId, int> robot_of;
   for (const auto& r : robots_) robot_of[r->instance] = r->index;
-  runtime_->on_output([this, robot_of](InstanceId id, const std::string& output, Instant at,
-                                       const Value& v) {
-    auto it = robot_of.find(id);
-    if (it == robot_of.end()) return;
-    RobotState& r = *robots_[static_cast<size_t>(it->second)];
-    if (output == "formation" && v.is_string()) {
-      if (v.as_string() != r.formation) {
-        log(at.t, json{{"kind", "formation"},
-                       {"robot", spec_.robots[static_cast<size_t>(r.index)].def.name},
-                       {"formation", v.as_string()},
-                       {"from", r.formation}});
-      }
-      r.formation = v.as_string();
-    } else if (output == "target" && v.is_record() && v.as_record().fields.size() >= 2) {
-      r.target_x = v.field(0).as_number();
-      r.target_z = v.field(1).as_number();
-    } else if (output == "error" && v.is_numeric()) {
-      r.error = v.as_number();
-    } else if (output == "event" && v.is_string()) {
-      log(at.t, json{{"kind", "diagram"},
-                     {"robot", spec_.robots[static_cast<size_t>(r.index)].def.name},
-                     {"message", v.as_string()}});
-    }
-  });
+  runtime_->on_output(
+      [this, robot_of](InstanceId id, const std::string& output, Instant at, const Value& v) {
+        auto it = robot_of.find(id);
+        if (it == robot_of.end()) return;
+        RobotState& r = *robots_[static_cast<size_t>(it->second)];
+        if (output == "formation" && v.is_string()) {
+          if (v.as_string() != r.formation) {
+            log(at.t, json{{"kind", "formation"},
+                           {"robot", spec_.robots[static_cast<size_t>(r.index)].def.name},
+                           {"formation", v.as_string()},
+                           {"from", r.formation}});
+          }
+          r.formation = v.as_string();
+        } else if (output == "target" && v.is_record() && v.as_record().fields.size() >= 2) {
+          r.target_x = v.field(0).as_number();
+          r.target_z = v.field(1).as_number();
+        } else if (output == "error" && v.is_numeric()) {
+          r.error = v.as_number();
+        } else if (output == "event" && v.is_string()) {
+          log(at.t, json{{"kind", "diagram"},
+                         {"robot", spec_.robots[static_cast<size_t>(r.index)].def.name},
+                         {"message", v.as_string()}});
+        }
+      });
   runtime_->on_fault([this, robot_of](InstanceId id, const FaultRecord& f) {
     auto it = robot_of.find(id);
-    log(f.at.t, json{{"kind", "fault"},
-                     {"robot", it == robot_of.end() ? "" : spec_.robots[static_cast<size_t>(it->second)].def.name},
-                     {"block", f.block},
-                     {"code", f.code},
-                     {"message", f.message}});
+    log(f.at.t,
+        json{{"kind", "fault"},
+             {"robot",
+              it == robot_of.end() ? "" : spec_.robots[static_cast<size_t>(it->second)].def.name},
+             {"block", f.block},
+             {"code", f.code},
+             {"message", f.message}});
   });
   ok_ = ok && !diags.has_errors();
 }
@@ -219,13 +227,27 @@ void ScenarioRunner::apply_due(Time t) {
       if (spec_.obstacles[i].def.name == e.target) obstacle = obstacles_[i];
     }
     switch (e.kind) {
-      case EventKind::RemoveObstacle: world_->remove_obstacle(obstacle); break;
-      case EventKind::MoveObstacle: world_->move_obstacle(obstacle, e.pose); break;
-      case EventKind::KillRobot: world_->kill_robot(robot); break;
-      case EventKind::GpsDropoutStart: world_->set_gps_dropout(robot, true); break;
-      case EventKind::GpsDropoutEnd: world_->set_gps_dropout(robot, false); break;
-      case EventKind::LaserFail: world_->set_laser_failed(robot, true); break;
-      case EventKind::LaserRestore: world_->set_laser_failed(robot, false); break;
+      case EventKind::RemoveObstacle:
+        world_->remove_obstacle(obstacle);
+        break;
+      case EventKind::MoveObstacle:
+        world_->move_obstacle(obstacle, e.pose);
+        break;
+      case EventKind::KillRobot:
+        world_->kill_robot(robot);
+        break;
+      case EventKind::GpsDropoutStart:
+        world_->set_gps_dropout(robot, true);
+        break;
+      case EventKind::GpsDropoutEnd:
+        world_->set_gps_dropout(robot, false);
+        break;
+      case EventKind::LaserFail:
+        world_->set_laser_failed(robot, true);
+        break;
+      case EventKind::LaserRestore:
+        world_->set_laser_failed(robot, false);
+        break;
     }
     log(t, std::move(j));
   }
@@ -247,10 +269,17 @@ void ScenarioRunner::drain_world() {
     const RobotState& r = *robots_[static_cast<size_t>(u.robot)];
     if (r.instance == UINT32_MAX) continue;
     switch (u.sensor) {
-      case SensorKind::Gps: runtime_->notify(r.instance, channel_gps_, u.t, Value()); break;
-      case SensorKind::Compass: runtime_->notify(r.instance, channel_compass_, u.t, Value()); break;
-      case SensorKind::Laser: runtime_->notify(r.instance, channel_laser_, u.t, Value()); break;
-      case SensorKind::Odometry: break;
+      case SensorKind::Gps:
+        runtime_->notify(r.instance, channel_gps_, u.t, Value());
+        break;
+      case SensorKind::Compass:
+        runtime_->notify(r.instance, channel_compass_, u.t, Value());
+        break;
+      case SensorKind::Laser:
+        runtime_->notify(r.instance, channel_laser_, u.t, Value());
+        break;
+      case SensorKind::Odometry:
+        break;
     }
   }
   world_events_.clear();
@@ -263,8 +292,9 @@ void ScenarioRunner::drain_world() {
       case WorldEventKind::BumperReleased: {
         bool pressed = e.kind == WorldEventKind::BumperPressed;
         if (r.instance != UINT32_MAX) {
-          runtime_->notify(r.instance, channel_bumper_, e.t,
-                           Value::record(bumper_event_type(), {Value(int64_t{e.segment}), Value(pressed)}));
+          runtime_->notify(
+              r.instance, channel_bumper_, e.t,
+              Value::record(bumper_event_type(), {Value(int64_t{e.segment}), Value(pressed)}));
         }
         log(e.t, json{{"kind", pressed ? "bumper_pressed" : "bumper_released"},
                       {"robot", name},
@@ -279,7 +309,8 @@ void ScenarioRunner::drain_world() {
           other = spec_.robots[e.other.index].def.name;
         } else if (e.other.kind == BodyRef::Kind::Obstacle) {
           for (size_t i = 0; i < obstacles_.size(); ++i) {
-            if (obstacles_[i].index == e.other.index && obstacles_[i].generation == e.other.generation) {
+            if (obstacles_[i].index == e.other.index &&
+                obstacles_[i].generation == e.other.generation) {
               other = spec_.obstacles[i].def.name;
             }
           }
@@ -293,7 +324,9 @@ void ScenarioRunner::drain_world() {
         break;
       }
       case WorldEventKind::DriveFault:
-        log(e.t, json{{"kind", "drive_fault"}, {"robot", name}, {"fault", std::string(to_string(e.fault))}});
+        log(e.t, json{{"kind", "drive_fault"},
+                      {"robot", name},
+                      {"fault", std::string(to_string(e.fault))}});
         break;
       case WorldEventKind::RobotKilled:
         log(e.t, json{{"kind", "robot_killed"}, {"robot", name}});
@@ -344,7 +377,8 @@ void ScenarioRunner::run(std::optional<Time> until) {
       next_row_ += spec_.control_period;
     }
   }
-  wall_seconds_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
+  wall_seconds_ +=
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
 }
 
 nlohmann::ordered_json ScenarioRunner::summary() const {
@@ -356,9 +390,11 @@ nlohmann::ordered_json ScenarioRunner::summary() const {
   s["robots"] = spec_.robots.size();
   s["collisions"] = collisions_;
   json clearance = json::object();
-  clearance["robot_robot"] = std::isfinite(min_robot_clearance_) ? json(round6(min_robot_clearance_)) : json(nullptr);
-  clearance["robot_obstacle"] =
-      std::isfinite(min_obstacle_clearance_) ? json(round6(min_obstacle_clearance_)) : json(nullptr);
+  clearance["robot_robot"] =
+      std::isfinite(min_robot_clearance_) ? json(round6(min_robot_clearance_)) : json(nullptr);
+  clearance["robot_obstacle"] = std::isfinite(min_obstacle_clearance_)
+                                    ? json(round6(min_obstacle_clearance_))
+                                    : json(nullptr);
   double overall = std::min(min_robot_clearance_, min_obstacle_clearance_);
   clearance["overall"] = std::isfinite(overall) ? json(round6(overall)) : json(nullptr);
   s["min_clearance"] = clearance;
@@ -395,7 +431,8 @@ nlohmann::ordered_json ScenarioRunner::summary() const {
       ++n;
     }
     if (n == 0) continue;
-    per_robot[spec_.robots[i].def.name] = json{{"rms", round6(std::sqrt(sum / double(n)))}, {"max", round6(max)}, {"samples", n}};
+    per_robot[spec_.robots[i].def.name] =
+        json{{"rms", round6(std::sqrt(sum / double(n)))}, {"max", round6(max)}, {"samples", n}};
     all_sum += sum;
     all_max = std::max(all_max, max);
     all_n += n;
@@ -452,10 +489,11 @@ nlohmann::ordered_json ScenarioRunner::summary() const {
 std::string ScenarioRunner::trajectory_csv() const {
   std::string out = "t,robot,x,z,heading,left,right,formation,target_x,target_z,error\n";
   for (const auto& row : rows_) {
-    out += csv_number(seconds(row.t)) + "," + spec_.robots[static_cast<size_t>(row.robot)].def.name + "," +
-           csv_number(row.pose.x) + "," + csv_number(row.pose.z) + "," + csv_number(row.pose.heading) +
-           "," + csv_number(row.powers.left) + "," + csv_number(row.powers.right) + "," +
-           row.formation + "," + csv_number(row.target_x) + "," + csv_number(row.target_z) + "," +
+    out += csv_number(seconds(row.t)) + "," +
+           spec_.robots[static_cast<size_t>(row.robot)].def.name + "," + csv_number(row.pose.x) +
+           "," + csv_number(row.pose.z) + "," + csv_number(row.pose.heading) + "," +
+           csv_number(row.powers.left) + "," + csv_number(row.powers.right) + "," + row.formation +
+           "," + csv_number(row.target_x) + "," + csv_number(row.target_z) + "," +
            csv_number(row.error) + "\n";
   }
   return out;

@@ -98,12 +98,16 @@ void read_sensors(Reader& r, const json& s, const std::string& p, RobotDef& def)
   r.keys(s, p, {"gps", "compass", "laser", "bumpers", "drive"}, "'sensors'");
   if (auto it = s.find("gps"); it != s.end() && r.object(*it, p + "/gps", "'gps'")) {
     std::string q = p + "/gps";
-    r.keys(*it, q, {"fitted", "period", "first", "noise_sigma", "drift_sigma", "drift_tau", "dropout"}, "'gps'");
+    r.keys(*it, q,
+           {"fitted", "period", "first", "noise_sigma", "drift_sigma", "drift_tau", "dropout"},
+           "'gps'");
     def.gps.fitted = r.boolean(*it, q, "fitted").value_or(def.gps.fitted);
     def.gps.period = r.seconds(*it, q, "period", def.gps.period, true);
     def.gps.first = r.seconds(*it, q, "first", def.gps.first, false);
-    def.gps.noise_sigma = r.number(*it, q, "noise_sigma", false, true).value_or(def.gps.noise_sigma);
-    def.gps.drift_sigma = r.number(*it, q, "drift_sigma", false, true).value_or(def.gps.drift_sigma);
+    def.gps.noise_sigma =
+        r.number(*it, q, "noise_sigma", false, true).value_or(def.gps.noise_sigma);
+    def.gps.drift_sigma =
+        r.number(*it, q, "drift_sigma", false, true).value_or(def.gps.drift_sigma);
     def.gps.drift_tau = r.number(*it, q, "drift_tau", true).value_or(def.gps.drift_tau);
     def.gps.start_in_dropout = r.boolean(*it, q, "dropout").value_or(false);
   }
@@ -113,7 +117,8 @@ void read_sensors(Reader& r, const json& s, const std::string& p, RobotDef& def)
     def.compass.fitted = r.boolean(*it, q, "fitted").value_or(def.compass.fitted);
     def.compass.period = r.seconds(*it, q, "period", def.compass.period, true);
     def.compass.first = r.seconds(*it, q, "first", def.compass.first, false);
-    def.compass.noise_sigma = r.number(*it, q, "noise_sigma", false, true).value_or(def.compass.noise_sigma);
+    def.compass.noise_sigma =
+        r.number(*it, q, "noise_sigma", false, true).value_or(def.compass.noise_sigma);
   }
   if (auto it = s.find("laser"); it != s.end() && r.object(*it, p + "/laser", "'laser'")) {
     std::string q = p + "/laser";
@@ -121,7 +126,8 @@ void read_sensors(Reader& r, const json& s, const std::string& p, RobotDef& def)
     def.laser.fitted = r.boolean(*it, q, "fitted").value_or(def.laser.fitted);
     def.laser.period = r.seconds(*it, q, "period", def.laser.period, true);
     def.laser.first = r.seconds(*it, q, "first", def.laser.first, false);
-    def.laser.noise_sigma = r.number(*it, q, "noise_sigma", false, true).value_or(def.laser.noise_sigma);
+    def.laser.noise_sigma =
+        r.number(*it, q, "noise_sigma", false, true).value_or(def.laser.noise_sigma);
     def.laser.max_range = r.number(*it, q, "max_range", true).value_or(def.laser.max_range);
     if (auto rays = r.number(*it, q, "rays", true)) def.laser.rays = static_cast<int>(*rays);
   }
@@ -132,9 +138,12 @@ void read_sensors(Reader& r, const json& s, const std::string& p, RobotDef& def)
   if (auto it = s.find("drive"); it != s.end() && r.object(*it, p + "/drive", "'drive'")) {
     std::string q = p + "/drive";
     r.keys(*it, q, {"max_wheel_speed", "max_wheel_accel", "max_wheel_torque"}, "'drive'");
-    def.drive.max_wheel_speed = r.number(*it, q, "max_wheel_speed", true).value_or(def.drive.max_wheel_speed);
-    def.drive.max_wheel_accel = r.number(*it, q, "max_wheel_accel", true).value_or(def.drive.max_wheel_accel);
-    def.drive.max_wheel_torque = r.number(*it, q, "max_wheel_torque", true).value_or(def.drive.max_wheel_torque);
+    def.drive.max_wheel_speed =
+        r.number(*it, q, "max_wheel_speed", true).value_or(def.drive.max_wheel_speed);
+    def.drive.max_wheel_accel =
+        r.number(*it, q, "max_wheel_accel", true).value_or(def.drive.max_wheel_accel);
+    def.drive.max_wheel_torque =
+        r.number(*it, q, "max_wheel_torque", true).value_or(def.drive.max_wheel_torque);
   }
 }
 
@@ -154,7 +163,9 @@ constexpr EventName kEvents[] = {
 };
 
 // Conservative overlap of two footprints: the distance between them is below zero.
-bool overlaps(const Footprint& a, const Footprint& b) { return distance(a, b) <= 0.0; }
+bool overlaps(const Footprint& a, const Footprint& b) {
+  return distance(a, b) <= 0.0;
+}
 
 }  // namespace
 
@@ -200,13 +211,18 @@ std::optional<ScenarioSpec> load_scenario_file(const std::string& path, Diagnost
   if (auto w = root.find("world"); w != root.end() && r.object(*w, "/world", "'world'")) {
     r.keys(*w, "/world", {"step", "ground_friction", "obstacles", "doc"}, "'world'");
     if (auto step = r.number(*w, "/world", "step", true)) spec.world.step = *step;
-    if (auto f = r.number(*w, "/world", "ground_friction", false, true)) spec.world.ground_friction = *f;
-    if (auto obs = w->find("obstacles"); obs != w->end() && r.array(*obs, "/world/obstacles", "'obstacles'")) {
+    if (auto f = r.number(*w, "/world", "ground_friction", false, true))
+      spec.world.ground_friction = *f;
+    if (auto obs = w->find("obstacles");
+        obs != w->end() && r.array(*obs, "/world/obstacles", "'obstacles'")) {
       for (size_t i = 0; i < obs->size(); ++i) {
         const json& o = (*obs)[i];
         std::string p = "/world/obstacles/" + std::to_string(i);
         if (!r.object(o, p, "an obstacle")) continue;
-        r.keys(o, p, {"name", "shape", "length", "width", "height", "radius", "pose", "movable", "mass", "friction", "doc"}, "an obstacle");
+        r.keys(o, p,
+               {"name", "shape", "length", "width", "height", "radius", "pose", "movable", "mass",
+                "friction", "doc"},
+               "an obstacle");
         ObstacleSpec os;
         os.loc = doc->loc(p);
         os.def.name = r.string(o, p, "name");
@@ -253,12 +269,15 @@ std::optional<ScenarioSpec> load_scenario_file(const std::string& path, Diagnost
   }
 
   std::map<std::string, size_t> robot_names;
-  if (auto robots = root.find("robots"); robots != root.end() && r.array(*robots, "/robots", "'robots'")) {
+  if (auto robots = root.find("robots");
+      robots != root.end() && r.array(*robots, "/robots", "'robots'")) {
     for (size_t i = 0; i < robots->size(); ++i) {
       const json& j = (*robots)[i];
       std::string p = "/robots/" + std::to_string(i);
       if (!r.object(j, p, "a robot")) continue;
-      r.keys(j, p, {"name", "model", "start", "colour", "color", "diagram", "params", "sensors", "doc"}, "a robot");
+      r.keys(j, p,
+             {"name", "model", "start", "colour", "color", "diagram", "params", "sensors", "doc"},
+             "a robot");
       RobotSpec rs;
       rs.loc = doc->loc(p);
       rs.def.name = r.string(j, p, "name");
@@ -288,7 +307,8 @@ std::optional<ScenarioSpec> load_scenario_file(const std::string& path, Diagnost
         }
         rs.diagram = full.string();
       }
-      if (auto params = j.find("params"); params != j.end() && r.object(*params, p + "/params", "'params'")) {
+      if (auto params = j.find("params");
+          params != j.end() && r.object(*params, p + "/params", "'params'")) {
         rs.params_loc = doc->loc(p + "/params");
         for (const auto& [k, v] : params->items()) {
           if (auto value = value_from_json(v)) rs.params[k] = *value;
@@ -338,17 +358,20 @@ std::optional<ScenarioSpec> load_scenario_file(const std::string& path, Diagnost
     }
   }
 
-  if (auto op = root.find("operator"); op != root.end() && r.object(*op, "/operator", "'operator'")) {
+  if (auto op = root.find("operator");
+      op != root.end() && r.object(*op, "/operator", "'operator'")) {
     r.keys(*op, "/operator", {"robot", "timeline", "doc"}, "'operator'");
     spec.operator_robot = r.string(*op, "/operator", "robot");
     if (!spec.operator_robot.empty() && !robot_names.count(spec.operator_robot)) {
       std::vector<std::string> names;
       for (const auto& [n, i] : robot_names) names.push_back(n);
-      diags.add("E106", doc->loc("/operator/robot"), "the operator drives '" + spec.operator_robot +
-                                                         "', which is not a robot of the scenario",
-                did_you_mean(spec.operator_robot, names, "one of"));
+      diags.add(
+          "E106", doc->loc("/operator/robot"),
+          "the operator drives '" + spec.operator_robot + "', which is not a robot of the scenario",
+          did_you_mean(spec.operator_robot, names, "one of"));
     }
-    if (auto tl = op->find("timeline"); tl != op->end() && r.array(*tl, "/operator/timeline", "'timeline'")) {
+    if (auto tl = op->find("timeline");
+        tl != op->end() && r.array(*tl, "/operator/timeline", "'timeline'")) {
       for (size_t i = 0; i < tl->size(); ++i) {
         const json& e = (*tl)[i];
         std::string p = "/operator/timeline/" + std::to_string(i);
@@ -366,7 +389,8 @@ std::optional<ScenarioSpec> load_scenario_file(const std::string& path, Diagnost
             step.axes[k] = v.get<double>();
           }
         }
-        if (auto buttons = e.find("buttons"); buttons != e.end() && r.object(*buttons, p + "/buttons", "'buttons'")) {
+        if (auto buttons = e.find("buttons");
+            buttons != e.end() && r.object(*buttons, p + "/buttons", "'buttons'")) {
           for (const auto& [k, v] : buttons->items()) {
             if (!v.is_boolean()) {
               diags.add("E008", doc->loc(p + "/buttons/" + json_pointer_escape(k)),
@@ -383,7 +407,8 @@ std::optional<ScenarioSpec> load_scenario_file(const std::string& path, Diagnost
     }
   }
 
-  if (auto events = root.find("events"); events != root.end() && r.array(*events, "/events", "'events'")) {
+  if (auto events = root.find("events");
+      events != root.end() && r.array(*events, "/events", "'events'")) {
     std::vector<std::string> kinds;
     for (const auto& e : kEvents) kinds.emplace_back(e.name);
     for (size_t i = 0; i < events->size(); ++i) {
@@ -400,8 +425,8 @@ std::optional<ScenarioSpec> load_scenario_file(const std::string& path, Diagnost
         if (what == k.name) found = &k;
       }
       if (!found) {
-        diags.add("E105", doc->loc(e.contains("do") ? p + "/do" : p), "unknown event '" + what + "'",
-                  did_you_mean(what, kinds, "one of"));
+        diags.add("E105", doc->loc(e.contains("do") ? p + "/do" : p),
+                  "unknown event '" + what + "'", did_you_mean(what, kinds, "one of"));
         continue;
       }
       ev.kind = found->kind;

@@ -4,11 +4,10 @@
 #pragma once
 
 #include <map>
+#include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
 #include <vector>
-
-#include <nlohmann/json.hpp>
 
 #include "engine/diagnostics.h"
 #include "engine/value.h"
@@ -64,11 +63,11 @@ struct ScenarioEvent {
 /// and printed by `formica run`.
 struct Expectations {
   std::optional<int> max_collisions;
-  std::optional<double> min_clearance;          // m, robot to anything
-  std::optional<double> max_formation_error;    // m, steady state
-  std::optional<double> max_formation_rms;      // m, steady state
-  std::vector<std::string> formations_seen;     // in order, e.g. ["square", "line", "square"]
-  double steady_after = 0;                      // s: errors before this are the transient
+  std::optional<double> min_clearance;        // m, robot to anything
+  std::optional<double> max_formation_error;  // m, steady state
+  std::optional<double> max_formation_rms;    // m, steady state
+  std::vector<std::string> formations_seen;   // in order, e.g. ["square", "line", "square"]
+  double steady_after = 0;                    // s: errors before this are the transient
   nlohmann::ordered_json raw = nlohmann::ordered_json::object();  // all of it, for tests
 };
 
