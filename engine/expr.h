@@ -76,7 +76,7 @@ class Program {
 
  private:
   friend struct detail::Compiler;
-  template <bool kObjects>
+  template <int kObjects>  // object stack depth; 0 = scalars only
   bool run(const Value& value, const Value* state, Value& out, Fault& fault) const;
 
   Type type_;
@@ -85,6 +85,7 @@ class Program {
   std::vector<int32_t> paths_;    // field indices of path loads (value.a.b, state.x.y)
   std::vector<int> state_reads_;
   bool uses_objects_ = false;  // false: every intermediate is a scalar, no Value is made
+  int max_objects_ = 0;        // deepest object stack; shallow programs get a small stack
 };
 
 /// Parser limits. Deeper input is rejected with E056, so that neither the parser nor the

@@ -505,6 +505,7 @@ struct Compiler {
   Program finish(const Type& type, std::vector<int> state_reads) {
     prog.type_ = type;
     prog.uses_objects_ = max_objects > 0;
+    prog.max_objects_ = max_objects;
     prog.state_reads_ = std::move(state_reads);
     std::sort(prog.state_reads_.begin(), prog.state_reads_.end());
     return std::move(prog);

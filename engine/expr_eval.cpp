@@ -128,16 +128,20 @@ double wrap_angle(double x) {
 }  // namespace
 
 bool Program::eval(const Value& value, const Value* state, Value& out, Fault& fault) const {
-  return uses_objects_ ? run<true>(value, state, out, fault) : run<false>(value, state, out, fault);
+  // The object stack is made and destroyed on every evaluation, so its size matters:
+  // most expressions (a field, a string join) need one to four slots.
+  if (!uses_objects_) return run<0>(value, state, out, fault);
+  if (max_objects_ <= 4) return run<4>(value, state, out, fault);
+  return run<detail::kMaxObjectStack>(value, state, out, fault);
 }
 
-template <bool kObjects>
+template <int kObjects>
 bool Program::run(const Value& value, const Value* state, Value& out, Fault& fault) const {
   Slot s[kMaxStack];
   int sp = 0;  // next free scalar slot
   struct NoObjects {};
   // Only programs that touch strings, lists or records pay for constructing Values.
-  [[maybe_unused]] std::conditional_t<kObjects, std::array<Value, detail::kMaxObjectStack>,
+  [[maybe_unused]] std::conditional_t<(kObjects > 0), std::array<Value, static_cast<size_t>(kObjects)>,
                                       NoObjects>
       o;
   [[maybe_unused]] int op = 0;  // next free object slot
@@ -154,7 +158,7 @@ bool Program::run(const Value& value, const Value* state, Value& out, Fault& fau
         s[sp++].d = in.d;
         break;
       case Op::PushO:
-        if constexpr (kObjects) o[op++] = constants_[in.a];
+        if constexpr (kObjects > 0) o[op++] = constants_[in.a];
         break;
 
       case Op::LoadI: {
@@ -178,7 +182,7 @@ bool Program::run(const Value& value, const Value* state, Value& out, Fault& fau
       case Op::LoadO: {
         const Value* v = walk(value, state, paths_.data() + in.a, in.b, in.c);
         if (!v || !has_kind(*v, in.i)) return wrong_value(fault);
-        if constexpr (kObjects) o[op++] = *v;
+        if constexpr (kObjects > 0) o[op++] = *v;
         break;
       }
 
@@ -190,7 +194,7 @@ bool Program::run(const Value& value, const Value* state, Value& out, Fault& fau
       case Op::IndexN:
       case Op::IndexB:
       case Op::IndexO:
-        if constexpr (kObjects) {
+        if constexpr (kObjects > 0) {
           const Value* v;
           Op kind;
           if (in.op >= static_cast<uint16_t>(Op::IndexI)) {
@@ -228,10 +232,10 @@ bool Program::run(const Value& value, const Value* state, Value& out, Fault& fau
         break;
 
       case Op::LenS:
-        if constexpr (kObjects) s[sp++].i = utf8_length(o[--op].as_string());
+        if constexpr (kObjects > 0) s[sp++].i = utf8_length(o[--op].as_string());
         break;
       case Op::LenL:
-        if constexpr (kObjects) s[sp++].i = static_cast<int64_t>(o[--op].as_list().size());
+        if constexpr (kObjects > 0) s[sp++].i = static_cast<int64_t>(o[--op].as_list().size());
         break;
 
       case Op::I2N:
@@ -350,7 +354,7 @@ bool Program::run(const Value& value, const Value* state, Value& out, Fault& fau
 
       case Op::EqO:
       case Op::NeO:
-        if constexpr (kObjects) {
+        if constexpr (kObjects > 0) {
           op -= 2;
           bool equal = o[op] == o[op + 1];
           s[sp++].i = (in.op == static_cast<uint16_t>(Op::EqO)) == equal;
@@ -456,35 +460,35 @@ bool Program::run(const Value& value, const Value* state, Value& out, Fault& fau
         break;
 
       case Op::StrI:
-        if constexpr (kObjects) o[op++] = Value(std::to_string(s[--sp].i));
+        if constexpr (kObjects > 0) o[op++] = Value(std::to_string(s[--sp].i));
         break;
       case Op::StrN:
-        if constexpr (kObjects) o[op++] = Value(Value(s[--sp].d).str());
+        if constexpr (kObjects > 0) o[op++] = Value(Value(s[--sp].d).str());
         break;
       case Op::StrB:
-        if constexpr (kObjects) o[op++] = Value(s[--sp].i ? "true" : "false");
+        if constexpr (kObjects > 0) o[op++] = Value(s[--sp].i ? "true" : "false");
         break;
       case Op::StrO:
         // Strings join without quotes; anything else as Value::str() writes it.
-        if constexpr (kObjects) {
+        if constexpr (kObjects > 0) {
           if (!o[op - 1].is_string()) o[op - 1] = Value(o[op - 1].str());
         }
         break;
       case Op::Concat:
-        if constexpr (kObjects) {
+        if constexpr (kObjects > 0) {
           --op;
           o[op - 1] = Value(o[op - 1].as_string() + o[op].as_string());
         }
         break;
 
       case Op::BoxI:
-        if constexpr (kObjects) o[op++] = Value(s[--sp].i);
+        if constexpr (kObjects > 0) o[op++] = Value(s[--sp].i);
         break;
       case Op::BoxN:
-        if constexpr (kObjects) o[op++] = Value(s[--sp].d);
+        if constexpr (kObjects > 0) o[op++] = Value(s[--sp].d);
         break;
       case Op::BoxB:
-        if constexpr (kObjects) o[op++] = Value(s[--sp].i != 0);
+        if constexpr (kObjects > 0) o[op++] = Value(s[--sp].i != 0);
         break;
     }
   }
@@ -500,7 +504,7 @@ bool Program::run(const Value& value, const Value* state, Value& out, Fault& fau
       out.set_number(s[0].d);  // in place: no temporary Value
       break;
     default:
-      if constexpr (kObjects) {
+      if constexpr (kObjects > 0) {
         out = std::move(o[0]);
       } else {
         out = Value();  // only an empty, default-constructed program gets here

@@ -88,9 +88,8 @@ bool Value::operator==(const Value& other) const {
   }
 }
 
-bool Value::finite() const {
+bool Value::finite_slow() const {
   switch (tag_) {
-    case Tag::Number: return std::isfinite(d_);
     case Tag::List:
       for (const auto& v : as_list()) {
         if (!v.finite()) return false;

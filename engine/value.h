@@ -2,6 +2,7 @@
 // lists and records share immutable heap nodes, so copying a value is cheap.
 #pragma once
 
+#include <cmath>
 #include <cstdint>
 #include <memory>
 #include <string>
@@ -80,13 +81,17 @@ class Value {
   /// Human-readable: 1.5, 3, true, "text", [1, 2], {x: 1, z: 2}
   std::string str() const;
   /// Every number in it (fields and items too) is finite.
-  bool finite() const;
+  bool finite() const {
+    if (tag_ == Tag::Number) return std::isfinite(d_);
+    return tag_ < Tag::List || finite_slow();
+  }
 
   bool operator==(const Value& other) const;
   bool operator!=(const Value& other) const { return !(*this == other); }
 
  private:
   enum class Tag : unsigned char { Nothing, Bool, Int, Number, String, List, Record };
+  bool finite_slow() const;
   Tag tag_ = Tag::Nothing;
   union {
     bool b_;

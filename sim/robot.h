@@ -1,6 +1,8 @@
 // A simulated Pioneer 3-DX: a chassis box, two driven wheels on hinge joints with
-// velocity motors, a frictionless rear caster, and its sensors. Each robot's geoms live in
-// their own ODE sub-space, so the top-level space sees one entry per robot.
+// velocity motors, a frictionless rear caster, and its sensors. Each robot's collision geoms
+// (the chassis box; any part added later goes there too) live in an ODE sub-space of their
+// own, so the top-level space sees one entry per robot and never tests a robot against
+// itself.
 //
 // The running gear touches nothing but the ground, the plane y = 0, so its contacts are
 // made analytically (touch_ground) instead of through the collision spaces: exactly what

@@ -256,7 +256,7 @@ TEST_P(PaperScenarioExpect, MeetsItsExpectations) {
 INSTANTIATE_TEST_SUITE_P(PaperScenarioFiles, PaperScenarioExpect, ::testing::ValuesIn(scenarios_with_expectations()),
                          test_name);
 
-TEST(PaperScenario, AllSixScenariosDeclareExpectations) {
+TEST(PaperScenario, EveryScenarioDeclaresExpectations) {
   std::set<std::string> have;
   for (const auto& f : scenarios_with_expectations()) have.insert(f);
   for (const char* f : {"paper.scenario.json", "method1.scenario.json", "circle.scenario.json",
