@@ -193,6 +193,7 @@ ScenarioRunner::ScenarioRunner(const ScenarioSpec& spec, const BlockRegistry& re
              {"code", f.code},
              {"message", f.message}});
   });
+  killed_at_.assign(robots_.size(), -1);
   ok_ = ok && !diags.has_errors();
 }
 
@@ -422,8 +423,9 @@ nlohmann::ordered_json ScenarioRunner::summary() const {
     double max = 0;
     size_t n = 0;
     for (const auto& row : rows_) {
+      // A killed robot's own error says nothing about the formation any more.
       if (row.robot != static_cast<int>(i) || std::isnan(row.error) || row.t < steady ||
-          in_transient(row.t)) {
+          in_transient(row.t) || (killed_at_[i] >= 0 && row.t >= killed_at_[i])) {
         continue;
       }
       sum += row.error * row.error;

@@ -87,6 +87,7 @@ class ScenarioRunner {
   std::unique_ptr<Runtime> runtime_;
   std::vector<std::unique_ptr<RobotState>> robots_;
   std::vector<ObstacleId> obstacles_;
+  std::vector<Time> killed_at_;  // per robot, -1 while alive
   std::vector<TrajectoryRow> rows_;
   std::vector<LoggedEvent> events_;
   std::vector<WorldEvent> world_events_;

@@ -458,7 +458,8 @@ std::optional<ScenarioSpec> load_scenario_file(const std::string& path, Diagnost
   if (auto ex = root.find("expect"); ex != root.end() && r.object(*ex, "/expect", "'expect'")) {
     r.keys(*ex, "/expect",
            {"max_collisions", "min_clearance", "max_formation_error", "max_formation_rms",
-            "formations_seen", "steady_after", "doc", "filter_improves", "switches"},
+            "formations_seen", "steady_after", "settle_after_switch", "doc", "filter_improves",
+            "switches"},
            "'expect'");
     spec.expect.raw = *ex;
     if (ex->contains("max_collisions") && (*ex)["max_collisions"].is_number_integer()) {
