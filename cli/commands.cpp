@@ -164,7 +164,7 @@ int run_scenario(const ScenarioOptions& options, std::ostream& out, std::ostream
   auto summary = runner.summary();
   if (!options.quiet) out << summary.dump(2) << "\n";
   if (!options.out_dir.empty()) {
-    out << "wrote " << options.out_dir << "/{trajectory.csv, events.jsonl, summary.json}\n";
+    out << "wrote " << options.out_dir << "/{trajectory.csv, events.jsonl, summary.json, trajectory.svg}\n";
   }
   return 0;
 }

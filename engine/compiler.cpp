@@ -991,8 +991,15 @@ void Compiler::analyse_waves(Schedule& s, const std::vector<int>& order) {
   std::vector<std::vector<uint32_t>> sources_of(n);  // sources whose waves fire each block
   std::vector<uint32_t> mark(n, kNoSlot);
   std::vector<bool> reached_any(n, false);
+  // The root's inputs count as one source for the Join check: a diagram checked on its own
+  // is usually a part, whose inputs the enclosing diagram feeds from one wave.
+  uint32_t first_input = kNoSlot;
+  for (uint32_t b = 0; b < n && first_input == kNoSlot; ++b) {
+    if (s.blocks[b].info == &root_input_info()) first_input = b;
+  }
   for (uint32_t src = 0; src < n; ++src) {
     if (!s.blocks[src].info->event) continue;
+    uint32_t group = s.blocks[src].info == &root_input_info() ? first_input : src;
     // Blocks reached along same-wave wires fire; a deferred wire only brings its target's
     // update into the wave.
     std::vector<uint32_t> stack = {src};
@@ -1018,9 +1025,9 @@ void Compiler::analyse_waves(Schedule& s, const std::vector<int>& order) {
     wave.erase(std::remove(wave.begin(), wave.end(), src), wave.end());
     for (uint32_t b : wave) {
       reached_any[b] = true;
-      if (immediate[b]) sources_of[b].push_back(src);
+      if (immediate[b]) sources_of[b].push_back(group);
     }
-    sources_of[src].push_back(src);
+    sources_of[src].push_back(group);
     reached_any[src] = true;
     std::vector<uint32_t> updates;
     if (s.blocks[src].info->update) updates.push_back(src);
@@ -1029,6 +1036,10 @@ void Compiler::analyse_waves(Schedule& s, const std::vector<int>& order) {
     }
     s.waves[src] = std::move(wave);
     s.updates[src] = std::move(updates);
+  }
+  for (auto& list : sources_of) {
+    std::sort(list.begin(), list.end());
+    list.erase(std::unique(list.begin(), list.end()), list.end());
   }
   for (uint32_t b = 0; b < n; ++b) {
     const auto& cb = s.blocks[b];

@@ -501,6 +501,78 @@ std::string ScenarioRunner::trajectory_csv() const {
   return out;
 }
 
+std::string ScenarioRunner::trajectory_svg(double every) const {
+  // World X-Z seen from above with +Z up the page and +X to the left, as a robot facing
+  // +Z sees it (headings turn from +Z towards +X, counter-clockwise on the page).
+  double min_x = INFINITY, max_x = -INFINITY, min_z = INFINITY, max_z = -INFINITY;
+  auto grow = [&](double x, double z, double r) {
+    min_x = std::min(min_x, x - r);
+    max_x = std::max(max_x, x + r);
+    min_z = std::min(min_z, z - r);
+    max_z = std::max(max_z, z + r);
+  };
+  for (const auto& row : rows_) grow(row.pose.x, row.pose.z, 0.5);
+  for (const auto& o : spec_.obstacles) {
+    double r = o.def.shape == ObstacleShape::Box ? 0.5 * std::hypot(o.def.length, o.def.width) : o.def.radius;
+    grow(o.def.pose.x, o.def.pose.z, r);
+  }
+  if (!std::isfinite(min_x)) return "<svg xmlns=\"http://www.w3.org/2000/svg\"/>\n";
+  const double scale = 40;  // px per m
+  double width = (max_x - min_x) * scale;
+  double height = (max_z - min_z) * scale;
+  auto px = [&](double x) { return (max_x - x) * scale; };
+  auto pz = [&](double z) { return (max_z - z) * scale; };
+  auto num = [](double v) {
+    char b[32];
+    std::snprintf(b, sizeof b, "%.2f", v);
+    return std::string(b);
+  };
+  std::string svg = "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" + num(width) + "\" height=\"" +
+                    num(height + 24) + "\" viewBox=\"0 0 " + num(width) + " " + num(height + 24) +
+                    "\" font-family=\"sans-serif\" font-size=\"12\">\n";
+  svg += "<rect width=\"100%\" height=\"100%\" fill=\"#f7f7f2\"/>\n";
+  svg += "<text x=\"6\" y=\"" + num(height + 16) + "\">" + spec_.name + ": paths, robots every " +
+         num(every) + " s, 1 m = " + num(scale) + " px</text>\n";
+  for (const auto& o : spec_.obstacles) {
+    const auto& d = o.def;
+    if (d.shape == ObstacleShape::Cylinder) {
+      svg += "<circle cx=\"" + num(px(d.pose.x)) + "\" cy=\"" + num(pz(d.pose.z)) + "\" r=\"" +
+             num(d.radius * scale) + "\" fill=\"#888\"/>\n";
+    } else {
+      // A box's length runs along its heading: rotate the rectangle by the heading.
+      double deg = d.pose.heading * 180 / M_PI;
+      svg += "<rect x=\"" + num(px(d.pose.x) - d.width * scale / 2) + "\" y=\"" +
+             num(pz(d.pose.z) - d.length * scale / 2) + "\" width=\"" + num(d.width * scale) +
+             "\" height=\"" + num(d.length * scale) + "\" fill=\"#888\" transform=\"rotate(" +
+             num(-deg) + " " + num(px(d.pose.x)) + " " + num(pz(d.pose.z)) + ")\"/>\n";
+    }
+  }
+  for (size_t i = 0; i < robots_.size(); ++i) {
+    const std::string& colour = spec_.robots[i].def.colour;
+    std::string points;
+    Time next = 0;
+    std::string bodies;
+    for (const auto& row : rows_) {
+      if (row.robot != static_cast<int>(i)) continue;
+      points += num(px(row.pose.x)) + "," + num(pz(row.pose.z)) + " ";
+      if (row.t >= next) {
+        double deg = row.pose.heading * 180 / M_PI;
+        bodies += "<rect x=\"" + num(px(row.pose.x) - 0.19 * scale) + "\" y=\"" +
+                  num(pz(row.pose.z) - 0.23 * scale) + "\" width=\"" + num(0.38 * scale) +
+                  "\" height=\"" + num(0.455 * scale) + "\" fill=\"" + colour +
+                  "\" fill-opacity=\"0.5\" stroke=\"" + colour + "\" transform=\"rotate(" + num(-deg) +
+                  " " + num(px(row.pose.x)) + " " + num(pz(row.pose.z)) + ")\"/>\n";
+        next += from_seconds(every);
+      }
+    }
+    svg += "<polyline points=\"" + points + "\" fill=\"none\" stroke=\"" + colour +
+           "\" stroke-width=\"1.5\"/>\n" + bodies;
+    svg += "<text x=\"6\" y=\"" + num(16 + 14 * static_cast<double>(i)) + "\" fill=\"" + colour + "\">" +
+           spec_.robots[i].def.name + "</text>\n";
+  }
+  return svg + "</svg>\n";
+}
+
 std::string ScenarioRunner::events_jsonl() const {
   std::string out;
   for (const auto& e : events_) out += e.json.dump() + "\n";
@@ -516,6 +588,7 @@ std::string ScenarioRunner::write_outputs(const std::string& dir) const {
   if (!write_atomically(d / "trajectory.csv", trajectory_csv(), error)) return error;
   if (!write_atomically(d / "events.jsonl", events_jsonl(), error)) return error;
   if (!write_atomically(d / "summary.json", summary().dump(2) + "\n", error)) return error;
+  if (!write_atomically(d / "trajectory.svg", trajectory_svg(), error)) return error;
   return {};
 }
 

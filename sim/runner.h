@@ -62,10 +62,13 @@ class ScenarioRunner {
   const std::vector<LoggedEvent>& events() const { return events_; }
   /// The metrics of summary.json (collisions, clearance, formation error, switches).
   nlohmann::ordered_json summary() const;
-  /// Writes trajectory.csv, events.jsonl and summary.json into dir, each atomically.
+  /// Writes trajectory.csv, events.jsonl, summary.json and trajectory.svg into dir, each
+  /// atomically.
   /// Returns an empty string, or what went wrong.
   std::string write_outputs(const std::string& dir) const;
   std::string trajectory_csv() const;
+  /// Obstacles, every robot's path, and the robots drawn every `every` seconds.
+  std::string trajectory_svg(double every = 5.0) const;
   std::string events_jsonl() const;
 
   /// Wall seconds spent stepping the world and running the diagrams' waves.
