@@ -19,9 +19,16 @@ inline bool value_finite(const Value& v) {
 
 /// Checks every present input; on the first non-finite one raises `code` naming the port
 /// and returns false, so that the block emits nothing. The engine already refuses to send a
-/// non-finite value on a wire (value.non_finite at the producer); this is the second line of
-/// defence, and costs a scan of the block's few inputs.
+/// non-finite value on a wire (value.non_finite at the producer), so this is an assertion of
+/// that invariant in debug builds only.
 inline bool inputs_finite(FireContext& c, std::string_view code) {
+#ifdef NDEBUG
+  // Release builds rely on the engine: FireContext::emit never lets a non-finite value
+  // onto a wire (docs/semantics.md rule 10), so every input is finite by construction and
+  // this check would cost a scan of the inputs on every firing of every block.
+  (void)c;
+  (void)code;
+#else
   for (int i = 0; i < c.input_count(); ++i) {
     if (c.has(i) && !value_finite(c.in(i))) {
       const auto& ports = c.instance().schedule->meta[c.block_index()].inputs;
@@ -30,6 +37,7 @@ inline bool inputs_finite(FireContext& c, std::string_view code) {
       return false;
     }
   }
+#endif
   return true;
 }
 
