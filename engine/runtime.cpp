@@ -137,6 +137,20 @@ void Runtime::start() {
   std::sort(by_name.begin(), by_name.end(),
             [](const InstanceState* a, const InstanceState* b) { return a->name < b->name; });
   for (size_t r = 0; r < by_name.size(); ++r) by_name[r]->rank = static_cast<uint32_t>(r);
+  out_links_.assign(instances_.size(), {});
+  out_names_.assign(instances_.size(), {});
+  for (const auto& inst : instances_) {
+    const Schedule& s = *inst->schedule;
+    auto& links = out_links_[inst->index];
+    auto& names = out_names_[inst->index];
+    links.resize(s.blocks.size());
+    names.assign(s.blocks.size(), nullptr);
+    for (const auto& [name, block] : s.outputs) {
+      names[block] = &name;
+      auto it = links_.find({inst->index, block});
+      if (it != links_.end()) links[block] = it->second;
+    }
+  }
   now_ = Instant{0, 0};
   for (InstanceState* inst : by_name) {
     reset(*inst);
@@ -206,19 +220,12 @@ bool Runtime::post_input(InstanceId id, std::string_view input, Time at, Value v
 }
 
 void Runtime::forward_output(InstanceState& inst, uint32_t block, const Value& v) {
-  const Schedule& s = *inst.schedule;
-  auto it = links_.find({inst.index, block});
-  if (it != links_.end()) {
-    // No instance sees another's output of the same microstep.
-    for (const Link& link : it->second) {
-      push(*instances_[link.to], link.block, Instant{inst.now.t, inst.now.microstep + 1}, v, 0);
-    }
+  // No instance sees another's output of the same microstep.
+  for (const Link& link : out_links_[inst.index][block]) {
+    push(*instances_[link.to], link.block, Instant{inst.now.t, inst.now.microstep + 1}, v, 0);
   }
-  if (on_output_) {
-    for (const auto& [name, b] : s.outputs) {
-      if (b == block) on_output_(inst.index, name, inst.now, v);
-    }
-  }
+  const std::string* name = out_names_[inst.index][block];
+  if (on_output_ && name) on_output_(inst.index, *name, inst.now, v);
 }
 
 void Runtime::raise_fault(InstanceState& inst, const FaultRecord& f) {

@@ -102,6 +102,10 @@ class Runtime {
   std::vector<std::shared_ptr<const Schedule>> schedules_;
   std::priority_queue<Event, std::vector<Event>, Later> queue_;
   std::map<std::pair<InstanceId, uint32_t>, std::vector<Link>> links_;  // (instance, output block)
+  // Resolved at start(), so that a message leaving an output looks nothing up by name:
+  // per instance, per block, the links it feeds and the name of the root output it is.
+  std::vector<std::vector<std::vector<Link>>> out_links_;
+  std::vector<std::vector<const std::string*>> out_names_;
   std::map<std::string, int, std::less<>> channels_;
   // Per instance, per channel: subscribed blocks in schedule order.
   std::vector<std::vector<std::vector<uint32_t>>> subscriptions_;
