@@ -3,6 +3,7 @@
 // with its laser at 4 Hz, in an arena that grows with N so that the density stays the same.
 // One thread. Counters:
 //   rtf             simulated seconds per wall second (the target: >= 300 for 4, >= 1 for 1024)
+//   rtf_cpu         simulated seconds per CPU second of the stepping thread
 //   bytes_per_robot heap bytes (malloc) per robot, world and diagram instance together
 //   world_share, diagram_share   fraction of the time in the world (physics, collision,
 //                   sensors, laser) and in the diagrams' waves
@@ -10,6 +11,7 @@
 #include <malloc.h>
 
 #include <cmath>
+#include <ctime>
 
 #include "blocks/library.h"
 #include "sim/runner.h"
@@ -77,14 +79,23 @@ void BM_ScenarioRealTimeFactor(benchmark::State& state) {
   Time t = runner.world().now();
   double world0 = runner.world_seconds();
   double diagrams0 = runner.diagram_seconds();
+  auto thread_cpu = [] {
+    timespec ts{};
+    clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+    return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
+  };
+  double cpu0 = thread_cpu();
   for (auto _ : state) {
     t += kSecond;
     runner.run(t);
   }
+  double cpu = thread_cpu() - cpu0;
   double simulated = static_cast<double>(state.iterations());
   double world = runner.world_seconds() - world0;
   double diagrams = runner.diagram_seconds() - diagrams0;
   state.counters["rtf"] = benchmark::Counter(simulated, benchmark::Counter::kIsRate);
+  // Simulated seconds per second of this thread's CPU time: what a quiet core would give.
+  state.counters["rtf_cpu"] = simulated / cpu;
   state.counters["bytes_per_robot"] = static_cast<double>(after - before) / robots;
   state.counters["world_share"] = world / (world + diagrams);
   state.counters["diagram_share"] = diagrams / (world + diagrams);
