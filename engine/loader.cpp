@@ -283,15 +283,16 @@ std::optional<DiagramSpec> diagram_from_json(const JsonDocument& doc, std::strin
                     "give it a short readable id, e.g. \"id\": \"target\"");
           continue;
         }
-        SourceLoc id_loc = doc.loc(pointer + "/id");
+        // Positions cost a lookup each: make them only for the diagnostic that needs one.
+        auto id_loc = [&] { return doc.loc(pointer + "/id"); };
         if (!is_valid_id(block.id) || block.id == kInputsId || block.id == kOutputsId) {
-          diags.add("E013", id_loc, "invalid block id '" + block.id + "'",
+          diags.add("E013", id_loc(), "invalid block id '" + block.id + "'",
                     "ids are letters, digits and underscores; 'inputs' and 'outputs' are reserved",
                     block.id);
           continue;
         }
         if (!seen.insert(block.id).second) {
-          diags.add("E012", id_loc, "duplicate block id '" + block.id + "'",
+          diags.add("E012", id_loc(), "duplicate block id '" + block.id + "'",
                     "each block in a diagram needs its own id", block.id);
           continue;
         }
