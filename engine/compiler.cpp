@@ -63,7 +63,7 @@ struct CompileNode {
   struct Source {
     int node = -1;
     int port = -1;
-    SourceLoc loc;  // the wire's "to" end
+    SourceLoc loc;     // the wire's "to" end
     std::string wire;  // "a.out -> b.in" for messages
   };
 
@@ -98,7 +98,8 @@ struct Level {
 
 class Compiler {
  public:
-  Compiler(const BlockRegistry& registry, Diagnostics& diags) : registry_(registry), diags_(diags) {}
+  Compiler(const BlockRegistry& registry, Diagnostics& diags)
+      : registry_(registry), diags_(diags) {}
 
   std::shared_ptr<const Schedule> run(const DiagramSpec& root, const CompileOptions& options);
 
@@ -119,14 +120,14 @@ class Compiler {
     SubInterface sub;
   };
 
-  void flatten(const DiagramSpec& spec, const std::string& prefix, const std::vector<Value>& param_values,
-               bool root, std::vector<std::string>& stack);
+  void flatten(const DiagramSpec& spec, const std::string& prefix,
+               const std::vector<Value>& param_values, bool root, std::vector<std::string>& stack);
   std::optional<Value> resolve_param(const ParamSpec& p, const DiagramSpec& spec,
                                      const std::vector<Value>& param_values,
                                      std::vector<bool>& used, const std::string& block_path);
-  bool check_param_value(Value& v, const Type& type, const ParamInfo* range, const std::string& name,
-                         const std::string& block_id, const std::string& block_path,
-                         const SourceLoc& loc);
+  bool check_param_value(Value& v, const Type& type, const ParamInfo* range,
+                         const std::string& name, const std::string& block_id,
+                         const std::string& block_path, const SourceLoc& loc);
   const DiagramSpec* load_sub(const std::string& path);
   std::string find_sub_file(const std::string& type, const std::string& from_file) const;
   int add_node(CompileNode n) {
@@ -139,6 +140,7 @@ class Compiler {
   bool sort(std::vector<int>& order);
   void report_cycle(const std::vector<int>& remaining);
   void setup_all(const std::vector<int>& order);
+  void report_mismatch(const CompileNode& n, size_t k, const Type& arriving, bool suggest_cast);
   void eliminate_aliases(const std::vector<int>& order);
   std::shared_ptr<Schedule> build(const std::vector<int>& order, const std::string& name);
   void analyse_waves(Schedule& s, const std::vector<int>& order);
@@ -157,9 +159,15 @@ class Compiler {
 // ------------------------------------------------------------------------------------------
 // Contexts
 
-int PortsContext::param_index(std::string_view name) const { return node_.info->param_index(name); }
-const Value& PortsContext::param(int i) const { return node_.params.at(i); }
-SourceLoc PortsContext::param_loc(int i) const { return node_.param_locs.at(i); }
+int PortsContext::param_index(std::string_view name) const {
+  return node_.info->param_index(name);
+}
+const Value& PortsContext::param(int i) const {
+  return node_.params.at(i);
+}
+SourceLoc PortsContext::param_loc(int i) const {
+  return node_.param_locs.at(i);
+}
 void PortsContext::add_input(std::string name, Type t, std::string doc, bool deferred) {
   for (const auto& p : node_.inputs) {
     if (p.name == name) {
@@ -183,18 +191,37 @@ void PortsContext::add_output(std::string name, Type t, std::string doc) {
 }
 void PortsContext::error(std::string_view code, std::string message, std::string hint,
                          const SourceLoc* at) {
-  compiler_.diags().add(code, at ? *at : node_.loc, std::move(message), std::move(hint), node_.path);
+  compiler_.diags().add(code, at ? *at : node_.loc, std::move(message), std::move(hint),
+                        node_.path);
 }
 
-const std::string& SetupContext::path() const { return node_.path; }
-SourceLoc SetupContext::loc() const { return node_.loc; }
-int SetupContext::param_index(std::string_view name) const { return node_.info->param_index(name); }
-const Value& SetupContext::param(int i) const { return node_.params.at(i); }
-bool SetupContext::param_given(int i) const { return node_.given.at(i); }
-SourceLoc SetupContext::param_loc(int i) const { return node_.param_locs.at(i); }
-int SetupContext::input_count() const { return static_cast<int>(node_.inputs.size()); }
-const PortInfo& SetupContext::input(int i) const { return node_.inputs.at(i); }
-bool SetupContext::connected(int i) const { return node_.in_from.at(i).node >= 0; }
+const std::string& SetupContext::path() const {
+  return node_.path;
+}
+SourceLoc SetupContext::loc() const {
+  return node_.loc;
+}
+int SetupContext::param_index(std::string_view name) const {
+  return node_.info->param_index(name);
+}
+const Value& SetupContext::param(int i) const {
+  return node_.params.at(i);
+}
+bool SetupContext::param_given(int i) const {
+  return node_.given.at(i);
+}
+SourceLoc SetupContext::param_loc(int i) const {
+  return node_.param_locs.at(i);
+}
+int SetupContext::input_count() const {
+  return static_cast<int>(node_.inputs.size());
+}
+const PortInfo& SetupContext::input(int i) const {
+  return node_.inputs.at(i);
+}
+bool SetupContext::connected(int i) const {
+  return node_.in_from.at(i).node >= 0;
+}
 const Type& SetupContext::input_type(int i) const {
   if (!connected(i)) return node_.inputs.at(i).type;
   // A deferred input's producer may come later in the order (a cycle through state).
@@ -203,10 +230,18 @@ const Type& SetupContext::input_type(int i) const {
   }
   return node_.in_types.at(i);
 }
-void SetupContext::set_input_type(int i, Type t) { node_.inputs.at(i).type = std::move(t); }
-int SetupContext::output_count() const { return static_cast<int>(node_.outputs.size()); }
-const PortInfo& SetupContext::output(int o) const { return node_.outputs.at(o); }
-void SetupContext::set_output_type(int o, Type t) { node_.outputs.at(o).type = std::move(t); }
+void SetupContext::set_input_type(int i, Type t) {
+  node_.inputs.at(i).type = std::move(t);
+}
+int SetupContext::output_count() const {
+  return static_cast<int>(node_.outputs.size());
+}
+const PortInfo& SetupContext::output(int o) const {
+  return node_.outputs.at(o);
+}
+void SetupContext::set_output_type(int o, Type t) {
+  node_.outputs.at(o).type = std::move(t);
+}
 int SetupContext::variable_index(std::string_view name) const {
   const auto& vars = compiler_.level(node_).vars;
   for (size_t i = 0; i < vars.size(); ++i) {
@@ -230,10 +265,15 @@ uint32_t SetupContext::variable_global(int local) const {
 }
 void SetupContext::error(std::string_view code, std::string message, std::string hint,
                          const SourceLoc* at) {
-  compiler_.diags().add(code, at ? *at : node_.loc, std::move(message), std::move(hint), node_.path);
+  compiler_.diags().add(code, at ? *at : node_.loc, std::move(message), std::move(hint),
+                        node_.path);
 }
-Diagnostics& SetupContext::diagnostics() { return compiler_.diags(); }
-void SetupContext::set_config_ptr(std::shared_ptr<const void> p) { node_.config = std::move(p); }
+Diagnostics& SetupContext::diagnostics() {
+  return compiler_.diags();
+}
+void SetupContext::set_config_ptr(std::shared_ptr<const void> p) {
+  node_.config = std::move(p);
+}
 
 // ------------------------------------------------------------------------------------------
 // Flattening
@@ -260,9 +300,8 @@ const DiagramSpec* Compiler::load_sub(const std::string& path) {
   Diagnostics local;
   auto spec = load_diagram_file(path, local);
   diags_.append(local);
-  std::unique_ptr<DiagramSpec> owned = spec && !local.has_errors()
-                                           ? std::make_unique<DiagramSpec>(std::move(*spec))
-                                           : nullptr;
+  std::unique_ptr<DiagramSpec> owned =
+      spec && !local.has_errors() ? std::make_unique<DiagramSpec>(std::move(*spec)) : nullptr;
   const DiagramSpec* raw = owned.get();
   sub_cache_[path] = std::move(owned);
   return raw;
@@ -311,8 +350,9 @@ std::optional<Value> Compiler::resolve_param(const ParamSpec& p, const DiagramSp
   }
   std::vector<std::string> declared;
   for (const auto& d : spec.params) declared.push_back(d.name);
-  diags_.add("E034", p.loc, "'$" + p.reference + "' names no parameter of diagram '" +
-                                (spec.name.empty() ? spec.file : spec.name) + "'",
+  diags_.add("E034", p.loc,
+             "'$" + p.reference + "' names no parameter of diagram '" +
+                 (spec.name.empty() ? spec.file : spec.name) + "'",
              declared.empty() ? "declare it in the diagram's \"params\""
                               : did_you_mean(p.reference, declared, "a declared parameter"),
              block_path);
@@ -455,7 +495,8 @@ void Compiler::flatten(const DiagramSpec& spec, const std::string& prefix,
         if (n.role != CompileNode::Role::Alias || n.level == level_index) continue;
         std::string in_prefix = path + "/" + kInputsId + ".";
         std::string out_prefix = path + "/" + kOutputsId + ".";
-        if (n.path.rfind(in_prefix, 0) == 0) lb.sub.inputs[n.path.substr(in_prefix.size())] = int(i);
+        if (n.path.rfind(in_prefix, 0) == 0)
+          lb.sub.inputs[n.path.substr(in_prefix.size())] = int(i);
         if (n.path.rfind(out_prefix, 0) == 0) {
           lb.sub.outputs[n.path.substr(out_prefix.size())] = int(i);
         }
@@ -490,7 +531,8 @@ void Compiler::flatten(const DiagramSpec& spec, const std::string& prefix,
         n.given[k] = true;  // reported; do not also report it missing
         continue;
       }
-      if (check_param_value(*v, info->params[k].type, &info->params[k], p.name, b.id, path, p.loc)) {
+      if (check_param_value(*v, info->params[k].type, &info->params[k], p.name, b.id, path,
+                            p.loc)) {
         n.params[k] = *v;
       }
       n.given[k] = true;
@@ -576,7 +618,8 @@ void Compiler::flatten(const DiagramSpec& spec, const std::string& prefix,
       diags_.add("E022", w.from_loc, "a wire cannot start at the diagram's outputs",
                  "wire into \"outputs.NAME\" instead");
     } else if (auto it = local.find(w.from.block); it == local.end()) {
-      diags_.add("E020", w.from_loc, "wire " + text + " starts at unknown block '" + w.from.block + "'",
+      diags_.add("E020", w.from_loc,
+                 "wire " + text + " starts at unknown block '" + w.from.block + "'",
                  did_you_mean(w.from.block, ids, "a block id"));
     } else if (it->second.failed) {
       // The block's own error is reported.
@@ -598,21 +641,26 @@ void Compiler::flatten(const DiagramSpec& spec, const std::string& prefix,
         if (n.outputs[i].name == w.from.port) k = static_cast<int>(i);
       }
       if (k < 0) {
-        diags_.add("E022", w.from_loc, "block '" + w.from.block + "' has no output '" + w.from.port + "'",
-                   "outputs of " + n.info->type + " are: " + [&] {
-                     std::string s;
-                     for (const auto& p : n.outputs) s += (s.empty() ? "" : ", ") + p.name;
-                     return s;
-                   }() + (closest_name(w.from.port, port_names(n.outputs)).empty()
-                              ? ""
-                              : " (did you mean '" + closest_name(w.from.port, port_names(n.outputs)) + "'?)"),
-                   n.path);
+        diags_.add(
+            "E022", w.from_loc, "block '" + w.from.block + "' has no output '" + w.from.port + "'",
+            "outputs of " + n.info->type + " are: " +
+                [&] {
+                  std::string s;
+                  for (const auto& p : n.outputs) s += (s.empty() ? "" : ", ") + p.name;
+                  return s;
+                }() +
+                (closest_name(w.from.port, port_names(n.outputs)).empty()
+                     ? ""
+                     : " (did you mean '" + closest_name(w.from.port, port_names(n.outputs)) +
+                           "'?)"),
+            n.path);
       } else {
         from_node = it->second.node;
         from_port = k;
       }
     } else {
-      diags_.add("E020", w.from_loc, "wire " + text + " starts at a comment", {}, prefix + w.from.block);
+      diags_.add("E020", w.from_loc, "wire " + text + " starts at a comment", {},
+                 prefix + w.from.block);
     }
 
     // The consuming end.
@@ -685,10 +733,11 @@ void Compiler::flatten(const DiagramSpec& spec, const std::string& prefix,
 
   for (size_t i = 0; i < spec.params.size(); ++i) {
     if (!used[i]) {
-      diags_.add("W036", spec.params[i].loc,
-                 "parameter '" + spec.params[i].name + "' of diagram '" +
-                     (spec.name.empty() ? spec.file : spec.name) + "' is never used",
-                 "reference it as \"$" + spec.params[i].name + "\" in a block's params, or remove it");
+      diags_.add(
+          "W036", spec.params[i].loc,
+          "parameter '" + spec.params[i].name + "' of diagram '" +
+              (spec.name.empty() ? spec.file : spec.name) + "' is never used",
+          "reference it as \"$" + spec.params[i].name + "\" in a block's params, or remove it");
     }
   }
 }
@@ -770,10 +819,26 @@ void Compiler::report_cycle(const std::vector<int>& remaining) {
     std::string text;
     for (int c : cycle) text += nodes_[c].path + " -> ";
     text += nodes_[cycle.front()].path;
-    diags_.add("E042", nodes_[cycle.front()].loc, "cycle within one wave: " + text,
-               "break it with a state-holding block (flow.variable, control.unit_delay) or a flow.wait",
-               nodes_[cycle.front()].path);
+    diags_.add(
+        "E042", nodes_[cycle.front()].loc, "cycle within one wave: " + text,
+        "break it with a state-holding block (flow.variable, control.unit_delay) or a flow.wait",
+        nodes_[cycle.front()].path);
   }
+}
+
+void Compiler::report_mismatch(const CompileNode& n, size_t k, const Type& arriving,
+                               bool suggest_cast) {
+  const auto& src = n.in_from[k];
+  bool narrowing = arriving.kind() == Kind::Number && n.inputs[k].type.kind() == Kind::Int;
+  diags_.add("E040", src.loc,
+             "type mismatch on wire " + src.wire + ": " + arriving.short_str() +
+                 " does not fit input '" + n.inputs[k].name + "' (" + n.inputs[k].type.short_str() +
+                 ")",
+             suggest_cast && narrowing
+                 ? "number does not narrow to int silently; convert with a flow.calculate "
+                   "\"(int)value\""
+                 : "int widens to number; nothing else converts silently",
+             n.path);
 }
 
 void Compiler::setup_all(const std::vector<int>& order) {
@@ -809,15 +874,7 @@ void Compiler::setup_all(const std::vector<int>& order) {
       const auto& src = n.in_from[k];
       if (src.node < 0 || n.inputs[k].deferred) continue;
       if (!assignable(n.in_types[k], n.inputs[k].type)) {
-        diags_.add("E040", src.loc,
-                   "type mismatch on wire " + src.wire + ": " + n.in_types[k].short_str() +
-                       " does not fit input '" + n.inputs[k].name + "' (" +
-                       n.inputs[k].type.short_str() + ")",
-                   n.in_types[k].kind() == Kind::Number && n.inputs[k].type.kind() == Kind::Int
-                       ? "number does not narrow to int silently; convert with a flow.calculate "
-                         "\"(int)value\""
-                       : "int widens to number; nothing else converts silently",
-                   n.path);
+        report_mismatch(n, k, n.in_types[k], /*suggest_cast=*/true);
       }
     }
   }
@@ -830,13 +887,7 @@ void Compiler::setup_all(const std::vector<int>& order) {
       const CompileNode& p = nodes_[src.node];
       if (p.setup_failed) continue;
       const Type& t = p.outputs[src.port].type;
-      if (!assignable(t, n.inputs[k].type)) {
-        diags_.add("E040", src.loc,
-                   "type mismatch on wire " + src.wire + ": " + t.short_str() +
-                       " does not fit input '" + n.inputs[k].name + "' (" +
-                       n.inputs[k].type.short_str() + ")",
-                   "int widens to number; nothing else converts silently", n.path);
-      }
+      if (!assignable(t, n.inputs[k].type)) report_mismatch(n, k, t, /*suggest_cast=*/false);
     }
   }
   // A required input left unwired: under the all-inputs rule the block never fires.
@@ -849,8 +900,7 @@ void Compiler::setup_all(const std::vector<int>& order) {
       if (n.in_from[k].node >= 0 || n.inputs[k].optional || n.inputs[k].deferred) continue;
       diags_.add("W026", n.loc,
                  "input '" + n.inputs[k].name + "' of block '" + n.path + "' is not wired",
-                 "the block fires only when all its inputs are present, so it never fires",
-                 n.path);
+                 "the block fires only when all its inputs are present, so it never fires", n.path);
       n.dead = true;
     }
   }
@@ -937,7 +987,8 @@ std::shared_ptr<Schedule> Compiler::build(const std::vector<int>& sorted, const 
     }
     b.ready_begin = static_cast<uint32_t>(s->ready_slots.size());
     for (uint32_t k = b.in_begin; k < b.in_begin + b.in_count; ++k) {
-      if (s->input_slots[k] != kNoSlot && !s->input_deferred[k]) s->ready_slots.push_back(s->input_slots[k]);
+      if (s->input_slots[k] != kNoSlot && !s->input_deferred[k])
+        s->ready_slots.push_back(s->input_slots[k]);
     }
     b.ready_count = static_cast<uint16_t>(s->ready_slots.size() - b.ready_begin);
     b.param_begin = static_cast<uint32_t>(s->params.size());
@@ -1086,14 +1137,15 @@ void Compiler::analyse_waves(Schedule& s, const std::vector<int>& order) {
       }
     }
     if (has_inputs && !reached_any[b] && !is_internal && cb.fire) {
-      diags_.add("W044", nodes_[order[b]].loc, "block '" + meta.path + "' is never reached by any source",
-                 "nothing upstream of it ever starts a wave (a clock, a sensor, an input)",
-                 meta.path);
+      diags_.add(
+          "W044", nodes_[order[b]].loc, "block '" + meta.path + "' is never reached by any source",
+          "nothing upstream of it ever starts a wave (a clock, a sensor, an input)", meta.path);
     }
   }
 }
 
-std::shared_ptr<const Schedule> Compiler::run(const DiagramSpec& root, const CompileOptions& options) {
+std::shared_ptr<const Schedule> Compiler::run(const DiagramSpec& root,
+                                              const CompileOptions& options) {
   std::vector<Value> values;
   for (const auto& d : root.params) values.push_back(d.value);
   for (const auto& [name, value] : options.params) {
@@ -1146,10 +1198,11 @@ std::shared_ptr<const Schedule> compile_file(const std::string& path, const Bloc
 }
 
 std::string schedule_to_dot(const Schedule& s) {
-  std::string out = "digraph \"" + s.name + "\" {\n  rankdir=LR;\n  node [shape=box, fontname=\"Helvetica\"];\n";
+  std::string out =
+      "digraph \"" + s.name + "\" {\n  rankdir=LR;\n  node [shape=box, fontname=\"Helvetica\"];\n";
   for (size_t b = 0; b < s.blocks.size(); ++b) {
-    out += "  b" + std::to_string(b) + " [label=\"" + s.meta[b].path + "\\n" + s.blocks[b].info->type +
-           "\"];\n";
+    out += "  b" + std::to_string(b) + " [label=\"" + s.meta[b].path + "\\n" +
+           s.blocks[b].info->type + "\"];\n";
   }
   for (size_t b = 0; b < s.blocks.size(); ++b) {
     const auto& cb = s.blocks[b];
@@ -1158,8 +1211,9 @@ std::string schedule_to_dot(const Schedule& s) {
       if (src == kNoSlot) continue;
       uint32_t p = s.slot_block[src];
       out += "  b" + std::to_string(p) + " -> b" + std::to_string(b) + " [label=\"" +
-             s.meta[p].outputs[src - s.blocks[p].out_begin].name + " → " + s.meta[b].inputs[k].name +
-             "\"" + (s.meta[b].inputs[k].deferred ? ", style=dashed" : "") + "];\n";
+             s.meta[p].outputs[src - s.blocks[p].out_begin].name + " → " +
+             s.meta[b].inputs[k].name + "\"" +
+             (s.meta[b].inputs[k].deferred ? ", style=dashed" : "") + "];\n";
     }
   }
   return out + "}\n";

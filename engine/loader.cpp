@@ -28,15 +28,19 @@ bool parse_endpoint(std::string_view text, Endpoint& out) {
 
 std::optional<Value> value_from_json(const json& j) {
   switch (j.type()) {
-    case json::value_t::boolean: return Value(j.get<bool>());
-    case json::value_t::number_integer: return Value(j.get<int64_t>());
+    case json::value_t::boolean:
+      return Value(j.get<bool>());
+    case json::value_t::number_integer:
+      return Value(j.get<int64_t>());
     case json::value_t::number_unsigned: {
       auto u = j.get<uint64_t>();
       if (u > static_cast<uint64_t>(INT64_MAX)) return Value(static_cast<double>(u));
       return Value(static_cast<int64_t>(u));
     }
-    case json::value_t::number_float: return Value(j.get<double>());
-    case json::value_t::string: return Value(j.get<std::string>());
+    case json::value_t::number_float:
+      return Value(j.get<double>());
+    case json::value_t::string:
+      return Value(j.get<std::string>());
     case json::value_t::array: {
       ValueList items;
       bool any_number = false;
@@ -64,7 +68,8 @@ std::optional<Value> value_from_json(const json& j) {
       }
       return Value::record(Type::record("", fields), std::move(values));
     }
-    default: return std::nullopt;
+    default:
+      return std::nullopt;
   }
 }
 
@@ -92,12 +97,18 @@ namespace {
 
 const char* json_kind(const json& j) {
   switch (j.type()) {
-    case json::value_t::object: return "an object";
-    case json::value_t::array: return "a list";
-    case json::value_t::string: return "a string";
-    case json::value_t::boolean: return "a boolean";
-    case json::value_t::null: return "null";
-    default: return "a number";
+    case json::value_t::object:
+      return "an object";
+    case json::value_t::array:
+      return "a list";
+    case json::value_t::string:
+      return "a string";
+    case json::value_t::boolean:
+      return "a boolean";
+    case json::value_t::null:
+      return "null";
+    default:
+      return "a number";
   }
 }
 
@@ -109,15 +120,14 @@ struct Reader {
   SourceLoc key_at(const std::string& pointer) const { return doc.key_loc(pointer); }
 
   bool expect(const json& j, json::value_t type, const std::string& pointer, const char* what) {
-    bool ok = j.type() == type ||
-              (type == json::value_t::number_float && j.is_number());
+    bool ok = j.type() == type || (type == json::value_t::number_float && j.is_number());
     if (!ok) {
-      diags.add("E008", at(pointer), std::string(what) + " must be " +
-                                         json_kind(type == json::value_t::object   ? json::object()
-                                                   : type == json::value_t::array  ? json::array()
-                                                   : type == json::value_t::string ? json("")
-                                                                                   : json(0)) +
-                                         ", not " + json_kind(j));
+      const char* wanted = type == json::value_t::object   ? "an object"
+                           : type == json::value_t::array  ? "a list"
+                           : type == json::value_t::string ? "a string"
+                                                           : "a number";
+      diags.add("E008", at(pointer),
+                std::string(what) + " must be " + wanted + ", not " + json_kind(j));
     }
     return ok;
   }
@@ -185,7 +195,8 @@ struct Reader {
       }
       if (!expect(decl, json::value_t::object, pointer, "a declaration")) continue;
       if (value_key) {
-        check_keys(decl, pointer, {"type", "doc", "unit", "min", "max", value_key}, "a declaration");
+        check_keys(decl, pointer, {"type", "doc", "unit", "min", "max", value_key},
+                   "a declaration");
       } else {
         check_keys(decl, pointer, {"type", "doc", "unit", "min", "max"}, "a declaration");
       }
@@ -229,12 +240,13 @@ struct Reader {
 
 std::optional<DiagramSpec> diagram_from_json(const JsonDocument& doc, std::string_view base_pointer,
                                              Diagnostics& diags) {
-  const json& root = base_pointer.empty() ? doc.root : doc.root.at(json::json_pointer(std::string(base_pointer)));
+  const json& root =
+      base_pointer.empty() ? doc.root : doc.root.at(json::json_pointer(std::string(base_pointer)));
   Reader r{doc, diags};
   std::string base(base_pointer);
   if (!root.is_object()) {
-    diags.add("E008", doc.loc(base), std::string("a diagram must be a JSON object, not ") +
-                                         json_kind(root));
+    diags.add("E008", doc.loc(base),
+              std::string("a diagram must be a JSON object, not ") + json_kind(root));
     return std::nullopt;
   }
   DiagramSpec spec;
@@ -250,8 +262,7 @@ std::optional<DiagramSpec> diagram_from_json(const JsonDocument& doc, std::strin
     diags.add("E003", doc.loc(base), "the diagram has no \"format\"",
               std::string("start the file with \"format\": \"") + kDiagramFormat + "\"");
   } else if (!format->is_string() || format->get<std::string>() != kDiagramFormat) {
-    diags.add("E003", doc.loc(base + "/format"),
-              "unsupported format " + format->dump() + "",
+    diags.add("E003", doc.loc(base + "/format"), "unsupported format " + format->dump() + "",
               std::string("this version of Formica reads \"") + kDiagramFormat + "\"");
   } else {
     spec.format = kDiagramFormat;
@@ -318,9 +329,9 @@ std::optional<DiagramSpec> diagram_from_json(const JsonDocument& doc, std::strin
               } else {
                 auto v = value_from_json(value);
                 if (!v) {
-                  diags.add("E031", p.loc, "parameter '" + name + "' of block '" + block.id +
-                                               "' is null", "give a value or leave it out",
-                            block.id);
+                  diags.add("E031", p.loc,
+                            "parameter '" + name + "' of block '" + block.id + "' is null",
+                            "give a value or leave it out", block.id);
                   continue;
                 }
                 p.literal = std::move(*v);
@@ -348,12 +359,13 @@ std::optional<DiagramSpec> diagram_from_json(const JsonDocument& doc, std::strin
           SourceLoc loc = it == w.end() ? doc.loc(pointer) : doc.loc(pointer + "/" + end);
           Endpoint e;
           if (it == w.end() || !it->is_string() || !parse_endpoint(it->get<std::string>(), e)) {
-            diags.add("E023", loc,
-                      std::string("wire ") + std::to_string(i) + ": '" + end + "' " +
-                          (it == w.end()       ? "is missing"
-                           : !it->is_string()  ? "must be a string"
-                                               : "'" + it->get<std::string>() + "' is not block.port"),
-                      "write wire ends as \"block.port\", e.g. \"tick.out\"");
+            diags.add(
+                "E023", loc,
+                std::string("wire ") + std::to_string(i) + ": '" + end + "' " +
+                    (it == w.end()      ? "is missing"
+                     : !it->is_string() ? "must be a string"
+                                        : "'" + it->get<std::string>() + "' is not block.port"),
+                "write wire ends as \"block.port\", e.g. \"tick.out\"");
             ok = false;
             continue;
           }

@@ -26,6 +26,14 @@ inline Value pose(double x, double z, double h) {
   return Value::pose(x, z, h);
 }
 
+/// One wave through a fresh block; fails the test if the block does not compile.
+inline Outputs once(const std::string& type, const std::map<std::string, Value>& in,
+                    nlohmann::ordered_json params = nlohmann::ordered_json::object()) {
+  BlockHarness h(type, std::move(params));
+  EXPECT_TRUE(h.ok()) << format_diagnostics(h.diagnostics());
+  return h.fire(in);
+}
+
 /// The number on an output, failing the test if it was not emitted.
 inline double num(const Outputs& out, const std::string& port) {
   auto it = out.find(port);

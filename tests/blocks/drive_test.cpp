@@ -14,13 +14,6 @@ using namespace formica::testing;
 constexpr double kL = 0.3336;  // Pioneer 3-DX wheel separation, the default
 constexpr double kEps = 1e-12;
 
-Outputs once(const std::string& type, const std::map<std::string, Value>& in,
-             nlohmann::ordered_json params = nlohmann::ordered_json::object()) {
-  BlockHarness h(type, std::move(params));
-  EXPECT_TRUE(h.ok()) << format_diagnostics(h.diagnostics());
-  return h.fire(in);
-}
-
 Outputs wheels(double left, double right) {
   return once("drive.kinematics", {{"left", left}, {"right", right}});
 }

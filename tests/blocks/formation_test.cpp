@@ -17,13 +17,6 @@ constexpr double kPi = std::numbers::pi;
 constexpr double kEps = 1e-12;
 const double kRoot2 = std::sqrt(2.0);
 
-Outputs once(const std::string& type, const std::map<std::string, Value>& in,
-             nlohmann::ordered_json params = nlohmann::ordered_json::object()) {
-  BlockHarness h(type, std::move(params));
-  EXPECT_TRUE(h.ok()) << format_diagnostics(h.diagnostics());
-  return h.fire(in);
-}
-
 Outputs target(double mx, double mz, double alpha, double L, double theta,
                const char* variant = "eq6") {
   return once("formation.follower_target", {{"master", pose(mx, mz, alpha)}},

@@ -8,13 +8,6 @@ namespace {
 
 using namespace formica::testing;
 
-Outputs once(const std::string& type, const std::map<std::string, Value>& in,
-             nlohmann::ordered_json params = nlohmann::ordered_json::object()) {
-  BlockHarness h(type, std::move(params));
-  EXPECT_TRUE(h.ok()) << format_diagnostics(h.diagnostics());
-  return h.fire(in);
-}
-
 bool compare(const std::string& op, double a, double b) {
   return flag(once("logic.compare", {{"a", a}, {"b", b}}, {{"op", op}}), "out");
 }

@@ -16,14 +16,6 @@ using namespace formica::testing;
 constexpr double kPi = std::numbers::pi;
 constexpr double kEps = 1e-12;
 
-// One wave through a fresh block.
-Outputs once(const std::string& type, const std::map<std::string, Value>& in,
-             nlohmann::ordered_json params = nlohmann::ordered_json::object()) {
-  BlockHarness h(type, std::move(params));
-  EXPECT_TRUE(h.ok()) << format_diagnostics(h.diagnostics());
-  return h.fire(in);
-}
-
 // The fault a fresh block raises for these inputs ("" if none), checking it emitted nothing.
 std::string fault_of(const std::string& type, const std::map<std::string, Value>& in) {
   BlockHarness h(type);
