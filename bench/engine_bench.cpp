@@ -39,8 +39,8 @@ std::string chain_diagram(int n) {
     << "\"inputs\": {\"x\": {\"type\": \"number\"}},\n"
     << "\"outputs\": {\"y\": {\"type\": \"number\"}},\n\"blocks\": [\n";
   for (int i = 0; i < n; ++i) {
-    s << (i ? ",\n" : "") << "{\"id\": \"b" << i << "\", \"type\": \"math." << (i % 2 ? "sub" : "add")
-      << "\", \"doc\": \"link " << i << " of the chain\"}";
+    s << (i ? ",\n" : "") << "{\"id\": \"b" << i << "\", \"type\": \"math."
+      << (i % 2 ? "sub" : "add") << "\", \"doc\": \"link " << i << " of the chain\"}";
   }
   s << "],\n\"wires\": [\n";
   for (int i = 0; i < n; ++i) {
@@ -52,7 +52,8 @@ std::string chain_diagram(int n) {
     s << ",\n{\"from\": \"inputs.x\", \"to\": \"b" << i << ".b\"}";
   }
   s << ",\n{\"from\": \"b" << n - 1 << ".out\", \"to\": \"outputs.y\"}\n],\n\"view\": {";
-  for (int i = 0; i < n; ++i) s << (i ? ", " : "") << "\"b" << i << "\": [" << 40 * (i % 25) << ", " << 60 * (i / 25) << "]";
+  for (int i = 0; i < n; ++i)
+    s << (i ? ", " : "") << "\"b" << i << "\": [" << 40 * (i % 25) << ", " << 60 * (i / 25) << "]";
   s << "}}\n";
   return s.str();
 }
@@ -64,20 +65,23 @@ void run_waves(benchmark::State& state, const std::shared_ptr<const Schedule>& s
   Runtime runtime;
   InstanceId id = runtime.add(schedule, "main");
   double last = 0;
-  runtime.on_output([&](InstanceId, const std::string&, Instant, const Value& v) { last = v.as_number(); });
+  runtime.on_output(
+      [&](InstanceId, const std::string&, Instant, const Value& v) { last = v.as_number(); });
   runtime.start();
+  // A host resolves its inputs once, as the scenario runner resolves its channels.
+  auto input = static_cast<uint32_t>(schedule->find_input("x"));
   Time t = 0;
   double x = 0.5;
   for (auto _ : state) {
     t += kMillisecond;
-    runtime.post_input(id, "x", t, Value(x));
+    runtime.post(id, input, t, Value(x));
     runtime.step();
     x = x < 2.0 ? x + 0.25 : 0.5;
   }
   benchmark::DoNotOptimize(last);
-  state.counters["ns_per_firing"] = benchmark::Counter(
-      static_cast<double>(state.iterations()) * firings_per_wave,
-      benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+  state.counters["ns_per_firing"] =
+      benchmark::Counter(static_cast<double>(state.iterations()) * firings_per_wave,
+                         benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
 }
 
 void BM_Chain1000Wave(benchmark::State& state) {
@@ -181,7 +185,9 @@ void BM_Law20HandWritten(benchmark::State& state) {
 BENCHMARK(BM_Law20HandWritten);
 
 // 20 additions and subtractions: the cheapest arithmetic, so the engine's overhead shows.
-std::string add20() { return chain_diagram(20); }
+std::string add20() {
+  return chain_diagram(20);
+}
 
 void BM_Add20Diagram(benchmark::State& state) {
   static auto schedule = compile_text(add20());

@@ -50,9 +50,13 @@ inline bool all_finite(std::initializer_list<double> values) {
 
 /// Emits a number if it is finite; otherwise raises `code` (the inputs were finite, so the
 /// computation overflowed) and emits nothing.
+[[gnu::cold, gnu::noinline]] inline void result_not_finite(FireContext& c, double v,
+                                                           std::string_view code) {
+  c.fault(code, "result is not finite (" + Value(v).str() + ")");
+}
 inline bool emit_finite(FireContext& c, int output, double v, std::string_view code) {
-  if (!std::isfinite(v)) {
-    c.fault(code, "result is not finite (" + Value(v).str() + ")");
+  if (!std::isfinite(v)) [[unlikely]] {
+    result_not_finite(c, v, code);
     return false;
   }
   c.emit_number(output, v);

@@ -6,6 +6,7 @@
 // so NaN and infinity never travel on a wire.
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numbers>
 
 #include "blocks/block_util.h"
@@ -25,6 +26,8 @@ constexpr std::string_view kNonFinite = "math.non_finite";
 constexpr std::string_view kDomain = "math.domain";
 constexpr std::string_view kDivZero = "math.div_zero";
 constexpr std::string_view kOverflow = "math.overflow";
+// What a kernel returns where its block has no result (BlockInfo::on_number).
+constexpr double kNoResult = std::numeric_limits<double>::quiet_NaN();
 
 bool ready(FireContext& c) {
   return inputs_finite(c, kNonFinite);
@@ -39,94 +42,83 @@ std::string str(double v) {
   return Value(v).str();
 }
 
-// Shapes shared by many blocks; each block still has exactly one descriptor below.
+// The fault of a block whose inputs were finite but whose result is not: it overflowed.
+void overflow(FireContext& c, double result) {
+  c.fault(kOverflow, "result is not finite (" + str(result) + ")");
+}
+
+// Shapes shared by many blocks; each block still has exactly one descriptor below. Blocks
+// that are their arithmetic give it as a kernel (BlockInfo::on_number), which the engine
+// fuses with its neighbours in a wave.
 BlockInfo unary(std::string type, std::string doc, std::string x_doc, std::string out_doc,
-                FireFn fire) {
+                NumberKernel kernel, ExplainFn explain = overflow) {
   return BlockInfo(std::move(type), std::move(doc))
       .category("math")
       .input("x", Type::number(), std::move(x_doc))
       .output("out", Type::number(), std::move(out_doc))
-      .on_fire(fire);
+      .on_number(kernel, explain);
 }
 
 BlockInfo binary(std::string type, std::string doc, std::string a_doc, std::string b_doc,
-                 std::string out_doc, FireFn fire) {
+                 std::string out_doc, NumberKernel kernel, ExplainFn explain = overflow) {
   return BlockInfo(std::move(type), std::move(doc))
       .category("math")
       .input("a", Type::number(), std::move(a_doc))
       .input("b", Type::number(), std::move(b_doc))
       .output("out", Type::number(), std::move(out_doc))
-      .on_fire(fire);
+      .on_number(kernel, explain);
 }
 
 // Arithmetic ----------------------------------------------------------------------------
 
 BlockInfo add_info() {
   return binary("math.add", "Sum of two numbers: out = a + b", "first addend", "second addend",
-                "a + b", [](FireContext& c) {
-                  if (ready(c)) emit_number(c, c.num(0) + c.num(1));
-                });
+                "a + b", [](double a, double b) { return a + b; });
 }
 
 BlockInfo sub_info() {
   return binary("math.sub", "Difference: out = a - b", "minuend", "subtrahend", "a - b",
-                [](FireContext& c) {
-                  if (ready(c)) emit_number(c, c.num(0) - c.num(1));
-                });
+                [](double a, double b) { return a - b; });
 }
 
 BlockInfo mul_info() {
   return binary("math.mul", "Product: out = a * b", "first factor", "second factor", "a * b",
-                [](FireContext& c) {
-                  if (ready(c)) emit_number(c, c.num(0) * c.num(1));
-                });
+                [](double a, double b) { return a * b; });
 }
 
 BlockInfo div_info() {
-  return binary("math.div", "Quotient: out = a / b; b = 0 raises math.div_zero", "dividend",
-                "divisor, not zero", "a / b", [](FireContext& c) {
-                  if (!ready(c)) return;
-                  if (c.num(1) == 0.0) {
-                    c.fault(kDivZero, "division of " + str(c.num(0)) + " by zero");
-                    return;
-                  }
-                  emit_number(c, c.num(0) / c.num(1));
-                });
+  return binary(
+      "math.div", "Quotient: out = a / b; b = 0 raises math.div_zero", "dividend",
+      "divisor, not zero", "a / b", [](double a, double b) { return b != 0.0 ? a / b : kNoResult; },
+      [](FireContext& c, double result) {
+        if (c.num(1) != 0.0) return overflow(c, result);
+        c.fault(kDivZero, "division of " + str(c.num(0)) + " by zero");
+      });
 }
 
 BlockInfo neg_info() {
-  return unary("math.neg", "Negation: out = -x", "number", "-x", [](FireContext& c) {
-    if (ready(c)) emit_number(c, -c.num(0));
-  });
+  return unary("math.neg", "Negation: out = -x", "number", "-x",
+               [](double x, double) { return -x; });
 }
 
 BlockInfo abs_info() {
-  return unary("math.abs", "Absolute value: out = |x|", "number", "|x|", [](FireContext& c) {
-    if (ready(c)) emit_number(c, std::abs(c.num(0)));
-  });
+  return unary("math.abs", "Absolute value: out = |x|", "number", "|x|",
+               [](double x, double) { return std::abs(x); });
 }
 
 BlockInfo sign_info() {
   return unary("math.sign", "Sign: out = -1, 0 or 1 as x is negative, zero or positive", "number",
-               "-1, 0 or 1", [](FireContext& c) {
-                 if (!ready(c)) return;
-                 double x = c.num(0);
-                 emit_number(c, x > 0 ? 1.0 : (x < 0 ? -1.0 : 0.0));
-               });
+               "-1, 0 or 1", [](double x, double) { return x > 0 ? 1.0 : (x < 0 ? -1.0 : 0.0); });
 }
 
 BlockInfo min_info() {
   return binary("math.min", "Smaller of two numbers: out = min(a, b)", "number", "number",
-                "min(a, b)", [](FireContext& c) {
-                  if (ready(c)) emit_number(c, std::min(c.num(0), c.num(1)));
-                });
+                "min(a, b)", [](double a, double b) { return std::min(a, b); });
 }
 
 BlockInfo max_info() {
   return binary("math.max", "Larger of two numbers: out = max(a, b)", "number", "number",
-                "max(a, b)", [](FireContext& c) {
-                  if (ready(c)) emit_number(c, std::max(c.num(0), c.num(1)));
-                });
+                "max(a, b)", [](double a, double b) { return std::max(a, b); });
 }
 
 struct ClampRange {
@@ -162,13 +154,19 @@ BlockInfo clamp_info() {
 // Functions -------------------------------------------------------------------------------
 
 BlockInfo sqrt_info() {
-  return unary("math.sqrt", "Square root: out = sqrt(x); x < 0 raises math.domain",
-               "number, not negative", "sqrt(x)", [](FireContext& c) {
-                 if (!ready(c)) return;
-                 double x = c.num(0);
-                 if (x < 0) return domain(c, "square root of a negative number (" + str(x) + ")");
-                 emit_number(c, std::sqrt(x));
-               });
+  return unary(
+      "math.sqrt", "Square root: out = sqrt(x); x < 0 raises math.domain", "number, not negative",
+      "sqrt(x)", [](double x, double) { return x >= 0 ? std::sqrt(x) : kNoResult; },
+      [](FireContext& c, double result) {
+        double x = c.num(0);
+        if (x >= 0) return overflow(c, result);
+        domain(c, "square root of a negative number (" + str(x) + ")");
+      });
+}
+
+// A negative base needs an integer exponent; zero has no negative powers.
+bool pow_defined(double a, double b) {
+  return !(a < 0 && b != std::trunc(b)) && !(a == 0 && b < 0);
 }
 
 BlockInfo pow_info() {
@@ -176,71 +174,66 @@ BlockInfo pow_info() {
       "math.pow",
       "Power: out = a^b. A negative base needs an integer exponent (math.domain); zero to a "
       "negative power raises math.div_zero",
-      "base", "exponent", "a^b", [](FireContext& c) {
-        if (!ready(c)) return;
+      "base", "exponent", "a^b",
+      [](double a, double b) { return pow_defined(a, b) ? std::pow(a, b) : kNoResult; },
+      [](FireContext& c, double result) {
         double a = c.num(0);
         double b = c.num(1);
-        if (a < 0 && b != std::trunc(b)) {
+        if (pow_defined(a, b)) return overflow(c, result);
+        if (a < 0)
           return domain(c, "negative base " + str(a) + " to the non-integer power " + str(b));
-        }
-        if (a == 0 && b < 0) {
-          c.fault(kDivZero, "zero to the negative power " + str(b));
-          return;
-        }
-        emit_number(c, std::pow(a, b));
+        c.fault(kDivZero, "zero to the negative power " + str(b));
       });
 }
 
 BlockInfo hypot_info() {
   return binary("math.hypot", "Length of the hypotenuse: out = sqrt(a^2 + b^2), without overflow",
-                "first leg", "second leg", "sqrt(a^2 + b^2)", [](FireContext& c) {
-                  if (ready(c)) emit_number(c, std::hypot(c.num(0), c.num(1)));
-                });
+                "first leg", "second leg", "sqrt(a^2 + b^2)",
+                [](double a, double b) { return std::hypot(a, b); });
 }
 
 BlockInfo sin_info() {
-  return unary("math.sin", "Sine: out = sin(x)", "angle (rad)", "sin(x)", [](FireContext& c) {
-    if (ready(c)) emit_number(c, std::sin(c.num(0)));
-  });
+  return unary("math.sin", "Sine: out = sin(x)", "angle (rad)", "sin(x)",
+               [](double x, double) { return std::sin(x); });
 }
 
 BlockInfo cos_info() {
-  return unary("math.cos", "Cosine: out = cos(x)", "angle (rad)", "cos(x)", [](FireContext& c) {
-    if (ready(c)) emit_number(c, std::cos(c.num(0)));
-  });
+  return unary("math.cos", "Cosine: out = cos(x)", "angle (rad)", "cos(x)",
+               [](double x, double) { return std::cos(x); });
 }
 
 BlockInfo tan_info() {
-  return unary("math.tan", "Tangent: out = tan(x)", "angle (rad)", "tan(x)", [](FireContext& c) {
-    if (ready(c)) emit_number(c, std::tan(c.num(0)));
-  });
+  return unary("math.tan", "Tangent: out = tan(x)", "angle (rad)", "tan(x)",
+               [](double x, double) { return std::tan(x); });
 }
 
 BlockInfo asin_info() {
-  return unary("math.asin", "Arc sine: out = asin(x) in [-pi/2, pi/2]; |x| > 1 raises math.domain",
-               "number in [-1, 1]", "angle (rad)", [](FireContext& c) {
-                 if (!ready(c)) return;
-                 double x = c.num(0);
-                 if (std::abs(x) > 1) return domain(c, "asin of " + str(x) + ", outside [-1, 1]");
-                 emit_number(c, std::asin(x));
-               });
+  return unary(
+      "math.asin", "Arc sine: out = asin(x) in [-pi/2, pi/2]; |x| > 1 raises math.domain",
+      "number in [-1, 1]", "angle (rad)",
+      [](double x, double) { return std::abs(x) <= 1 ? std::asin(x) : kNoResult; },
+      [](FireContext& c, double result) {
+        double x = c.num(0);
+        if (std::abs(x) <= 1) return overflow(c, result);
+        domain(c, "asin of " + str(x) + ", outside [-1, 1]");
+      });
 }
 
 BlockInfo acos_info() {
-  return unary("math.acos", "Arc cosine: out = acos(x) in [0, pi]; |x| > 1 raises math.domain",
-               "number in [-1, 1]", "angle (rad)", [](FireContext& c) {
-                 if (!ready(c)) return;
-                 double x = c.num(0);
-                 if (std::abs(x) > 1) return domain(c, "acos of " + str(x) + ", outside [-1, 1]");
-                 emit_number(c, std::acos(x));
-               });
+  return unary(
+      "math.acos", "Arc cosine: out = acos(x) in [0, pi]; |x| > 1 raises math.domain",
+      "number in [-1, 1]", "angle (rad)",
+      [](double x, double) { return std::abs(x) <= 1 ? std::acos(x) : kNoResult; },
+      [](FireContext& c, double result) {
+        double x = c.num(0);
+        if (std::abs(x) <= 1) return overflow(c, result);
+        domain(c, "acos of " + str(x) + ", outside [-1, 1]");
+      });
 }
 
 BlockInfo atan_info() {
   return unary("math.atan", "Arc tangent: out = atan(x) in (-pi/2, pi/2)", "number", "angle (rad)",
-               [](FireContext& c) {
-                 if (ready(c)) emit_number(c, std::atan(c.num(0)));
-               });
+               [](double x, double) { return std::atan(x); });
 }
 
 BlockInfo atan2_info() {
@@ -252,34 +245,27 @@ BlockInfo atan2_info() {
       .input("y", Type::number(), "ordinate")
       .input("x", Type::number(), "abscissa")
       .output("out", Type::number(), "angle (rad)")
-      .on_fire([](FireContext& c) {
-        if (!ready(c)) return;
-        double y = c.num(0);
-        double x = c.num(1);
-        if (x == 0 && y == 0) return domain(c, "atan2(0, 0) is undefined");
-        emit_number(c, std::atan2(y, x));
-      });
+      .on_number([](double y, double x) { return x != 0 || y != 0 ? std::atan2(y, x) : kNoResult; },
+                 [](FireContext& c, double result) {
+                   if (c.num(0) != 0 || c.num(1) != 0) return overflow(c, result);
+                   domain(c, "atan2(0, 0) is undefined");
+                 });
 }
 
 BlockInfo wrap_angle_info() {
   return unary("math.wrap_angle", "An angle brought into (-pi, pi] by adding whole turns",
-               "angle (rad)", "the same direction, in (-pi, pi]", [](FireContext& c) {
-                 if (ready(c)) emit_number(c, geo::wrap_angle(c.num(0)));
-               });
+               "angle (rad)", "the same direction, in (-pi, pi]",
+               [](double x, double) { return geo::wrap_angle(x); });
 }
 
 BlockInfo degrees_info() {
   return unary("math.degrees", "Radians to degrees: out = x * 180 / pi", "angle (rad)",
-               "angle (deg)", [](FireContext& c) {
-                 if (ready(c)) emit_number(c, c.num(0) * (180.0 / std::numbers::pi));
-               });
+               "angle (deg)", [](double x, double) { return x * (180.0 / std::numbers::pi); });
 }
 
 BlockInfo radians_info() {
   return unary("math.radians", "Degrees to radians: out = x * pi / 180", "angle (deg)",
-               "angle (rad)", [](FireContext& c) {
-                 if (ready(c)) emit_number(c, c.num(0) * (std::numbers::pi / 180.0));
-               });
+               "angle (rad)", [](double x, double) { return x * (std::numbers::pi / 180.0); });
 }
 
 // Vectors and poses -------------------------------------------------------------------------

@@ -57,6 +57,13 @@ using EventFn = void (*)(FireContext&, const Value& payload, uint64_t tag);
 /// Compile-time checks and typing, called once per block in topological order. Returns
 /// false after reporting an error through the context.
 using SetupFn = bool (*)(SetupContext&);
+/// The arithmetic of a block whose whole behaviour is one number computed from at most two
+/// numbers (a unary block gets its input twice). A result that is not finite (NaN where the
+/// block has no result, such as the square root of a negative number) means that the block
+/// emits nothing and raises a fault.
+using NumberKernel = double (*)(double a, double b);
+/// Raises the fault of a kernel block whose result was not finite.
+using ExplainFn = void (*)(FireContext&, double result);
 /// Ports that depend on parameters (Join's inputs, Switch's cases).
 using PortsFn = void (*)(PortsContext&);
 
@@ -90,8 +97,8 @@ class BlockInfo {
   }
   /// A parameter with a default; pass Value() as the default to make it required.
   BlockInfo& param(std::string name, Type t, Value def, std::string unit, std::string param_doc) {
-    params.push_back({std::move(name), std::move(t), std::move(def), std::move(unit),
-                      std::move(param_doc)});
+    params.push_back(
+        {std::move(name), std::move(t), std::move(def), std::move(unit), std::move(param_doc)});
     return *this;
   }
   /// Range of the last parameter added (numeric parameters only).
@@ -125,6 +132,16 @@ class BlockInfo {
   }
   BlockInfo& on_fire(FireFn f) {
     fire = f;
+    return *this;
+  }
+  /// A block that is its arithmetic: it fires through `kernel` and raises `explain`'s fault
+  /// when there is no finite result. The engine runs runs of such blocks in a wave without
+  /// a call per block (docs/semantics.md, "Fused arithmetic"); `fire` is made from the two,
+  /// so both ways give the same result.
+  BlockInfo& on_number(NumberKernel k, ExplainFn e) {
+    kernel = k;
+    explain = e;
+    fire = &fire_number_kernel;
     return *this;
   }
   BlockInfo& on_update(FireFn f) {
@@ -171,7 +188,12 @@ class BlockInfo {
   EventFn event = nullptr;
   SetupFn setup = nullptr;
   PortsFn ports = nullptr;
+  NumberKernel kernel = nullptr;
+  ExplainFn explain = nullptr;
   bool is_layout_only = false;
+
+  /// The fire function of every on_number block.
+  static void fire_number_kernel(FireContext& c);
 };
 
 /// Every block type known to a program. Registration is explicit: one line per block, in

@@ -144,6 +144,7 @@ class Compiler {
   void eliminate_aliases(const std::vector<int>& order);
   std::shared_ptr<Schedule> build(const std::vector<int>& order, const std::string& name);
   void analyse_waves(Schedule& s, const std::vector<int>& order);
+  static void fuse_runs(Schedule& s, std::vector<WaveStep>& steps);
 
   const BlockRegistry& registry_;
   Diagnostics& diags_;
@@ -1025,6 +1026,51 @@ std::shared_ptr<Schedule> Compiler::build(const std::vector<int>& sorted, const 
   return s;
 }
 
+// A block the wave may run as a bare kernel: its arithmetic is all it does, and every input
+// arrives by a same-wave wire.
+static bool fusable(const Schedule& s, const CompiledBlock& cb) {
+  if (!cb.info->kernel || cb.fire != cb.info->fire || cb.rule != FireRule::All) return false;
+  if (cb.info->update || cb.info->event || cb.info->state_ops.size > 0) return false;
+  if (cb.in_count < 1 || cb.in_count > 2 || cb.out_count < 1) return false;
+  for (uint32_t k = cb.in_begin; k < cb.in_begin + cb.in_count; ++k) {
+    if (s.input_slots[k] == kNoSlot || s.input_deferred[k]) return false;
+  }
+  return true;
+}
+
+void Compiler::fuse_runs(Schedule& s, std::vector<WaveStep>& steps) {
+  // Stamps: the run a block belongs to, and the run that already takes a slot from outside.
+  std::vector<uint32_t> member_of(s.blocks.size(), kNoSlot);
+  std::vector<uint32_t> taken_by(s.slot_count, kNoSlot);
+  size_t i = 0;
+  while (i < steps.size()) {
+    if (!fusable(s, s.blocks[steps[i].block])) {
+      ++i;
+      continue;
+    }
+    const auto id = static_cast<uint32_t>(s.runs.size());
+    KernelRun run;
+    run.first_kernel = static_cast<uint32_t>(s.kernel_steps.size());
+    run.inputs_begin = static_cast<uint32_t>(s.run_inputs.size());
+    size_t first = i;
+    for (; i < steps.size() && fusable(s, s.blocks[steps[i].block]); ++i) {
+      const CompiledBlock& cb = s.blocks[steps[i].block];
+      const uint32_t* in = s.input_slots.data() + cb.in_begin;
+      for (uint32_t k = 0; k < cb.in_count; ++k) {
+        if (member_of[s.slot_block[in[k]]] == id || taken_by[in[k]] == id) continue;
+        taken_by[in[k]] = id;
+        s.run_inputs.push_back(in[k]);
+      }
+      s.kernel_steps.push_back({cb.info->kernel, in[0], in[cb.in_count - 1], cb.out_begin});
+      member_of[steps[i].block] = id;
+    }
+    run.length = static_cast<uint32_t>(i - first);
+    run.inputs_count = static_cast<uint32_t>(s.run_inputs.size() - run.inputs_begin);
+    steps[first].run = id;
+    s.runs.push_back(run);
+  }
+}
+
 void Compiler::analyse_waves(Schedule& s, const std::vector<int>& order) {
   size_t n = s.blocks.size();
   // Consumers of each block: (block, deferred?).
@@ -1085,7 +1131,15 @@ void Compiler::analyse_waves(Schedule& s, const std::vector<int>& order) {
     for (uint32_t b : wave) {
       if (s.blocks[b].info->update) updates.push_back(b);
     }
-    s.waves[src] = std::move(wave);
+    // Only blocks reached along same-wave wires can fire; a block reached by deferred wires
+    // alone takes part in the second phase only.
+    for (uint32_t b : wave) {
+      const CompiledBlock& cb = s.blocks[b];
+      if (cb.fire && immediate[b]) {
+        s.waves[src].push_back({cb.fire, b, cb.ready_begin, cb.ready_count, cb.rule});
+      }
+    }
+    fuse_runs(s, s.waves[src]);
     s.updates[src] = std::move(updates);
   }
   for (auto& list : sources_of) {

@@ -55,43 +55,62 @@ struct InstanceState {
 class FireContext {
  public:
   FireContext(InstanceState& inst, uint32_t block)
-      : inst_(inst), block_(inst.schedule->blocks[block]), index_(block) {}
+      : inst_(&inst),
+        slots_(inst.slots.data()),
+        present_(inst.present.data()),
+        input_slots_(inst.schedule->input_slots.data()),
+        epoch_(inst.epoch) {
+    rebind(block);
+  }
 
   // Inputs -------------------------------------------------------------------------------
-  int input_count() const { return block_.in_count; }
+  int input_count() const { return block_->in_count; }
   bool connected(int i) const { return slot(i) != kNoSlot; }
   /// Present in this wave (a connected input whose producer emitted).
   bool has(int i) const {
     uint32_t s = slot(i);
-    return s != kNoSlot && inst_.present[s] == inst_.epoch;
+    return s != kNoSlot && present_[s] == epoch_;
   }
-  const Value& in(int i) const { return inst_.slots[slot(i)]; }
+  const Value& in(int i) const { return slots_[slot(i)]; }
   double num(int i) const { return in(i).as_number(); }
 
   // Outputs ------------------------------------------------------------------------------
   /// Sends a value on output o. The engine guarantees that no NaN or infinity travels on a
   /// wire: a non-finite number (or a record or list holding one) is not sent, and the block
   /// raises the fault "value.non_finite" instead.
-  void emit(int o, Value v) {
-    if (!v.finite()) {
+  void emit(int o, Value&& v) {
+    if (!v.finite()) [[unlikely]] {
       non_finite(o, v);
       return;
     }
-    uint32_t s = block_.out_begin + static_cast<uint32_t>(o);
-    inst_.slots[s] = std::move(v);
-    inst_.present[s] = inst_.epoch;
-    if (inst_.trace) trace_emit(o);
+    uint32_t s = block_->out_begin + static_cast<uint32_t>(o);
+    slots_[s] = std::move(v);
+    present_[s] = epoch_;
+    if (inst_->trace) [[unlikely]]
+      trace_emit(o);
+  }
+  void emit(int o, const Value& v) {
+    if (!v.finite()) [[unlikely]] {
+      non_finite(o, v);
+      return;
+    }
+    uint32_t s = block_->out_begin + static_cast<uint32_t>(o);
+    slots_[s] = v;
+    present_[s] = epoch_;
+    if (inst_->trace) [[unlikely]]
+      trace_emit(o);
   }
   /// emit() for a number, without building a Value first.
   void emit_number(int o, double d) {
-    if (!std::isfinite(d)) {
+    if (!std::isfinite(d)) [[unlikely]] {
       non_finite(o, Value(d));
       return;
     }
-    uint32_t s = block_.out_begin + static_cast<uint32_t>(o);
-    inst_.slots[s].set_number(d);
-    inst_.present[s] = inst_.epoch;
-    if (inst_.trace) trace_emit(o);
+    uint32_t s = block_->out_begin + static_cast<uint32_t>(o);
+    slots_[s].set_number(d);
+    present_[s] = epoch_;
+    if (inst_->trace) [[unlikely]]
+      trace_emit(o);
   }
   bool output_used(int o) const;
   /// Raises a fault: emitted on the block's `error` output if that is wired, otherwise
@@ -99,22 +118,22 @@ class FireContext {
   void fault(std::string_view code, std::string message);
 
   // Parameters, configuration, state ---------------------------------------------------
-  const Value& param(int i) const { return inst_.schedule->params[block_.param_begin + i]; }
+  const Value& param(int i) const { return inst_->schedule->params[block_->param_begin + i]; }
   double num_param(int i) const { return param(i).as_number(); }
   template <class T>
   const T& config() const {
-    return *static_cast<const T*>(block_.config);
+    return *static_cast<const T*>(block_->config);
   }
   template <class T>
   T& state() {
-    return *reinterpret_cast<T*>(inst_.state + block_.state_offset);
+    return *reinterpret_cast<T*>(inst_->state + block_->state_offset);
   }
   /// Variables of the diagram the block belongs to, as of the start of the wave.
-  const Value* variables() const { return inst_.variables.data() + block_.var_base; }
-  Value& variable_for_update(uint32_t global_index) { return inst_.variables[global_index]; }
+  const Value* variables() const { return inst_->variables.data() + block_->var_base; }
+  Value& variable_for_update(uint32_t global_index) { return inst_->variables[global_index]; }
 
   // Time and events --------------------------------------------------------------------
-  Instant now() const { return inst_.now; }
+  Instant now() const { return inst_->now; }
   /// A future event at this block (its `event` function runs and starts a wave). A zero
   /// delay means the next microstep of the same instant.
   void schedule(Time delay, Value payload = {}, uint64_t tag = 0);
@@ -123,21 +142,35 @@ class FireContext {
   /// Sends a value out of the root diagram's output (flow.output boundary blocks).
   void forward_output(const Value& v);
 
-  ServiceHub* services() const { return inst_.services; }
-  uint64_t seed() const { return inst_.seed; }
+  ServiceHub* services() const { return inst_->services; }
+  uint64_t seed() const { return inst_->seed; }
   const std::string& path() const;
-  const std::string& instance_name() const { return inst_.name; }
+  const std::string& instance_name() const { return inst_->name; }
   uint32_t block_index() const { return index_; }
-  InstanceState& instance() { return inst_; }
+  const BlockInfo& info() const { return *block_->info; }
+  InstanceState& instance() { return *inst_; }
 
  private:
-  uint32_t slot(int i) const { return inst_.schedule->input_slots[block_.in_begin + i]; }
+  friend class Runtime;
+  // The wave loop makes one context per wave and moves it from block to block: everything
+  // but the block is the same for the whole wave.
+  void rebind(uint32_t block) {
+    block_ = &inst_->schedule->blocks[block];
+    index_ = block;
+    inputs_ = input_slots_ + block_->in_begin;
+  }
+  uint32_t slot(int i) const { return inputs_[i]; }
   void trace_emit(int o);
   void non_finite(int o, const Value& v);
 
-  InstanceState& inst_;
-  const CompiledBlock& block_;
-  uint32_t index_;
+  InstanceState* inst_;
+  Value* slots_;
+  uint32_t* present_;
+  const uint32_t* input_slots_;
+  uint32_t epoch_;
+  uint32_t index_ = 0;
+  const CompiledBlock* block_ = nullptr;
+  const uint32_t* inputs_ = nullptr;  // this block's input slots
 };
 
 }  // namespace formica

@@ -2,10 +2,9 @@
 // reported with file:line:column, and loading goes on past errors to find the rest.
 #pragma once
 
+#include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
-
-#include <nlohmann/json.hpp>
 
 #include "engine/diagnostics.h"
 #include "engine/diagram_spec.h"

@@ -10,49 +10,66 @@ namespace formica {
 // FireContext functions that need the runtime --------------------------------------------
 
 bool FireContext::output_used(int o) const {
-  return inst_.schedule->meta[index_].output_used[static_cast<size_t>(o)];
+  return inst_->schedule->meta[index_].output_used[static_cast<size_t>(o)];
 }
 
-const std::string& FireContext::path() const { return inst_.schedule->meta[index_].path; }
+const std::string& FireContext::path() const {
+  return inst_->schedule->meta[index_].path;
+}
 
 void FireContext::trace_emit(int o) {
-  const auto& meta = inst_.schedule->meta[index_];
-  inst_.trace->record(TraceRecord{inst_.wave, inst_.now, inst_.name, meta.path,
-                                  meta.outputs[static_cast<size_t>(o)].name,
-                                  inst_.slots[block_.out_begin + static_cast<uint32_t>(o)]});
+  const auto& meta = inst_->schedule->meta[index_];
+  inst_->trace->record(TraceRecord{inst_->wave, inst_->now, inst_->name, meta.path,
+                                   meta.outputs[static_cast<size_t>(o)].name,
+                                   inst_->slots[block_->out_begin + static_cast<uint32_t>(o)]});
 }
 
 void FireContext::fault(std::string_view code, std::string message) {
-  int error = block_.out_count - 1;  // the registry puts `error` last
-  const auto& meta = inst_.schedule->meta[index_];
-  if (error >= 0 && meta.outputs[static_cast<size_t>(error)].name == "error" && output_used(error)) {
+  int error = block_->out_count - 1;  // the registry puts `error` last
+  const auto& meta = inst_->schedule->meta[index_];
+  if (error >= 0 && meta.outputs[static_cast<size_t>(error)].name == "error" &&
+      output_used(error)) {
     emit(error, Value::record(Type::fault(), {meta.path, std::string(code), message}));
     return;
   }
-  FaultRecord f{inst_.now, meta.path, std::string(code), std::move(message)};
-  if (inst_.trace) {
+  FaultRecord f{inst_->now, meta.path, std::string(code), std::move(message)};
+  if (inst_->trace) {
     Value v = Value::record(Type::fault(), {f.block, f.code, f.message});
     static const std::string port = "error";
-    inst_.trace->record(TraceRecord{inst_.wave, inst_.now, inst_.name, meta.path, port, v});
+    inst_->trace->record(TraceRecord{inst_->wave, inst_->now, inst_->name, meta.path, port, v});
   }
-  inst_.runtime->raise_fault(inst_, f);
+  inst_->runtime->raise_fault(*inst_, f);
 }
 
 void FireContext::non_finite(int o, const Value& v) {
-  const auto& meta = inst_.schedule->meta[index_];
+  const auto& meta = inst_->schedule->meta[index_];
   fault("value.non_finite", "output '" + meta.outputs[static_cast<size_t>(o)].name +
                                 "' would carry a non-finite number (" + v.str() + ")");
 }
 
 void FireContext::schedule(Time delay, Value payload, uint64_t tag) {
-  inst_.runtime->schedule_event(inst_, index_, delay, std::move(payload), tag);
+  inst_->runtime->schedule_event(*inst_, index_, delay, std::move(payload), tag);
 }
 
 void FireContext::subscribe(std::string_view channel) {
-  inst_.runtime->subscribe(inst_, index_, channel);
+  inst_->runtime->subscribe(*inst_, index_, channel);
 }
 
-void FireContext::forward_output(const Value& v) { inst_.runtime->forward_output(inst_, index_, v); }
+void FireContext::forward_output(const Value& v) {
+  inst_->runtime->forward_output(*inst_, index_, v);
+}
+
+void BlockInfo::fire_number_kernel(FireContext& c) {
+  const BlockInfo& info = c.info();
+  double a = c.num(0);
+  double b = c.input_count() > 1 ? c.num(1) : a;
+  double out = info.kernel(a, b);
+  if (std::isfinite(out)) {
+    c.emit_number(0, out);
+  } else {
+    info.explain(c, out);
+  }
+}
 
 // Runtime --------------------------------------------------------------------------------
 
@@ -170,7 +187,8 @@ void Runtime::push(InstanceState& inst, uint32_t block, Instant at, Value payloa
 
 void Runtime::schedule_event(InstanceState& inst, uint32_t block, Time delay, Value payload,
                              uint64_t tag) {
-  Instant at = delay <= 0 ? Instant{inst.now.t, inst.now.microstep + 1} : Instant{inst.now.t + delay, 0};
+  Instant at =
+      delay <= 0 ? Instant{inst.now.t, inst.now.microstep + 1} : Instant{inst.now.t + delay, 0};
   push(inst, block, at, std::move(payload), tag);
 }
 
@@ -241,7 +259,8 @@ std::optional<Instant> Runtime::next_event() const {
 bool Runtime::step() {
   if (!started_) start();
   if (queue_.empty()) return false;
-  Event e = queue_.top();
+  // Moving out of the top is safe: pop() orders by the key fields, which a move leaves.
+  Event e = std::move(const_cast<Event&>(queue_.top()));
   queue_.pop();
   now_ = e.at;
   InstanceState& inst = *instances_[e.instance];
@@ -268,35 +287,56 @@ void Runtime::wave(InstanceState& inst, uint32_t source, const Value& payload, u
   const uint32_t epoch = inst.epoch;
   inst.wave = ++waves_;
   uint32_t* fired = fired_[inst.index].data();
-  {
-    FireContext c(inst, source);
-    s.blocks[source].info->event(c, payload, tag);
-    fired[source] = epoch;
-  }
-  const uint32_t* slots = s.input_slots.data();
-  const unsigned char* deferred = s.input_deferred.data();
+  FireContext c(inst, source);
+  s.blocks[source].info->event(c, payload, tag);
+  fired[source] = epoch;
   const uint32_t* ready_slots = s.ready_slots.data();
-  const uint32_t* present = inst.present.data();
-  for (uint32_t b : s.waves[source]) {
-    const CompiledBlock& cb = s.blocks[b];
-    if (!cb.fire) continue;
-    // ready_slots lists the connected same-wave inputs only, so the firing rule is one
-    // tight loop (a block in a wave list has at least one).
-    const uint32_t* k = ready_slots + cb.ready_begin;
-    const uint32_t* end = k + cb.ready_count;
-    bool ready;
-    if (cb.rule == FireRule::All) {
+  uint32_t* present = inst.present.data();
+  Value* values = inst.slots.data();
+  // A trace records every emit, so a traced wave takes the ordinary path only.
+  const bool fuse = inst.trace == nullptr;
+  const WaveStep* step = s.waves[source].data();
+  const WaveStep* const last = step + s.waves[source].size();
+  while (step != last) {
+    if (step->run != kNoSlot && fuse) {
+      const KernelRun& run = s.runs[step->run];
+      const uint32_t* k = s.run_inputs.data() + run.inputs_begin;
+      const uint32_t* end = k + run.inputs_count;
       while (k != end && present[*k] == epoch) ++k;
-      ready = k == end && cb.ready_count > 0;
+      if (k == end) {
+        const KernelStep* op = s.kernel_steps.data() + run.first_kernel;
+        const WaveStep* run_end = step + run.length;
+        for (; step != run_end; ++step, ++op) {
+          double out = op->kernel(values[op->a].as_number(), values[op->b].as_number());
+          if (!std::isfinite(out)) [[unlikely]]
+            break;  // the ordinary path raises the fault
+          values[op->out].set_number(out);
+          present[op->out] = epoch;
+        }
+        if (step == run_end) continue;
+      }
+    }
+    // ready_slots lists the connected same-wave inputs only, so the firing rule is one
+    // tight loop.
+    const uint32_t* k = ready_slots + step->ready_begin;
+    const uint32_t* end = k + step->ready_count;
+    bool ready;
+    if (step->rule == FireRule::All) {
+      while (k != end && present[*k] == epoch) ++k;
+      ready = k == end;
     } else {
       while (k != end && present[*k] != epoch) ++k;
       ready = k != end;
     }
-    if (!ready) continue;
-    FireContext c(inst, b);
-    cb.fire(c);
-    fired[b] = epoch;
+    if (ready) {
+      c.rebind(step->block);
+      step->fire(c);
+      fired[step->block] = epoch;
+    }
+    ++step;
   }
+  const uint32_t* slots = s.input_slots.data();
+  const unsigned char* deferred = s.input_deferred.data();
   // Second phase: state written at the end of the wave, so order never leaks into results.
   for (uint32_t b : s.updates[source]) {
     const CompiledBlock& cb = s.blocks[b];
@@ -310,7 +350,7 @@ void Runtime::wave(InstanceState& inst, uint32_t source, const Value& payload, u
       }
     }
     if (!run) continue;
-    FireContext c(inst, b);
+    c.rebind(b);
     cb.info->update(c);
   }
 }

@@ -33,7 +33,8 @@ class Runtime {
   /// microstep. Returns false if either port does not exist.
   bool connect(InstanceId from, std::string_view output, InstanceId to, std::string_view input);
   /// Called for every message leaving a root output.
-  using OutputFn = std::function<void(InstanceId, const std::string& output, Instant, const Value&)>;
+  using OutputFn =
+      std::function<void(InstanceId, const std::string& output, Instant, const Value&)>;
   void on_output(OutputFn fn) { on_output_ = std::move(fn); }
   using FaultFn = std::function<void(InstanceId, const FaultRecord&)>;
   void on_fault(FaultFn fn) { on_fault_ = std::move(fn); }

@@ -32,9 +32,38 @@ struct CompiledBlock {
   const void* config = nullptr;
 };
 
+/// One block of a wave, with what the wave loop needs to decide whether it fires. The
+/// steps of one source are contiguous, so a wave reads its list front to back.
+struct WaveStep {
+  FireFn fire = nullptr;
+  uint32_t block = 0;
+  uint32_t ready_begin = 0;  // into Schedule::ready_slots
+  uint16_t ready_count = 0;  // at least one: a block in a wave is reached by a wire
+  FireRule rule = FireRule::All;
+  uint32_t run = kNoSlot;  // first step of a fused run: index into Schedule::runs
+};
+
+/// Fused arithmetic (docs/semantics.md): consecutive steps of a wave whose blocks are all
+/// on_number blocks with every input wired. When every input the run takes from outside is
+/// present, each of its blocks fires, so the wave computes the run kernel after kernel with
+/// no firing-rule check and no call through a FireContext. Anything else (an input missing,
+/// a kernel without a finite result, tracing) takes the ordinary path, block by block.
+struct KernelStep {
+  NumberKernel kernel = nullptr;
+  uint32_t a = 0;  // input slots; a unary block reads a twice
+  uint32_t b = 0;
+  uint32_t out = 0;  // slot of output 0
+};
+struct KernelRun {
+  uint32_t length = 0;        // steps, and kernel steps from first_kernel
+  uint32_t first_kernel = 0;  // into Schedule::kernel_steps
+  uint32_t inputs_begin = 0;  // into Schedule::run_inputs: slots produced outside the run
+  uint32_t inputs_count = 0;
+};
+
 /// Everything about a block that the wave loop does not need.
 struct BlockMeta {
-  std::string path;  // "formation/follower/target"
+  std::string path;               // "formation/follower/target"
   std::vector<PortInfo> inputs;   // static ports, then dynamic ones
   std::vector<PortInfo> outputs;  // types resolved at compile time
   std::vector<bool> output_used;  // some input reads this output
@@ -52,15 +81,19 @@ struct Schedule {
   std::vector<BlockMeta> meta;        // parallel to blocks
   std::vector<uint32_t> input_slots;  // per block input: the producing output's slot, or kNoSlot
   std::vector<unsigned char> input_deferred;  // parallel to input_slots
-  std::vector<uint32_t> ready_slots;  // per block: slots of its connected same-wave inputs
-  std::vector<uint32_t> slot_block;   // per slot: the block producing it
+  std::vector<uint32_t> ready_slots;          // per block: slots of its connected same-wave inputs
+  std::vector<uint32_t> slot_block;           // per slot: the block producing it
   std::vector<Value> params;
   std::vector<VariableInfo> variables;
   size_t slot_count = 0;
   size_t state_size = 0;
   size_t state_align = alignof(std::max_align_t);
-  /// waves[b]: the blocks a wave started at block b may reach, in schedule order.
-  std::vector<std::vector<uint32_t>> waves;
+  /// waves[b]: the blocks with a fire function that a wave started at block b may reach,
+  /// in schedule order.
+  std::vector<std::vector<WaveStep>> waves;
+  std::vector<KernelRun> runs;
+  std::vector<KernelStep> kernel_steps;
+  std::vector<uint32_t> run_inputs;
   /// updates[b]: the blocks of waves[b] (and b) that have an update function.
   std::vector<std::vector<uint32_t>> updates;
   /// The root diagram's interface: boundary blocks by name.

@@ -11,8 +11,12 @@ constexpr Time kNanosecond = 1;
 constexpr Time kMillisecond = 1'000'000;
 constexpr Time kSecond = 1'000'000'000;
 
-inline Time from_seconds(double s) { return static_cast<Time>(std::llround(s * 1e9)); }
-inline double to_seconds(Time t) { return static_cast<double>(t) / 1e9; }
+inline Time from_seconds(double s) {
+  return static_cast<Time>(std::llround(s * 1e9));
+}
+inline double to_seconds(Time t) {
+  return static_cast<double>(t) / 1e9;
+}
 
 /// Superdense time: events at the same instant are ordered by microstep.
 struct Instant {

@@ -47,7 +47,7 @@ class Type {
   /// Index of a record field, or -1.
   int field_index(std::string_view name) const;
 
-  std::string str() const;  // "list<number>", "pose{x: number, z: number, heading: number}"
+  std::string str() const;        // "list<number>", "pose{x: number, z: number, heading: number}"
   std::string short_str() const;  // "pose" for named records
 
   bool operator==(const Type& other) const;

@@ -23,13 +23,13 @@ struct RecordValue {
 
 class Value {
  public:
-  Value() = default;  // "nothing": the value of a pure trigger
-  Value(bool b) : tag_(Tag::Bool) { b_ = b; }              // NOLINT(google-explicit-constructor)
-  Value(int i) : tag_(Tag::Int) { i_ = i; }                // NOLINT
-  Value(int64_t i) : tag_(Tag::Int) { i_ = i; }            // NOLINT
-  Value(double d) : tag_(Tag::Number) { d_ = d; }          // NOLINT
-  Value(const char* s) : Value(std::string(s)) {}          // NOLINT
-  Value(std::string s)                                      // NOLINT
+  Value() = default;                               // "nothing": the value of a pure trigger
+  Value(bool b) : tag_(Tag::Bool) { b_ = b; }      // NOLINT(google-explicit-constructor)
+  Value(int i) : tag_(Tag::Int) { i_ = i; }        // NOLINT
+  Value(int64_t i) : tag_(Tag::Int) { i_ = i; }    // NOLINT
+  Value(double d) : tag_(Tag::Number) { d_ = d; }  // NOLINT
+  Value(const char* s) : Value(std::string(s)) {}  // NOLINT
+  Value(std::string s)                             // NOLINT
       : tag_(Tag::String), heap_(std::make_shared<const std::string>(std::move(s))) {}
   static Value list(ValueList items) {
     Value v;
