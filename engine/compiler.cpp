@@ -56,6 +56,10 @@ std::string canonical_key(const std::string& path) {
   return ec ? path : canonical.lexically_normal().string();
 }
 
+std::string wire_text(const WireSpec& w) {
+  return w.from.block + "." + w.from.port + " -> " + w.to.block + "." + w.to.port;
+}
+
 }  // namespace
 
 struct CompileNode {
@@ -63,19 +67,23 @@ struct CompileNode {
   struct Source {
     int node = -1;
     int port = -1;
-    SourceLoc loc;     // the wire's "to" end
-    std::string wire;  // "a.out -> b.in" for messages
+    SourceRef loc;                   // the wire's "to" end
+    const WireSpec* wire = nullptr;  // the wire as written, or null for a flow.notify's own
+    std::string implicit_wire;       // that one's text, "done -> outputs.done"
+
+    // "a.out -> b.in", for messages: made only when one is.
+    std::string wire_text() const { return wire ? formica::wire_text(*wire) : implicit_wire; }
   };
 
   const BlockInfo* info = nullptr;
   Role role = Role::Block;
   std::string path;
   std::string type_name;  // as written (a block type or a sub-diagram's)
-  SourceLoc loc;
+  SourceRef loc;
   int level = 0;
   std::vector<Value> params;
   std::vector<bool> given;
-  std::vector<SourceLoc> param_locs;
+  std::vector<SourceRef> param_locs;
   std::vector<PortInfo> inputs;
   std::vector<PortInfo> outputs;
   std::vector<Source> in_from;  // per input
@@ -127,15 +135,15 @@ class Compiler {
                                      std::vector<bool>& used, const std::string& block_path);
   bool check_param_value(Value& v, const Type& type, const ParamInfo* range,
                          const std::string& name, const std::string& block_id,
-                         const std::string& block_path, const SourceLoc& loc);
+                         const std::string& block_path, const SourceRef& loc);
   const DiagramSpec* load_sub(const std::string& path);
   std::string find_sub_file(const std::string& type, const std::string& from_file) const;
   int add_node(CompileNode n) {
     nodes_.push_back(std::move(n));
     return static_cast<int>(nodes_.size()) - 1;
   }
-  void connect(int from_node, int from_port, int to_node, int to_port, const SourceLoc& loc,
-               const std::string& wire_text);
+  void connect(int from_node, int from_port, int to_node, int to_port, const SourceRef& loc,
+               const WireSpec* wire, std::string implicit_wire = {});
 
   bool sort(std::vector<int>& order);
   void report_cycle(const std::vector<int>& remaining);
@@ -191,7 +199,7 @@ void PortsContext::add_output(std::string name, Type t, std::string doc) {
 }
 void PortsContext::error(std::string_view code, std::string message, std::string hint,
                          const SourceLoc* at) {
-  compiler_.diags().add(code, at ? *at : node_.loc, std::move(message), std::move(hint),
+  compiler_.diags().add(code, at ? *at : node_.loc.loc(), std::move(message), std::move(hint),
                         node_.path);
 }
 
@@ -265,7 +273,7 @@ uint32_t SetupContext::variable_global(int local) const {
 }
 void SetupContext::error(std::string_view code, std::string message, std::string hint,
                          const SourceLoc* at) {
-  compiler_.diags().add(code, at ? *at : node_.loc, std::move(message), std::move(hint),
+  compiler_.diags().add(code, at ? *at : node_.loc.loc(), std::move(message), std::move(hint),
                         node_.path);
 }
 Diagnostics& SetupContext::diagnostics() {
@@ -309,7 +317,7 @@ const DiagramSpec* Compiler::load_sub(const std::string& path) {
 
 bool Compiler::check_param_value(Value& v, const Type& type, const ParamInfo* info,
                                  const std::string& name, const std::string& block_id,
-                                 const std::string& block_path, const SourceLoc& loc) {
+                                 const std::string& block_path, const SourceRef& loc) {
   if (!assignable(v.type(), type) ||
       (v.is_list() && v.as_list().empty() && type.kind() != Kind::List)) {
     diags_.add("E031", loc,
@@ -359,18 +367,18 @@ std::optional<Value> Compiler::resolve_param(const ParamSpec& p, const DiagramSp
   return std::nullopt;
 }
 
-void Compiler::connect(int from_node, int from_port, int to_node, int to_port, const SourceLoc& loc,
-                       const std::string& wire_text) {
+void Compiler::connect(int from_node, int from_port, int to_node, int to_port, const SourceRef& loc,
+                       const WireSpec* wire, std::string implicit_wire) {
   auto& slot = nodes_[to_node].in_from[to_port];
   if (slot.node >= 0) {
     diags_.add("E024", loc,
                "input '" + nodes_[to_node].inputs[to_port].name + "' of '" + nodes_[to_node].path +
-                   "' is already wired (" + slot.wire + ")",
+                   "' is already wired (" + slot.wire_text() + ")",
                "an input takes one wire; combine streams with flow.merge or flow.join",
                nodes_[to_node].path);
     return;
   }
-  slot = {from_node, from_port, loc, wire_text};
+  slot = {from_node, from_port, loc, wire, std::move(implicit_wire)};
 }
 
 void Compiler::flatten(const DiagramSpec& spec, const std::string& prefix,
@@ -584,7 +592,8 @@ void Compiler::flatten(const DiagramSpec& spec, const std::string& prefix,
                  nodes_[index].path);
       continue;
     }
-    connect(index, 0, it->second, 0, nodes_[index].loc, nodes_[index].path + " -> outputs." + name);
+    connect(index, 0, it->second, 0, nodes_[index].loc, nullptr,
+            nodes_[index].path + " -> outputs." + name);
   }
 
   std::vector<std::string> ids;
@@ -601,7 +610,6 @@ void Compiler::flatten(const DiagramSpec& spec, const std::string& prefix,
   };
 
   for (const auto& w : spec.wires) {
-    std::string text = w.from.block + "." + w.from.port + " -> " + w.to.block + "." + w.to.port;
     // The producing end.
     int from_node = -1;
     int from_port = -1;
@@ -619,7 +627,7 @@ void Compiler::flatten(const DiagramSpec& spec, const std::string& prefix,
                  "wire into \"outputs.NAME\" instead");
     } else if (auto it = local.find(w.from.block); it == local.end()) {
       diags_.add("E020", w.from_loc,
-                 "wire " + text + " starts at unknown block '" + w.from.block + "'",
+                 "wire " + wire_text(w) + " starts at unknown block '" + w.from.block + "'",
                  did_you_mean(w.from.block, ids, "a block id"));
     } else if (it->second.failed) {
       // The block's own error is reported.
@@ -659,7 +667,7 @@ void Compiler::flatten(const DiagramSpec& spec, const std::string& prefix,
         from_port = k;
       }
     } else {
-      diags_.add("E020", w.from_loc, "wire " + text + " starts at a comment", {},
+      diags_.add("E020", w.from_loc, "wire " + wire_text(w) + " starts at a comment", {},
                  prefix + w.from.block);
     }
 
@@ -682,7 +690,8 @@ void Compiler::flatten(const DiagramSpec& spec, const std::string& prefix,
       diags_.add("E021", w.to_loc, "a wire cannot end at the diagram's inputs",
                  "wire from \"inputs.NAME\" instead");
     } else if (auto it = local.find(w.to.block); it == local.end()) {
-      diags_.add("E020", w.to_loc, "wire " + text + " ends at unknown block '" + w.to.block + "'",
+      diags_.add("E020", w.to_loc,
+                 "wire " + wire_text(w) + " ends at unknown block '" + w.to.block + "'",
                  did_you_mean(w.to.block, ids, "a block id"));
     } else if (it->second.failed) {
       // The block's own error is reported.
@@ -717,10 +726,11 @@ void Compiler::flatten(const DiagramSpec& spec, const std::string& prefix,
         to_port = k;
       }
     } else {
-      diags_.add("E020", w.to_loc, "wire " + text + " ends at a comment", {}, prefix + w.to.block);
+      diags_.add("E020", w.to_loc, "wire " + wire_text(w) + " ends at a comment", {},
+                 prefix + w.to.block);
     }
     if (from_node >= 0 && to_node >= 0) {
-      connect(from_node, from_port, to_node, to_port, w.to_loc, text);
+      connect(from_node, from_port, to_node, to_port, w.to_loc, &w);
       continue;
     }
     // The wire's error is reported: do not also warn that the input it feeds is unwired.
@@ -831,7 +841,7 @@ void Compiler::report_mismatch(const CompileNode& n, size_t k, const Type& arriv
   const auto& src = n.in_from[k];
   bool narrowing = arriving.kind() == Kind::Number && n.inputs[k].type.kind() == Kind::Int;
   diags_.add("E040", src.loc,
-             "type mismatch on wire " + src.wire + ": " + arriving.short_str() +
+             "type mismatch on wire " + src.wire_text() + ": " + arriving.short_str() +
                  " does not fit input '" + n.inputs[k].name + "' (" + n.inputs[k].type.short_str() +
                  ")",
              suggest_cast && narrowing
@@ -967,7 +977,7 @@ std::shared_ptr<Schedule> Compiler::build(const std::vector<int>& sorted, const 
   s->slot_count = slot;
   s->slot_block.resize(slot);
   for (int i : order) {
-    const CompileNode& n = nodes_[i];
+    CompileNode& n = nodes_[i];
     CompiledBlock b;
     b.info = n.info;
     b.fire = n.dead ? nullptr : n.info->fire;
@@ -1005,7 +1015,9 @@ std::shared_ptr<Schedule> Compiler::build(const std::vector<int>& sorted, const 
       b.config = n.config.get();
     }
     s->blocks.push_back(b);
-    BlockMeta meta{n.path, n.inputs, n.outputs, std::vector<bool>(n.outputs.size(), false)};
+    // The node is done with: its ports move rather than copy.
+    BlockMeta meta{n.path, std::move(n.inputs), std::move(n.outputs),
+                   std::vector<bool>(b.out_count, false)};
     s->meta.push_back(std::move(meta));
   }
   s->state_size = state;
@@ -1148,6 +1160,7 @@ std::shared_ptr<const Schedule> Compiler::run(const DiagramSpec& root,
                                               const CompileOptions& options) {
   std::vector<Value> values;
   for (const auto& d : root.params) values.push_back(d.value);
+  const SourceRef params_loc = SourceRef::fixed(options.params_loc);
   for (const auto& [name, value] : options.params) {
     bool found = false;
     for (size_t i = 0; i < root.params.size(); ++i) {
@@ -1155,7 +1168,7 @@ std::shared_ptr<const Schedule> Compiler::run(const DiagramSpec& root,
       found = true;
       Value v = value;
       if (check_param_value(v, root.params[i].type, nullptr, name, root.name, root.name,
-                            options.params_loc)) {
+                            params_loc)) {
         values[i] = v;
       }
     }

@@ -2,6 +2,8 @@
 // stable code, a position and a hint, and all of them are reported, never only the first.
 #pragma once
 
+#include <cstdint>
+#include <memory>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -16,6 +18,40 @@ struct SourceLoc {
   int line = 0;
   int column = 0;
   std::string pointer;  // JSON pointer, e.g. "/blocks/3/params/L"
+};
+
+class JsonIndex;  // engine/json_source.h
+
+/// Where a value of a parsed file is, kept until a diagnostic needs it: a handle into the
+/// file's position index, so that copying one copies no text, and file:line:column and the
+/// JSON pointer are worked out only by loc(). Made by JsonDocument::ref(); an empty one
+/// (default) is an unknown location, as SourceLoc{} is.
+///   SourceRef type = doc.ref("/blocks/3").member("type");
+///   if (unknown) diags.add("E010", type, "unknown block type 'math.ad'");
+class SourceRef {
+ public:
+  SourceRef() = default;
+  /// A location known already (one given on the command line, or made in code).
+  static SourceRef fixed(SourceLoc loc);
+
+  SourceLoc loc() const;
+  operator SourceLoc() const { return loc(); }  // NOLINT: a SourceRef is where a SourceLoc is
+
+  /// An element of the array, a member of the object here; the value must exist.
+  SourceRef element(size_t index) const;
+  SourceRef member(std::string_view key) const;
+  /// Where this member's key is written rather than its value (JsonDocument::key_loc).
+  SourceRef key() const;
+
+ private:
+  friend struct JsonDocument;
+  SourceRef(std::shared_ptr<const JsonIndex> index, uint32_t node, bool key)
+      : index_(std::move(index)), node_(node), key_(key) {}
+
+  std::shared_ptr<const JsonIndex> index_;
+  std::shared_ptr<const SourceLoc> fixed_;
+  uint32_t node_ = 0;
+  bool key_ = false;
 };
 
 struct Diagnostic {

@@ -1,5 +1,6 @@
 // DiagramSpec: a diagram file as parsed, with positions, and no behaviour (stage 1 of 3:
-// parse -> DiagramSpec, compile -> Schedule, run -> instance state).
+// parse -> DiagramSpec, compile -> Schedule, run -> instance state). Positions are SourceRefs
+// into the file's position index, resolved only for the diagnostics that are made.
 #pragma once
 
 #include <map>
@@ -19,7 +20,7 @@ struct ParamSpec {
   std::string name;
   Value literal;          // when not a reference
   std::string reference;  // "L" for "$L"
-  SourceLoc loc;
+  SourceRef loc;
   bool is_reference() const { return !reference.empty(); }
 };
 
@@ -28,8 +29,8 @@ struct BlockSpec {
   std::string type;
   std::string doc;
   std::vector<ParamSpec> params;
-  SourceLoc loc;       // the block object
-  SourceLoc type_loc;  // its "type" value
+  SourceRef loc;       // the block object
+  SourceRef type_loc;  // its "type" value
 };
 
 struct Endpoint {
@@ -40,8 +41,8 @@ struct Endpoint {
 struct WireSpec {
   Endpoint from;
   Endpoint to;
-  SourceLoc from_loc;
-  SourceLoc to_loc;
+  SourceRef from_loc;
+  SourceRef to_loc;
 };
 
 /// A declared parameter, input, output or variable of a diagram.
@@ -51,7 +52,7 @@ struct DeclSpec {
   Value value;  // default of a parameter, initial value of a variable
   std::string unit;
   std::string doc;
-  SourceLoc loc;
+  SourceRef loc;
 };
 
 struct DiagramSpec {
@@ -66,7 +67,7 @@ struct DiagramSpec {
   std::vector<BlockSpec> blocks;
   std::vector<WireSpec> wires;
   std::map<std::string, std::pair<double, double>> view;  // layout only
-  SourceLoc loc;
+  SourceRef loc;
 
   const BlockSpec* find_block(std::string_view id) const;
   const DeclSpec* find_param(std::string_view n) const;

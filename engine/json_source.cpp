@@ -9,6 +9,7 @@
 #include <cstring>
 #include <filesystem>
 #include <limits>
+#include <stdexcept>
 
 namespace formica {
 
@@ -158,12 +159,13 @@ class JsonParser {
       return std::nullopt;
     }
     doc_.file = file_;
+    index_->file_ = file_;
     // A diagram has about one value per 16 bytes; reserving that avoids most regrowth
     // without holding much more than the tree itself will.
-    doc_.nodes_.reserve(text_.size() / 16);
-    doc_.children_.reserve(text_.size() / 16);
-    doc_.by_key_.reserve(text_.size() / 16);
-    doc_.keys_.reserve(text_.size() / 8);
+    index_->nodes_.reserve(text_.size() / 16);
+    index_->children_.reserve(text_.size() / 16);
+    index_->by_key_.reserve(text_.size() / 16);
+    index_->keys_.reserve(text_.size() / 8);
     if (!parse()) return std::nullopt;
     skip_ws();
     if (pos_ < text_.size()) {
@@ -175,6 +177,7 @@ class JsonParser {
     }
     if (!duplicates_.empty()) return fail_with_duplicates();
     doc_.root = std::move(values_.back());
+    doc_.index_ = std::move(index_);
     return std::move(doc_);
   }
 
@@ -316,7 +319,7 @@ class JsonParser {
   }
 
   std::string key_text(uint32_t node) const {
-    return doc_.keys_.substr(doc_.nodes_[node].key_begin, doc_.nodes_[node].key_size);
+    return index_->keys_.substr(index_->nodes_[node].key_begin, index_->nodes_[node].key_size);
   }
 
   // The JSON pointer of the innermost open container, and, with at_value, of the member or
@@ -415,9 +418,9 @@ class JsonParser {
                             std::move(hint), false);
       }
       key.pos = here(pos_);
-      key.begin = static_cast<uint32_t>(doc_.keys_.size());
-      if (!parse_string(doc_.keys_, key.pos, false)) return false;
-      key.size = static_cast<uint32_t>(doc_.keys_.size() - key.begin);
+      key.begin = static_cast<uint32_t>(index_->keys_.size());
+      if (!parse_string(index_->keys_, key.pos, false)) return false;
+      key.size = static_cast<uint32_t>(index_->keys_.size() - key.begin);
       skip_ws();
       if (pos_ >= text_.size() || text_[pos_] != ':') {
         return syntax_error(pos_, "expected ':' after member name, found " + describe(pos_), "",
@@ -433,7 +436,7 @@ class JsonParser {
     const bool eof = pos_ >= text_.size();
     std::string hint;
     const std::string what = f.is_object ? "object" : "array";
-    const std::string opened = describe_pos(doc_.nodes_[f.node].value);
+    const std::string opened = describe_pos(index_->nodes_[f.node].value);
     if (eof) {
       hint = "the " + what + " opened at " + opened + " is never closed";
     } else if (text_[pos_] == '}' || text_[pos_] == ']') {
@@ -457,8 +460,9 @@ class JsonParser {
       return syntax_error(pos_, "expected a value, found the end of the file", "", false);
     }
     const JsonPos p = here(pos_);
-    const auto id = static_cast<uint32_t>(doc_.nodes_.size());
-    doc_.nodes_.push_back(JsonDocument::Node{p, key.pos, key.begin, key.size});
+    const auto id = static_cast<uint32_t>(index_->nodes_.size());
+    index_->nodes_.push_back(JsonIndex::Node{p, key.pos, key.begin, key.size});
+    if (!frames_.empty()) index_->nodes_.back().parent = frames_.back().node;
     if (!frames_.empty()) kids_.push_back(id);
     const char c = text_[pos_];
     switch (c) {
@@ -471,7 +475,7 @@ class JsonParser {
                "flatten the data, or split it into sub-diagrams", pointer(true));
           return false;
         }
-        doc_.nodes_.back().kind = c == '{' ? JsonDocument::Kind::Object : JsonDocument::Kind::Array;
+        index_->nodes_.back().kind = c == '{' ? JsonIndex::Kind::Object : JsonIndex::Kind::Array;
         uint32_t index = 0;
         if (!frames_.empty()) {
           index = static_cast<uint32_t>(kids_.size() - 1 - frames_.back().child_base);
@@ -737,11 +741,11 @@ class JsonParser {
     ++pos_;
     const Frame f = frames_.back();
     const size_t count = values_.size() - f.value_base;
-    auto& children = doc_.children_;
-    auto& by_key = doc_.by_key_;
+    auto& children = index_->children_;
+    auto& by_key = index_->by_key_;
     const auto first = static_cast<uint32_t>(children.size());
     {
-      JsonDocument::Node& node = doc_.nodes_[f.node];
+      JsonIndex::Node& node = index_->nodes_[f.node];
       node.first = first;
       node.count = static_cast<uint32_t>(count);
     }
@@ -755,8 +759,8 @@ class JsonParser {
       // side by side) and lookups by pointer (a binary search); ties keep file order so the
       // second of two equal keys is the one reported.
       const auto keys = [&](uint32_t ordinal) {
-        const JsonDocument::Node& m = doc_.nodes_[children[first + ordinal]];
-        return std::string_view(doc_.keys_).substr(m.key_begin, m.key_size);
+        const JsonIndex::Node& m = index_->nodes_[children[first + ordinal]];
+        return std::string_view(index_->keys_).substr(m.key_begin, m.key_size);
       };
       for (uint32_t i = 0; i < count; ++i) by_key[first + i] = i;
       const auto before = [&](uint32_t a, uint32_t b) {
@@ -806,9 +810,9 @@ class JsonParser {
   void report_duplicate(uint32_t earlier, uint32_t later) {
     const std::string key = Json(key_text(later)).dump();  // quoted and escaped
     // frames_ still holds the object, so pointer(false) is the object's own pointer.
-    duplicates_.push_back(Duplicate{doc_.nodes_[later].key, "duplicate key " + key,
+    duplicates_.push_back(Duplicate{index_->nodes_[later].key, "duplicate key " + key,
                                     "the first " + key + " is at " +
-                                        describe_pos(doc_.nodes_[earlier].key) +
+                                        describe_pos(index_->nodes_[earlier].key) +
                                         "; an object takes each key once",
                                     pointer(false) + "/" + json_pointer_escape(key_text(later))});
   }
@@ -829,6 +833,7 @@ class JsonParser {
   bool non_ascii_ = false;
 
   JsonDocument doc_;
+  std::shared_ptr<JsonIndex> index_ = std::make_shared<JsonIndex>();
   std::vector<Frame> frames_;
   std::vector<Json> values_;    // finished values not yet in their container
   std::vector<uint32_t> kids_;  // their nodes
@@ -837,7 +842,7 @@ class JsonParser {
 
 // --- lookups by pointer -------------------------------------------------------------------
 
-uint32_t JsonDocument::resolve(std::string_view pointer, bool* complete) const {
+uint32_t JsonIndex::resolve(std::string_view pointer, bool* complete) const {
   *complete = false;
   if (nodes_.empty()) return kNoNode;
   uint32_t cur = 0;
@@ -876,14 +881,7 @@ uint32_t JsonDocument::resolve(std::string_view pointer, bool* complete) const {
         next = children_[node.first + index];
       }
     } else if (node.kind == Kind::Object) {
-      const auto key = [&](uint32_t ordinal) {
-        const Node& m = nodes_[children_[node.first + ordinal]];
-        return std::string_view(keys_).substr(m.key_begin, m.key_size);
-      };
-      const auto b = by_key_.begin() + node.first;
-      const auto it = std::lower_bound(b, b + node.count, token,
-                                       [&](uint32_t o, std::string_view t) { return key(o) < t; });
-      if (it != b + node.count && key(*it) == token) next = children_[node.first + *it];
+      next = member(cur, token);
     }
     if (next == kNoNode) return cur;
     cur = next;
@@ -895,17 +893,59 @@ uint32_t JsonDocument::resolve(std::string_view pointer, bool* complete) const {
   }
 }
 
+uint32_t JsonIndex::element(uint32_t node, size_t index) const {
+  const Node& n = nodes_[node];
+  return n.kind == Kind::Array && index < n.count ? children_[n.first + index] : kNone;
+}
+
+uint32_t JsonIndex::member(uint32_t node, std::string_view key) const {
+  const Node& n = nodes_[node];
+  if (n.kind != Kind::Object) return kNone;
+  const auto name = [&](uint32_t ordinal) { return this->key(children_[n.first + ordinal]); };
+  const auto b = by_key_.begin() + n.first;
+  const auto it = std::lower_bound(b, b + n.count, key,
+                                   [&](uint32_t o, std::string_view k) { return name(o) < k; });
+  return it != b + n.count && name(*it) == key ? children_[n.first + *it] : kNone;
+}
+
+std::string JsonIndex::pointer(uint32_t node) const {
+  std::vector<uint32_t> path;
+  for (uint32_t n = node; nodes_[n].parent != kNone; n = nodes_[n].parent) path.push_back(n);
+  std::string p;
+  for (auto it = path.rbegin(); it != path.rend(); ++it) {
+    const Node& parent = nodes_[nodes_[*it].parent];
+    p += '/';
+    if (parent.kind == Kind::Object) {
+      p += json_pointer_escape(key(*it));
+    } else {
+      // Pre-order numbering: an array's elements have increasing node numbers.
+      const auto b = children_.begin() + parent.first;
+      p += std::to_string(std::lower_bound(b, b + parent.count, *it) - b);
+    }
+  }
+  return p;
+}
+
+SourceLoc JsonIndex::loc(uint32_t node, bool key) const {
+  const Node& n = nodes_[node];
+  const JsonPos p = key && n.key.line > 0 ? n.key : n.value;
+  return SourceLoc{file_, p.line, p.column, pointer(node)};
+}
+
 JsonPos JsonDocument::position(std::string_view pointer) const {
+  if (!index_) return JsonPos{};
   bool complete = false;
-  const uint32_t n = resolve(pointer, &complete);
-  return n == kNoNode ? JsonPos{} : nodes_[n].value;
+  const uint32_t n = index_->resolve(pointer, &complete);
+  return n == kNoNode ? JsonPos{} : index_->nodes_[n].value;
 }
 
 JsonPos JsonDocument::key_position(std::string_view pointer) const {
+  if (!index_) return JsonPos{};
   bool complete = false;
-  const uint32_t n = resolve(pointer, &complete);
+  const uint32_t n = index_->resolve(pointer, &complete);
   if (n == kNoNode) return JsonPos{};
-  return complete && nodes_[n].key.line > 0 ? nodes_[n].key : nodes_[n].value;
+  const JsonIndex::Node& node = index_->nodes_[n];
+  return complete && node.key.line > 0 ? node.key : node.value;
 }
 
 SourceLoc JsonDocument::loc(std::string_view pointer) const {
@@ -916,6 +956,44 @@ SourceLoc JsonDocument::loc(std::string_view pointer) const {
 SourceLoc JsonDocument::key_loc(std::string_view pointer) const {
   const JsonPos p = key_position(pointer);
   return SourceLoc{file, p.line, p.column, std::string(pointer)};
+}
+
+SourceRef JsonDocument::ref(std::string_view pointer) const {
+  bool complete = false;
+  const uint32_t n = index_ ? index_->resolve(pointer, &complete) : kNoNode;
+  if (!complete) throw std::logic_error("no JSON value at " + std::string(pointer));
+  return SourceRef(index_, n, false);
+}
+
+// --- SourceRef ------------------------------------------------------------------------------
+
+SourceRef SourceRef::fixed(SourceLoc loc) {
+  SourceRef r;
+  r.fixed_ = std::make_shared<const SourceLoc>(std::move(loc));
+  return r;
+}
+
+SourceLoc SourceRef::loc() const {
+  if (fixed_) return *fixed_;
+  return index_ ? index_->loc(node_, key_) : SourceLoc{};
+}
+
+SourceRef SourceRef::element(size_t index) const {
+  const uint32_t n = index_ ? index_->element(node_, index) : JsonIndex::kNone;
+  if (n == JsonIndex::kNone) throw std::logic_error("no JSON element " + std::to_string(index));
+  return SourceRef(index_, n, false);
+}
+
+SourceRef SourceRef::member(std::string_view key) const {
+  const uint32_t n = index_ ? index_->member(node_, key) : JsonIndex::kNone;
+  if (n == JsonIndex::kNone) throw std::logic_error("no JSON member " + std::string(key));
+  return SourceRef(index_, n, false);
+}
+
+SourceRef SourceRef::key() const {
+  SourceRef r = *this;
+  r.key_ = true;
+  return r;
 }
 
 // --- entry points ---------------------------------------------------------------------------

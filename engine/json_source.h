@@ -12,6 +12,7 @@
 #pragma once
 
 #include <cstdint>
+#include <memory>
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
@@ -31,6 +32,52 @@ struct JsonPos {
   friend bool operator==(const JsonPos&, const JsonPos&) = default;
 };
 
+/// Where each value of a parsed JSON file starts. Shared by the document and by every
+/// SourceRef into it, so that a diagram spec can keep positions after the document is gone.
+class JsonIndex {
+ public:
+  /// {file, line, column, pointer} of a node: where its key is written when key is set and
+  /// it has one (an object member), else where its value starts.
+  SourceLoc loc(uint32_t node, bool key) const;
+  /// Resolves as much of pointer as exists; returns the deepest node and whether all of it did.
+  uint32_t resolve(std::string_view pointer, bool* complete) const;
+  /// The child of a container node: an array element by index, an object member by key.
+  /// kNone when it has none.
+  uint32_t element(uint32_t node, size_t index) const;
+  uint32_t member(uint32_t node, std::string_view key) const;
+
+  static constexpr uint32_t kNone = UINT32_MAX;
+
+ private:
+  friend class JsonParser;
+  friend struct JsonDocument;
+  // A tree of positions mirroring the document, instead of a map from pointer strings, so
+  // that no pointer is built while parsing (a deep file would make that quadratic in
+  // memory); a pointer is built from the tree only when a diagnostic asks for one.
+  enum class Kind : uint8_t { Scalar, Array, Object };
+  struct Node {
+    JsonPos value;
+    JsonPos key;             // object members only
+    uint32_t key_begin = 0;  // the member's key, unescaped, in keys_
+    uint32_t key_size = 0;
+    uint32_t first = 0;  // containers: children in file order at children_[first, first+count)
+    uint32_t count = 0;  // objects also: member ordinals sorted by key at by_key_[first, ...)
+    uint32_t parent = kNone;
+    Kind kind = Kind::Scalar;
+  };
+
+  std::string_view key(uint32_t node) const {
+    return std::string_view(keys_).substr(nodes_[node].key_begin, nodes_[node].key_size);
+  }
+  std::string pointer(uint32_t node) const;
+
+  std::string file_;
+  std::vector<Node> nodes_;  // pre-order; node 0 is the root
+  std::vector<uint32_t> children_;
+  std::vector<uint32_t> by_key_;  // parallel to children_ (unused for arrays)
+  std::string keys_;              // every member key, unescaped, back to back
+};
+
 /// A parsed JSON file and where each of its values starts.
 struct JsonDocument {
   nlohmann::ordered_json root;  // object keys keep file order
@@ -48,31 +95,16 @@ struct JsonDocument {
   SourceLoc loc(std::string_view pointer) const;
   /// {file, line, column, pointer} for a diagnostic about the key at pointer.
   SourceLoc key_loc(std::string_view pointer) const;
+  /// The same as loc(pointer), for later: nothing is looked up until a diagnostic needs it.
+  /// The value must exist (std::logic_error otherwise).
+  ///   SourceRef wire = doc.ref("/wires/3");  SourceRef to = wire.member("to");
+  SourceRef ref(std::string_view pointer) const;
 
  private:
   friend class JsonParser;
-  // A tree of positions mirroring root, instead of a map from pointer strings, so that no
-  // pointer is built while parsing (a deep file would make that quadratic in memory). It
-  // is walked independently of root: editing root afterwards cannot make a lookup read out
-  // of bounds, edited parts simply keep their parsed positions.
-  enum class Kind : uint8_t { Scalar, Array, Object };
-  struct Node {
-    JsonPos value;
-    JsonPos key;             // object members only
-    uint32_t key_begin = 0;  // the member's key, unescaped, in keys_
-    uint32_t key_size = 0;
-    uint32_t first = 0;  // containers: children in file order at children_[first, first+count)
-    uint32_t count = 0;  // objects also: member ordinals sorted by key at by_key_[first, ...)
-    Kind kind = Kind::Scalar;
-  };
-
-  // Resolves as much of pointer as exists; returns the deepest node and whether all of it did.
-  uint32_t resolve(std::string_view pointer, bool* complete) const;
-
-  std::vector<Node> nodes_;  // pre-order; node 0 is the root
-  std::vector<uint32_t> children_;
-  std::vector<uint32_t> by_key_;  // parallel to children_ (unused for arrays)
-  std::string keys_;              // every member key, unescaped, back to back
+  // Walked independently of root: editing root afterwards cannot make a lookup read out of
+  // bounds, edited parts simply keep their parsed positions.
+  std::shared_ptr<const JsonIndex> index_;
 };
 
 /// Limits that keep a hostile or mistaken file (a binary, a generated monster) from

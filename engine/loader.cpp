@@ -202,7 +202,9 @@ struct Reader {
       }
       DeclSpec d;
       d.name = name;
-      d.loc = key_at(pointer);
+      // Not a ref: pointer leaves out the diagram's base pointer (see diagram_from_json), so
+      // inside a case file it names no value, and key_at() gives its nearest ancestor.
+      d.loc = SourceRef::fixed(key_at(pointer));
       d.doc = string_field(decl, pointer, "doc");
       d.unit = string_field(decl, pointer, "unit");
       // An invalid declaration is still declared, as type any without a value, so that its
@@ -251,7 +253,7 @@ std::optional<DiagramSpec> diagram_from_json(const JsonDocument& doc, std::strin
   }
   DiagramSpec spec;
   spec.file = doc.file;
-  spec.loc = doc.loc(base);
+  spec.loc = doc.ref(base);
   r.check_keys(root, base,
                {"format", "name", "doc", "params", "inputs", "outputs", "variables", "blocks",
                 "wires", "view"},
@@ -278,17 +280,19 @@ std::optional<DiagramSpec> diagram_from_json(const JsonDocument& doc, std::strin
   if (auto blocks = root.find("blocks"); blocks != root.end()) {
     if (r.expect(*blocks, json::value_t::array, base + "/blocks", "'blocks'")) {
       std::set<std::string> seen;
+      const SourceRef blocks_at = doc.ref(base + "/blocks");
+      spec.blocks.reserve(blocks->size());
       for (size_t i = 0; i < blocks->size(); ++i) {
         const json& b = (*blocks)[i];
         std::string pointer = base + "/blocks/" + std::to_string(i);
         if (!r.expect(b, json::value_t::object, pointer, "a block")) continue;
         r.check_keys(b, pointer, {"id", "type", "doc", "params"}, "a block");
         BlockSpec block;
-        block.loc = doc.loc(pointer);
+        block.loc = blocks_at.element(i);
         block.id = r.string_field(b, pointer, "id");
         block.type = r.string_field(b, pointer, "type");
         block.doc = r.string_field(b, pointer, "doc");
-        block.type_loc = b.contains("type") ? doc.loc(pointer + "/type") : block.loc;
+        block.type_loc = b.contains("type") ? block.loc.member("type") : block.loc;
         if (!b.contains("id")) {
           diags.add("E011", block.loc, "block " + std::to_string(i) + " has no \"id\"",
                     "give it a short readable id, e.g. \"id\": \"target\"");
@@ -316,11 +320,11 @@ std::optional<DiagramSpec> diagram_from_json(const JsonDocument& doc, std::strin
         }
         if (auto params = b.find("params"); params != b.end()) {
           if (r.expect(*params, json::value_t::object, pointer + "/params", "'params'")) {
+            const SourceRef params_at = block.loc.member("params");
             for (const auto& [name, value] : params->items()) {
-              std::string ppointer = pointer + "/params/" + json_pointer_escape(name);
               ParamSpec p;
               p.name = name;
-              p.loc = doc.loc(ppointer);
+              p.loc = params_at.member(name);
               if (value.is_string() && value.get<std::string>().size() > 1 &&
                   value.get<std::string>()[0] == '$' && value.get<std::string>()[1] != '$') {
                 p.reference = value.get<std::string>().substr(1);
@@ -347,16 +351,19 @@ std::optional<DiagramSpec> diagram_from_json(const JsonDocument& doc, std::strin
 
   if (auto wires = root.find("wires"); wires != root.end()) {
     if (r.expect(*wires, json::value_t::array, base + "/wires", "'wires'")) {
+      const SourceRef wires_at = doc.ref(base + "/wires");
+      spec.wires.reserve(wires->size());
       for (size_t i = 0; i < wires->size(); ++i) {
         const json& w = (*wires)[i];
         std::string pointer = base + "/wires/" + std::to_string(i);
         if (!r.expect(w, json::value_t::object, pointer, "a wire")) continue;
         r.check_keys(w, pointer, {"from", "to", "doc"}, "a wire");
+        const SourceRef wire_at = wires_at.element(i);
         WireSpec wire;
         bool ok = true;
         for (const char* end : {"from", "to"}) {
           auto it = w.find(end);
-          SourceLoc loc = it == w.end() ? doc.loc(pointer) : doc.loc(pointer + "/" + end);
+          SourceRef loc = it == w.end() ? wire_at : wire_at.member(end);
           Endpoint e;
           if (it == w.end() || !it->is_string() || !parse_endpoint(it->get<std::string>(), e)) {
             diags.add(
@@ -369,8 +376,8 @@ std::optional<DiagramSpec> diagram_from_json(const JsonDocument& doc, std::strin
             ok = false;
             continue;
           }
-          (std::string_view(end) == "from" ? wire.from : wire.to) = e;
-          (std::string_view(end) == "from" ? wire.from_loc : wire.to_loc) = loc;
+          (std::string_view(end) == "from" ? wire.from : wire.to) = std::move(e);
+          (std::string_view(end) == "from" ? wire.from_loc : wire.to_loc) = std::move(loc);
         }
         if (ok) spec.wires.push_back(std::move(wire));
       }

@@ -89,6 +89,29 @@ TEST(JsonSourceTest, PositionsOfNestedValuesAndKeys) {
   EXPECT_EQ(doc.loc("/name").column, 11);
 }
 
+// A SourceRef is resolved later, from the position tree: it must give what loc() and
+// key_loc() give for the same value, pointer included (escaped keys, array indexes).
+TEST(JsonSourceTest, SourceRefGivesWhatLocGives) {
+  const JsonDocument doc = parse_ok(kDiagram);
+  const auto same = [](const SourceLoc& a, const SourceLoc& b) {
+    EXPECT_EQ(a.file, b.file);
+    EXPECT_EQ(a.line, b.line);
+    EXPECT_EQ(a.column, b.column);
+    EXPECT_EQ(a.pointer, b.pointer);
+  };
+  const SourceRef params = doc.ref("/blocks").element(2).member("params");
+  same(params.loc(), doc.loc("/blocks/2/params"));
+  same(params.member("L"), doc.loc("/blocks/2/params/L"));
+  same(params.member("L").key(), doc.key_loc("/blocks/2/params/L"));
+  same(params.member("a/b~c").element(2), doc.loc("/blocks/2/params/a~1b~0c/2"));
+  same(doc.ref("/view/me/1"), doc.loc("/view/me/1"));
+  same(doc.ref("/blocks/0").key(), doc.key_loc("/blocks/0"));  // an element has no key
+  same(doc.ref(""), doc.loc(""));
+  same(SourceRef().loc(), SourceLoc{});
+  EXPECT_THROW(doc.ref("/blocks/7"), std::logic_error);
+  EXPECT_THROW(params.member("nope"), std::logic_error);
+}
+
 TEST(JsonSourceTest, UnknownPointerGivesNearestAncestor) {
   const JsonDocument doc = parse_ok(kDiagram);
   EXPECT_EQ(doc.position("/blocks/1/params"), doc.position("/blocks/1"));
