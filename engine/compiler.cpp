@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <functional>
 #include <set>
 
 #include "engine/fire_context.h"
@@ -775,16 +776,25 @@ bool Compiler::sort(std::vector<int>& order) {
             [&](int a, int b) { return nodes_[a].path < nodes_[b].path; });
   std::vector<int> rank(nodes_.size());
   for (size_t r = 0; r < by_path.size(); ++r) rank[by_path[r]] = static_cast<int>(r);
-  std::set<int> ready;  // ranks
+  // The ready ranks as a min-heap: the same order as a sorted set, without a node per block.
+  std::vector<int> ready;
+  ready.reserve(nodes_.size());
+  const auto later = std::greater<int>();
   for (size_t i = 0; i < nodes_.size(); ++i) {
-    if (pending[i] == 0) ready.insert(rank[i]);
+    if (pending[i] == 0) ready.push_back(rank[i]);
   }
+  std::make_heap(ready.begin(), ready.end(), later);
+  order.reserve(nodes_.size());
   while (!ready.empty()) {
-    int n = by_path[*ready.begin()];
-    ready.erase(ready.begin());
+    std::pop_heap(ready.begin(), ready.end(), later);
+    int n = by_path[ready.back()];
+    ready.pop_back();
     order.push_back(n);
     for (int c : consumers[n]) {
-      if (--pending[c] == 0) ready.insert(rank[c]);
+      if (--pending[c] == 0) {
+        ready.push_back(rank[c]);
+        std::push_heap(ready.begin(), ready.end(), later);
+      }
     }
   }
   if (order.size() == nodes_.size()) return true;

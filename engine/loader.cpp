@@ -8,10 +8,12 @@ namespace formica {
 using json = nlohmann::ordered_json;
 
 bool is_valid_id(std::string_view id) {
+  // ASCII only, whatever the locale: ids are the same in every program that reads the file.
+  const auto letter = [](char c) { return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z'); };
   if (id.empty() || id.size() > 128) return false;
-  if (!(std::isalpha(static_cast<unsigned char>(id[0])) || id[0] == '_')) return false;
+  if (!(letter(id[0]) || id[0] == '_')) return false;
   for (char c : id) {
-    if (!(std::isalnum(static_cast<unsigned char>(c)) || c == '_')) return false;
+    if (!(letter(c) || (c >= '0' && c <= '9') || c == '_')) return false;
   }
   return true;
 }
@@ -279,7 +281,8 @@ std::optional<DiagramSpec> diagram_from_json(const JsonDocument& doc, std::strin
 
   if (auto blocks = root.find("blocks"); blocks != root.end()) {
     if (r.expect(*blocks, json::value_t::array, base + "/blocks", "'blocks'")) {
-      std::set<std::string> seen;
+      // Views of the ids in the document, which outlives the loop: no copy per block.
+      std::set<std::string_view> seen;
       const SourceRef blocks_at = doc.ref(base + "/blocks");
       spec.blocks.reserve(blocks->size());
       for (size_t i = 0; i < blocks->size(); ++i) {
@@ -306,7 +309,7 @@ std::optional<DiagramSpec> diagram_from_json(const JsonDocument& doc, std::strin
                     block.id);
           continue;
         }
-        if (!seen.insert(block.id).second) {
+        if (!seen.insert(b.at("id").get_ref<const std::string&>()).second) {
           diags.add("E012", id_loc(), "duplicate block id '" + block.id + "'",
                     "each block in a diagram needs its own id", block.id);
           continue;
