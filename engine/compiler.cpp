@@ -1154,12 +1154,17 @@ void Compiler::analyse_waves(Schedule& s, const std::vector<int>& order) {
       if (s.blocks[b].info->update) updates.push_back(b);
     }
     // Only blocks reached along same-wave wires can fire; a block reached by deferred wires
-    // alone takes part in the second phase only.
+    // alone takes part in the second phase only. A block that needs all its inputs cannot
+    // fire either when one of them comes from outside this wave (a Join of independent
+    // sources, W043): it has no step.
     for (uint32_t b : wave) {
       const CompiledBlock& cb = s.blocks[b];
-      if (cb.fire && immediate[b]) {
-        s.waves[src].push_back({cb.fire, b, cb.ready_begin, cb.ready_count, cb.rule});
-      }
+      if (!cb.fire || !immediate[b]) continue;
+      const uint32_t* ready = s.ready_slots.data() + cb.ready_begin;
+      bool reachable = cb.rule == FireRule::Any ||
+                       std::all_of(ready, ready + cb.ready_count,
+                                   [&](uint32_t slot) { return immediate[s.slot_block[slot]]; });
+      if (reachable) s.waves[src].push_back({cb.fire, b, cb.ready_begin, cb.ready_count, cb.rule});
     }
     fuse_runs(s, s.waves[src]);
     s.updates[src] = std::move(updates);
