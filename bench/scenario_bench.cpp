@@ -7,10 +7,16 @@
 //   bytes_per_robot heap bytes (malloc) per robot, world and diagram instance together
 //   world_share, diagram_share   fraction of the time in the world (physics, collision,
 //                   sensors, laser) and in the diagrams' waves
+//   collisions      collision episodes over the whole run (warm-up included)
+//   touches         chassis contacts with robots or obstacles per physics step
+//   *_pct           with FORMICA_BENCH_PROFILE=1: share of wall time per phase
+// FORMICA_BENCH_DIAGRAM=path runs another robot diagram in place of the shipped wander.
 #include <benchmark/benchmark.h>
 #include <malloc.h>
 
+#include <chrono>
 #include <cmath>
+#include <cstdlib>
 #include <ctime>
 
 #include "blocks/library.h"
@@ -19,10 +25,20 @@
 namespace formica::sim {
 namespace {
 
+// FORMICA_BENCH_DIAGRAM names another robot diagram, to compare one against the shipped
+// wander in the same run.
+std::string robot_diagram() {
+  const char* other = std::getenv("FORMICA_BENCH_DIAGRAM");
+  return other ? other : std::string(FORMICA_SOURCE_DIR) + "/diagrams/examples/wander.diagram.json";
+}
+
 ScenarioSpec arena(int robots) {
+  const std::string diagram = robot_diagram();
   ScenarioSpec spec;
   spec.name = "bench";
   spec.world.seed = 7;
+  // FORMICA_BENCH_PROFILE=1 times the world's phases (a few clock reads per step).
+  spec.world.profile = std::getenv("FORMICA_BENCH_PROFILE") != nullptr;
   spec.duration = 1000 * kSecond;
   double spacing = 3.0;  // m between robots in the start grid
   int side = static_cast<int>(std::ceil(std::sqrt(static_cast<double>(robots))));
@@ -48,16 +64,18 @@ ScenarioSpec arena(int robots) {
       o.def.shape = ObstacleShape::Cylinder;
       o.def.radius = 0.3;
       o.def.height = 1.0;
-      o.def.pose = {-half + 1.5 + spacing * (i + 1), -half + 1.5 + spacing * (j + 1), 0};
+      // At the middle of the square of robots i, i + 1 and j, j + 1: until this was
+      // checked (below), the pillars stood on a quarter of the start positions.
+      o.def.pose = {-half + 1.5 + spacing * (i + 0.5), -half + 1.5 + spacing * (j + 0.5), 0};
       spec.obstacles.push_back(o);
     }
   }
   for (int k = 0; k < robots; ++k) {
     RobotSpec r;
     r.def.name = "r" + std::to_string(k);
-    r.def.start = {-half + 1.5 + spacing * (k % side) + 0.0, -half + 1.5 + spacing * (k / side) + 0.0,
-                   0.7 * k};
-    r.diagram = std::string(FORMICA_SOURCE_DIR) + "/diagrams/examples/wander.diagram.json";
+    r.def.start = {-half + 1.5 + spacing * (k % side) + 0.0,
+                   -half + 1.5 + spacing * (k / side) + 0.0, 0.7 * k};
+    r.diagram = diagram;
     spec.robots.push_back(r);
   }
   return spec;
@@ -73,6 +91,17 @@ void BM_ScenarioRealTimeFactor(benchmark::State& state) {
     state.SkipWithError(format_diagnostics(diags).c_str());
     return;
   }
+  // The scenario loader refuses robots that start inside obstacles (E101); the bench
+  // builds its spec directly, so it checks the same.
+  const World& built = runner.world();
+  for (int i = 0; i < robots; ++i) {
+    for (ObstacleId id : built.obstacles()) {
+      if (distance(built.robot(i).footprint(), built.obstacle(id)->footprint()) <= 0.0) {
+        state.SkipWithError("a robot starts inside an obstacle");
+        return;
+      }
+    }
+  }
   runner.run(from_seconds(0.5));  // warm up: first scans, first waves
   size_t after = mallinfo2().uordblks;
   // Each iteration simulates one second.
@@ -84,11 +113,15 @@ void BM_ScenarioRealTimeFactor(benchmark::State& state) {
     clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
     return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
   };
+  const WorldProfile p0 = runner.world().profile();
   double cpu0 = thread_cpu();
+  const auto wall0 = std::chrono::steady_clock::now();
   for (auto _ : state) {
     t += kSecond;
     runner.run(t);
   }
+  const double wall =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
   double cpu = thread_cpu() - cpu0;
   double simulated = static_cast<double>(state.iterations());
   double world = runner.world_seconds() - world0;
@@ -101,6 +134,22 @@ void BM_ScenarioRealTimeFactor(benchmark::State& state) {
   state.counters["diagram_share"] = diagrams / (world + diagrams);
   state.counters["waves"] = static_cast<double>(runner.runtime().waves());
   state.counters["collisions"] = runner.summary()["collisions"].get<double>();
+  const WorldProfile& p = runner.world().profile();
+  const double steps = static_cast<double>(p.steps - p0.steps);
+  // Chassis touches (robot-robot or robot-obstacle manifolds) per physics step: each adds
+  // constraint rows and merges islands.
+  state.counters["touches"] = static_cast<double>(p.touches - p0.touches) / steps;
+  if (spec.world.profile) {
+    // Shares of the run's wall time; `runner_pct` is the rest of the runner (trajectory
+    // rows and clearance at each control tick, event logging).
+    state.counters["physics_pct"] = 100 * (p.physics - p0.physics) / wall;
+    state.counters["collide_pct"] = 100 * (p.collide - p0.collide) / wall;
+    state.counters["laser_pct"] = 100 * (p.laser - p0.laser) / wall;
+    state.counters["sensors_pct"] =
+        100 * (p.sensors - p0.sensors + p.drive - p0.drive + p.contacts - p0.contacts) / wall;
+    state.counters["diagrams_pct"] = 100 * diagrams / wall;
+    state.counters["runner_pct"] = 100 * (wall - world - diagrams) / wall;
+  }
 }
 BENCHMARK(BM_ScenarioRealTimeFactor)
     ->Arg(4)

@@ -204,6 +204,7 @@ void World::step() {
   {
     PhaseTimer t(prof, &profile_.contacts);
     episodes_.update(chassis_contacts_, steps_, &context_);
+    profile_.touches += static_cast<int64_t>(chassis_contacts_.size());
   }
   update_robots(true);
 }

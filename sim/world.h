@@ -62,6 +62,7 @@ std::string validate(const WorldDef& def);
 struct WorldProfile {
   int64_t steps = 0;
   int64_t scans = 0;
+  int64_t touches = 0;  // chassis contacts with robots or obstacles, summed over steps
   double drive = 0;     // motor setpoints
   double collide = 0;   // ODE collision detection and contact joints
   double physics = 0;   // dWorldStep
