@@ -51,7 +51,7 @@ Footprint Footprint::circle(Vec2 center, double radius) {
 }
 
 double Footprint::bounding_radius() const {
-  return shape == Shape::Circle ? radius : std::hypot(half_length, half_width);
+  return shape == Shape::Circle ? radius : length({half_length, half_width});
 }
 
 std::optional<double> ray_cast(const Footprint& f, Vec2 origin, Vec2 dir, double max_t) {
@@ -98,7 +98,7 @@ double distance(const Footprint& f, Vec2 p) {
   if (f.shape == Footprint::Shape::Circle) return std::max(0.0, length(d) - f.radius);
   const double u = std::max(0.0, std::abs(dot(d, f.axis)) - f.half_length);
   const double v = std::max(0.0, std::abs(dot(d, left_of(f.axis))) - f.half_width);
-  return std::hypot(u, v);
+  return length({u, v});
 }
 
 double distance(const Footprint& a, const Footprint& b) {

@@ -226,7 +226,7 @@ void Robot::touch_ground(dxWorld* world, dxJointGroup* group, dxGeom* ground,
     if (axle) {
       // First friction direction along the axle, projected onto the ground: sideways grip
       // and rolling are then the friction pyramid's two independent axes.
-      const double len = std::hypot(axle[0], axle[2]);
+      const double len = std::sqrt(axle[0] * axle[0] + axle[2] * axle[2]);
       if (len > 1e-6) {
         contact.surface.mode |= dContactFDir1;
         contact.fdir1[0] = axle[0] / len;

@@ -337,7 +337,11 @@ void ScenarioRunner::drain_world() {
 }
 
 void ScenarioRunner::record(Time t) {
-  auto clearance = world_->min_clearance(10.0);
+  // The summary keeps only the smallest clearances of the run, so nothing farther than
+  // the larger of the two so far can change it: searching only that far gives the same
+  // metrics at a fraction of the cost once robots have passed near something.
+  const double reach = std::min(10.0, std::max(min_robot_clearance_, min_obstacle_clearance_));
+  auto clearance = world_->min_clearance(reach);
   for (const auto& r : robots_) {
     const Robot& robot = world_->robot(r->index);
     rows_.push_back(TrajectoryRow{t, r->index, robot.pose(), robot.wheel_powers(), r->formation,
@@ -513,7 +517,8 @@ std::string ScenarioRunner::trajectory_svg(double every) const {
   };
   for (const auto& row : rows_) grow(row.pose.x, row.pose.z, 0.5);
   for (const auto& o : spec_.obstacles) {
-    double r = o.def.shape == ObstacleShape::Box ? 0.5 * std::hypot(o.def.length, o.def.width) : o.def.radius;
+    double r = o.def.shape == ObstacleShape::Box ? 0.5 * std::hypot(o.def.length, o.def.width)
+                                                 : o.def.radius;
     grow(o.def.pose.x, o.def.pose.z, r);
   }
   if (!std::isfinite(min_x)) return "<svg xmlns=\"http://www.w3.org/2000/svg\"/>\n";
@@ -527,9 +532,9 @@ std::string ScenarioRunner::trajectory_svg(double every) const {
     std::snprintf(b, sizeof b, "%.2f", v);
     return std::string(b);
   };
-  std::string svg = "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" + num(width) + "\" height=\"" +
-                    num(height + 24) + "\" viewBox=\"0 0 " + num(width) + " " + num(height + 24) +
-                    "\" font-family=\"sans-serif\" font-size=\"12\">\n";
+  std::string svg = "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" + num(width) +
+                    "\" height=\"" + num(height + 24) + "\" viewBox=\"0 0 " + num(width) + " " +
+                    num(height + 24) + "\" font-family=\"sans-serif\" font-size=\"12\">\n";
   svg += "<rect width=\"100%\" height=\"100%\" fill=\"#f7f7f2\"/>\n";
   svg += "<text x=\"6\" y=\"" + num(height + 16) + "\">" + spec_.name + ": paths, robots every " +
          num(every) + " s, 1 m = " + num(scale) + " px</text>\n";
@@ -560,15 +565,15 @@ std::string ScenarioRunner::trajectory_svg(double every) const {
         bodies += "<rect x=\"" + num(px(row.pose.x) - 0.19 * scale) + "\" y=\"" +
                   num(pz(row.pose.z) - 0.23 * scale) + "\" width=\"" + num(0.38 * scale) +
                   "\" height=\"" + num(0.455 * scale) + "\" fill=\"" + colour +
-                  "\" fill-opacity=\"0.5\" stroke=\"" + colour + "\" transform=\"rotate(" + num(-deg) +
-                  " " + num(px(row.pose.x)) + " " + num(pz(row.pose.z)) + ")\"/>\n";
+                  "\" fill-opacity=\"0.5\" stroke=\"" + colour + "\" transform=\"rotate(" +
+                  num(-deg) + " " + num(px(row.pose.x)) + " " + num(pz(row.pose.z)) + ")\"/>\n";
         next += from_seconds(every);
       }
     }
     svg += "<polyline points=\"" + points + "\" fill=\"none\" stroke=\"" + colour +
            "\" stroke-width=\"1.5\"/>\n" + bodies;
-    svg += "<text x=\"6\" y=\"" + num(16 + 14 * static_cast<double>(i)) + "\" fill=\"" + colour + "\">" +
-           spec_.robots[i].def.name + "</text>\n";
+    svg += "<text x=\"6\" y=\"" + num(16 + 14 * static_cast<double>(i)) + "\" fill=\"" + colour +
+           "\">" + spec_.robots[i].def.name + "</text>\n";
   }
   return svg + "</svg>\n";
 }

@@ -28,8 +28,9 @@ struct Vec2 {
 inline double dot(Vec2 a, Vec2 b) {
   return a.x * b.x + a.z * b.z;
 }
+// Not std::hypot: glibc's is several times slower, and no plan length comes near overflow.
 inline double length(Vec2 a) {
-  return std::hypot(a.x, a.z);
+  return std::sqrt(a.x * a.x + a.z * a.z);
 }
 /// Unit vector of a heading: (sin h, cos h).
 inline Vec2 heading_dir(double heading) {

@@ -345,15 +345,21 @@ std::vector<Clearance> World::min_clearance(double search_radius) const {
   std::vector<Clearance> out(robots_.size());
   for (size_t i = 0; i < robots_.size(); ++i) {
     const Footprint& self = footprints_[i];
-    const double reach = self.bounding_radius() + search_radius;
+    const double self_radius = self.bounding_radius();
+    const double reach = self_radius + search_radius;
     const Vec2 ext{reach, reach};
     Clearance& c = out[i];
     grid_.query(self.center - ext, self.center + ext, [&](uint32_t k) {
       const Footprint& f = footprints_[k];
       if (k == i || f.y_min > self.y_max || f.y_max < self.y_min) return;
+      // The bounding circles bound the gap from below: a footprint that cannot come
+      // nearer than the best so far needs no exact distance.
+      const bool robot = f.owner.kind == BodyRef::Kind::Robot;
+      const double best = std::min(search_radius, robot ? c.to_robot : c.to_obstacle);
+      if (length(f.center - self.center) - self_radius - f.bounding_radius() > best) return;
       const double d = distance(self, f);
       if (d > search_radius) return;
-      if (f.owner.kind == BodyRef::Kind::Robot) {
+      if (robot) {
         if (d < c.to_robot) {
           c.to_robot = d;
           c.nearest_robot = static_cast<int>(f.owner.index);
