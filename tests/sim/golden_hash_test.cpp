@@ -1,0 +1,86 @@
+// Golden hashes of whole multi-robot runs (issue 4; DESIGN.md "Determinism is tested, not
+// hoped for"): the exact bits of every trajectory row (time, pose, wheel powers) and of the
+// final world state, against constants kept in this file, for runs on the main thread, on
+// another thread and on two threads at once. The run-to-run and thread-to-thread tests
+// (Determinism.*, ScenarioRunner.RunIsDeterministic...) say a run repeats; these say it
+// still gives the very numbers it gave when the constants were written, in every build
+// (RelWithDebInfo and the ASan/UBSan one alike).
+#include <gtest/gtest.h>
+
+#include <string>
+#include <thread>
+
+#include "blocks/library.h"
+#include "sim/runner.h"
+#include "sim/scenario.h"
+#include "support/paths.h"
+
+namespace formica::sim {
+namespace {
+
+struct Golden {
+  const char* scenario;  // in diagrams/scenarios/
+  const char* trajectory_hash;
+  const char* world_hash;
+};
+
+// The flagship (formations, radio, operator timeline), a bumper stop that pushes a crate
+// (contacts, a movable body) and noisy GPS through Kalman filters (seeded noise).
+constexpr Golden kGolden[] = {
+    {"paper.scenario.json", "1f36f47762c20c28", "7935956c1093bcde"},
+    {"bumper.scenario.json", "60f4431af80f34b7", "5b1653f7a7c3f4a9"},
+    {"noisy-gps-kalman.scenario.json", "5e2c5e08ca3466e8", "30694b5130b50d55"},
+};
+
+struct Hashes {
+  std::string trajectory;
+  std::string world;
+};
+
+Hashes run(const char* name) {
+  const std::string file =
+      (formica::testing::source_dir() / "diagrams" / "scenarios" / name).string();
+  Diagnostics diags;
+  auto spec = load_scenario_file(file, diags);
+  EXPECT_TRUE(spec && !diags.has_errors()) << format_diagnostics(diags);
+  if (!spec) return {};
+  ScenarioRunner runner(*spec, standard_library(), diags);
+  EXPECT_TRUE(runner.ok()) << format_diagnostics(diags);
+  runner.run();
+  const auto s = runner.summary();
+  return {s["trajectory_hash"], s["world_hash"]};
+}
+
+void expect_golden(const Golden& g, const Hashes& got, const char* where) {
+  const std::string how =
+      std::string("\n") + g.scenario + " " + where + ": trajectory " + got.trajectory + ", world " +
+      got.world + ".\nIf you changed physics, sensors, blocks, the runner, a " +
+      "diagram or this scenario on purpose, check the run still tells its story (formica run " +
+      "diagrams/scenarios/" + g.scenario + " --out DIR; tests/sim/paper_scenarios_test.cpp), " +
+      "then put these two hashes into kGolden in tests/sim/golden_hash_test.cpp and say why " +
+      "in the commit. If you did not, runs are no longer reproducible: find what changed " +
+      "(an unordered container, an unseeded or shared random source, uninitialised memory, " +
+      "a different compiler or libm).";
+  EXPECT_EQ(got.trajectory, g.trajectory_hash) << how;
+  EXPECT_EQ(got.world, g.world_hash) << how;
+}
+
+TEST(GoldenHash, WholeRunsGiveTheStoredHashes) {
+  for (const Golden& g : kGolden) expect_golden(g, run(g.scenario), "on the main thread");
+}
+
+TEST(GoldenHash, TheFlagshipGivesTheStoredHashesRepeatedAndOnTwoThreadsAtOnce) {
+  const Golden& g = kGolden[0];
+  expect_golden(g, run(g.scenario), "repeated");
+  Hashes a;
+  Hashes b;
+  std::thread ta([&] { a = run(g.scenario); });
+  std::thread tb([&] { b = run(g.scenario); });
+  ta.join();
+  tb.join();
+  expect_golden(g, a, "on thread A of two");
+  expect_golden(g, b, "on thread B of two");
+}
+
+}  // namespace
+}  // namespace formica::sim
