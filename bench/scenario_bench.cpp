@@ -9,6 +9,7 @@
 //                   sensors, laser) and in the diagrams' waves
 //   collisions      collision episodes over the whole run (warm-up included)
 //   touches         chassis contacts with robots or obstacles per physics step
+//   speed           the robots' mean speed, m/s
 //   *_pct           with FORMICA_BENCH_PROFILE=1: share of wall time per phase
 // FORMICA_BENCH_DIAGRAM=path runs another robot diagram in place of the shipped wander.
 #include <benchmark/benchmark.h>
@@ -107,6 +108,7 @@ void BM_ScenarioRealTimeFactor(benchmark::State& state) {
   // Each iteration simulates one second.
   Time t = runner.world().now();
   double world0 = runner.world_seconds();
+  const size_t rows0 = runner.trajectory().size();
   double diagrams0 = runner.diagram_seconds();
   auto thread_cpu = [] {
     timespec ts{};
@@ -133,6 +135,16 @@ void BM_ScenarioRealTimeFactor(benchmark::State& state) {
   state.counters["world_share"] = world / (world + diagrams);
   state.counters["diagram_share"] = diagrams / (world + diagrams);
   state.counters["waves"] = static_cast<double>(runner.runtime().waves());
+  // Mean speed of the robots over the timed part, from the trajectory (one row per robot
+  // per control tick): a robot that stands still would make the physics no cheaper, but
+  // the figure shows the wander really wanders.
+  const auto& rows = runner.trajectory();
+  double travelled = 0;
+  for (size_t k = rows0; k < rows.size(); ++k) {
+    const Pose2 a = rows[k - static_cast<size_t>(robots)].pose, b = rows[k].pose;
+    travelled += std::hypot(b.x - a.x, b.z - a.z);
+  }
+  state.counters["speed"] = travelled / robots / simulated;
   state.counters["collisions"] = runner.summary()["collisions"].get<double>();
   const WorldProfile& p = runner.world().profile();
   const double steps = static_cast<double>(p.steps - p0.steps);
