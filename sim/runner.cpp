@@ -418,24 +418,30 @@ nlohmann::ordered_json ScenarioRunner::summary() const {
     }
     return false;
   };
+  // One pass over the rows, each robot's sums in row order.
+  struct ErrorSums {
+    double sum = 0;
+    double max = 0;
+    size_t n = 0;
+  };
+  std::vector<ErrorSums> sums(robots_.size());
+  for (const auto& row : rows_) {
+    const size_t i = static_cast<size_t>(row.robot);
+    // A killed robot's own error says nothing about the formation any more.
+    if (std::isnan(row.error) || row.t < steady || in_transient(row.t) ||
+        (killed_at_[i] >= 0 && row.t >= killed_at_[i])) {
+      continue;
+    }
+    sums[i].sum += row.error * row.error;
+    sums[i].max = std::max(sums[i].max, row.error);
+    ++sums[i].n;
+  }
   json per_robot = json::object();
   double all_sum = 0;
   double all_max = 0;
   size_t all_n = 0;
   for (size_t i = 0; i < robots_.size(); ++i) {
-    double sum = 0;
-    double max = 0;
-    size_t n = 0;
-    for (const auto& row : rows_) {
-      // A killed robot's own error says nothing about the formation any more.
-      if (row.robot != static_cast<int>(i) || std::isnan(row.error) || row.t < steady ||
-          in_transient(row.t) || (killed_at_[i] >= 0 && row.t >= killed_at_[i])) {
-        continue;
-      }
-      sum += row.error * row.error;
-      max = std::max(max, row.error);
-      ++n;
-    }
+    const auto [sum, max, n] = sums[i];
     if (n == 0) continue;
     per_robot[spec_.robots[i].def.name] =
         json{{"rms", round6(std::sqrt(sum / double(n)))}, {"max", round6(max)}, {"samples", n}};
