@@ -154,18 +154,15 @@ void Runtime::start() {
   std::sort(by_name.begin(), by_name.end(),
             [](const InstanceState* a, const InstanceState* b) { return a->name < b->name; });
   for (size_t r = 0; r < by_name.size(); ++r) by_name[r]->rank = static_cast<uint32_t>(r);
-  out_links_.assign(instances_.size(), {});
-  out_names_.assign(instances_.size(), {});
+  routes_.assign(instances_.size(), {});
   for (const auto& inst : instances_) {
     const Schedule& s = *inst->schedule;
-    auto& links = out_links_[inst->index];
-    auto& names = out_names_[inst->index];
-    links.resize(s.blocks.size());
-    names.assign(s.blocks.size(), nullptr);
+    auto& routes = routes_[inst->index];
+    routes.resize(s.blocks.size());
     for (const auto& [name, block] : s.outputs) {
-      names[block] = &name;
+      routes[block].output = &name;
       auto it = links_.find({inst->index, block});
-      if (it != links_.end()) links[block] = it->second;
+      if (it != links_.end()) routes[block].links = it->second;
     }
   }
   now_ = Instant{0, 0};
@@ -181,7 +178,7 @@ void Runtime::start() {
   }
 }
 
-void Runtime::push(InstanceState& inst, uint32_t block, Instant at, Value payload, uint64_t tag) {
+void Runtime::push(InstanceState& inst, uint32_t block, Instant at, Value&& payload, uint64_t tag) {
   queue_.push(Event{at, inst.rank, block, seq_++, inst.index, tag, std::move(payload)});
 }
 
@@ -219,7 +216,7 @@ void Runtime::notify(InstanceId id, int ch, Time at, const Value& payload) {
   InstanceState& inst = *instances_[id];
   Instant when{std::max(at, now_.t), at > now_.t ? 0u : now_.microstep + 1};
   for (uint32_t block : subscriptions_[id][static_cast<size_t>(ch)]) {
-    push(inst, block, when, payload, 0);
+    push(inst, block, when, Value(payload), 0);
   }
 }
 
@@ -239,11 +236,12 @@ bool Runtime::post_input(InstanceId id, std::string_view input, Time at, Value v
 
 void Runtime::forward_output(InstanceState& inst, uint32_t block, const Value& v) {
   // No instance sees another's output of the same microstep.
-  for (const Link& link : out_links_[inst.index][block]) {
-    push(*instances_[link.to], link.block, Instant{inst.now.t, inst.now.microstep + 1}, v, 0);
+  const Route& route = routes_[inst.index][block];
+  for (const Link& link : route.links) {
+    push(*instances_[link.to], link.block, Instant{inst.now.t, inst.now.microstep + 1}, Value(v),
+         0);
   }
-  const std::string* name = out_names_[inst.index][block];
-  if (on_output_ && name) on_output_(inst.index, *name, inst.now, v);
+  if (on_output_ && route.output) on_output_(inst.index, *route.output, inst.now, v);
 }
 
 void Runtime::raise_fault(InstanceState& inst, const FaultRecord& f) {
@@ -310,7 +308,7 @@ void Runtime::wave(InstanceState& inst, uint32_t source, const Value& payload, u
           double out = op->kernel(values[op->a].as_number(), values[op->b].as_number());
           if (!std::isfinite(out)) [[unlikely]]
             break;  // the ordinary path raises the fault
-          values[op->out].set_number(out);
+          values[op->out].store_number(out);
           present[op->out] = epoch;
         }
         if (step == run_end) continue;

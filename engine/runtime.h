@@ -94,7 +94,7 @@ class Runtime {
     InstanceId to;
     uint32_t block;
   };
-  void push(InstanceState& inst, uint32_t block, Instant at, Value payload, uint64_t tag);
+  void push(InstanceState& inst, uint32_t block, Instant at, Value&& payload, uint64_t tag);
   void wave(InstanceState& inst, uint32_t source, const Value& payload, uint64_t tag);
   void reset(InstanceState& inst);
 
@@ -104,9 +104,12 @@ class Runtime {
   std::priority_queue<Event, std::vector<Event>, Later> queue_;
   std::map<std::pair<InstanceId, uint32_t>, std::vector<Link>> links_;  // (instance, output block)
   // Resolved at start(), so that a message leaving an output looks nothing up by name:
-  // per instance, per block, the links it feeds and the name of the root output it is.
-  std::vector<std::vector<std::vector<Link>>> out_links_;
-  std::vector<std::vector<const std::string*>> out_names_;
+  // per instance, per block, the name of the root output it is and the links it feeds.
+  struct Route {
+    const std::string* output = nullptr;  // the root output this block is, if any
+    std::vector<Link> links;
+  };
+  std::vector<std::vector<Route>> routes_;  // per instance, per block
   std::map<std::string, int, std::less<>> channels_;
   // Per instance, per channel: subscribed blocks in schedule order.
   std::vector<std::vector<std::vector<uint32_t>>> subscriptions_;

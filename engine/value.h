@@ -76,6 +76,13 @@ class Value {
     d_ = d;
   }
 
+  /// set_number for a slot that only ever holds numbers (output 0 of a kernel block, see
+  /// BlockInfo::on_number): no shared node to let go of, so two stores.
+  void store_number(double d) {
+    tag_ = Tag::Number;
+    d_ = d;
+  }
+
   /// The type of this value (records carry theirs; an empty list is list<any>).
   Type type() const;
   /// Human-readable: 1.5, 3, true, "text", [1, 2], {x: 1, z: 2}
