@@ -136,8 +136,8 @@ void append_utf8(std::string& out, uint32_t cp) {
 class JsonParser {
  public:
   JsonParser(std::string_view text, const std::string& file, Diagnostics& diags,
-             const JsonLimits& limits)
-      : text_(text), file_(file), diags_(diags), limits_(limits) {}
+             const JsonLimits& limits, JsonTree tree)
+      : text_(text), file_(file), diags_(diags), limits_(limits), tree_(tree == JsonTree::Build) {}
 
   std::optional<JsonDocument> run() {
     if (text_.size() > limits_.max_bytes || text_.size() >= kNoNode) {
@@ -166,6 +166,7 @@ class JsonParser {
     index_->children_.reserve(text_.size() / 16);
     index_->by_key_.reserve(text_.size() / 16);
     index_->keys_.reserve(text_.size() / 8);
+    index_->strings_.reserve(text_.size() / 4);
     if (!parse()) return std::nullopt;
     skip_ws();
     if (pos_ < text_.size()) {
@@ -176,7 +177,7 @@ class JsonParser {
                   "");
     }
     if (!duplicates_.empty()) return fail_with_duplicates();
-    doc_.root = std::move(values_.back());
+    if (tree_) doc_.root = std::move(values_.back());
     doc_.index_ = std::move(index_);
     return std::move(doc_);
   }
@@ -485,35 +486,51 @@ class JsonParser {
         return true;
       }
       case '"': {
-        std::string s;
-        if (!parse_string(s, p, true)) return false;
-        values_.emplace_back(std::move(s));
+        std::string& strings = index_->strings_;
+        const size_t begin = strings.size();
+        if (!parse_string(strings, p, true)) return false;
+        JsonIndex::Node& node = index_->nodes_[id];
+        node.kind = JsonIndex::Kind::String;
+        node.first = static_cast<uint32_t>(begin);
+        node.count = static_cast<uint32_t>(strings.size() - begin);
+        if (tree_) values_.emplace_back(strings.substr(begin));
         return true;
       }
       case 't':
-        return literal("true", Json(true));
+        return literal("true", id, true);
       case 'f':
-        return literal("false", Json(false));
+        return literal("false", id, false);
       case 'n':
-        return literal("null", Json(nullptr));
+        return literal("null", id, std::nullopt);
       default:
-        if (c == '-' || is_digit(c)) return parse_number();
+        if (c == '-' || is_digit(c)) return parse_number(id);
         return syntax_error(p, "expected a value, found " + describe(pos_), value_hint(pos_), true);
     }
   }
 
-  bool literal(std::string_view word, Json value) {
+  // true, false (value set) and null (none).
+  bool literal(std::string_view word, uint32_t id, std::optional<bool> value) {
     if (text_.substr(pos_, word.size()) != word ||
         (pos_ + word.size() < text_.size() && is_word_char(text_[pos_ + word.size()]))) {
       return syntax_error(pos_, "expected a value, found " + describe(pos_), value_hint(pos_),
                           true);
     }
     pos_ += word.size();
-    values_.push_back(std::move(value));
+    JsonIndex::Node& node = index_->nodes_[id];
+    node.kind = value ? JsonIndex::Kind::Bool : JsonIndex::Kind::Null;
+    node.first = value.value_or(false) ? 1 : 0;
+    if (tree_) values_.push_back(value ? Json(*value) : Json(nullptr));
     return true;
   }
 
-  bool parse_number() {
+  void number_value(uint32_t id, JsonIndex::Kind kind, int64_t bits) {
+    JsonIndex::Node& node = index_->nodes_[id];
+    node.kind = kind;
+    node.first = static_cast<uint32_t>(index_->numbers_.size());
+    index_->numbers_.push_back(bits);
+  }
+
+  bool parse_number(uint32_t id) {
     const size_t start = pos_;
     const size_t n = text_.size();
     const bool negative = text_[pos_] == '-';
@@ -558,7 +575,9 @@ class JsonParser {
       const uint64_t limit = uint64_t(std::numeric_limits<int64_t>::max()) + (negative ? 1 : 0);
       if (m <= limit) {
         // Negate in unsigned arithmetic: -(2^63) has no positive int64 counterpart.
-        values_.emplace_back(negative ? static_cast<int64_t>(~m + 1) : static_cast<int64_t>(m));
+        const int64_t v = negative ? static_cast<int64_t>(~m + 1) : static_cast<int64_t>(m);
+        number_value(id, JsonIndex::Kind::Integer, v);
+        if (tree_) values_.emplace_back(v);
         return true;
       }
     }
@@ -576,7 +595,8 @@ class JsonParser {
     } else if (ec != std::errc() || ptr != last) {
       return syntax_error(start, "malformed number " + std::string(first, last), "", true);
     }
-    values_.emplace_back(d);
+    number_value(id, JsonIndex::Kind::Real, std::bit_cast<int64_t>(d));
+    if (tree_) values_.emplace_back(d);
     return true;
   }
 
@@ -740,7 +760,7 @@ class JsonParser {
   bool close_container() {
     ++pos_;
     const Frame f = frames_.back();
-    const size_t count = values_.size() - f.value_base;
+    const size_t count = kids_.size() - f.child_base;
     auto& children = index_->children_;
     auto& by_key = index_->by_key_;
     const auto first = static_cast<uint32_t>(children.size());
@@ -753,15 +773,14 @@ class JsonParser {
                     kids_.end());
     kids_.resize(f.child_base);
     by_key.resize(children.size());
-    Json value;
+    const auto keys = [&](uint32_t ordinal) {
+      const JsonIndex::Node& m = index_->nodes_[children[first + ordinal]];
+      return std::string_view(index_->keys_).substr(m.key_begin, m.key_size);
+    };
     if (f.is_object) {
       // Sorting the member names once serves both the duplicate check (equal names end up
       // side by side) and lookups by pointer (a binary search); ties keep file order so the
       // second of two equal keys is the one reported.
-      const auto keys = [&](uint32_t ordinal) {
-        const JsonIndex::Node& m = index_->nodes_[children[first + ordinal]];
-        return std::string_view(index_->keys_).substr(m.key_begin, m.key_size);
-      };
       for (uint32_t i = 0; i < count; ++i) by_key[first + i] = i;
       const auto before = [&](uint32_t a, uint32_t b) {
         const int c = keys(a).compare(keys(b));
@@ -785,6 +804,11 @@ class JsonParser {
           report_duplicate(children[first + by_key[run]], children[first + by_key[i]]);
         }
       }
+    }
+    frames_.pop_back();
+    if (!tree_) return true;
+    Json value;
+    if (f.is_object) {
       value = Json(Json::value_t::object);
       auto& object = value.get_ref<Json::object_t&>();
       object.reserve(count);
@@ -803,7 +827,6 @@ class JsonParser {
     }
     values_.erase(values_.begin() + static_cast<ptrdiff_t>(f.value_base), values_.end());
     values_.push_back(std::move(value));
-    frames_.pop_back();
     return true;
   }
 
@@ -821,6 +844,7 @@ class JsonParser {
   const std::string& file_;
   Diagnostics& diags_;
   const JsonLimits& limits_;
+  const bool tree_;  // build the nlohmann tree too
 
   size_t pos_ = 0;
   size_t begin_ = 0;  // after the BOM
@@ -965,6 +989,95 @@ SourceRef JsonDocument::ref(std::string_view pointer) const {
   return SourceRef(index_, n, false);
 }
 
+SourceRef JsonDocument::ref_to(const JsonIndex& index, uint32_t node) {
+  return SourceRef(index.shared_from_this(), node, false);
+}
+
+JsonNode JsonDocument::node(std::string_view pointer) const {
+  bool complete = false;
+  const uint32_t n = index_ ? index_->resolve(pointer, &complete) : kNoNode;
+  if (!complete) throw std::logic_error("no JSON value at " + std::string(pointer));
+  return JsonNode(index_.get(), n);
+}
+
+// --- JsonNode -------------------------------------------------------------------------------
+
+JsonNode::value_t JsonNode::type() const {
+  switch (kind()) {
+    case JsonIndex::Kind::Null:
+      return value_t::null;
+    case JsonIndex::Kind::Bool:
+      return value_t::boolean;
+    case JsonIndex::Kind::Integer:
+      return value_t::number_integer;
+    case JsonIndex::Kind::Real:
+      return value_t::number_float;
+    case JsonIndex::Kind::String:
+      return value_t::string;
+    case JsonIndex::Kind::Array:
+      return value_t::array;
+    case JsonIndex::Kind::Object:
+      return value_t::object;
+  }
+  return value_t::null;
+}
+
+std::string_view JsonNode::string() const {
+  if (!is_string()) return {};
+  return std::string_view(index_->strings_).substr(node().first, node().count);
+}
+
+double JsonNode::number() const {
+  const int64_t bits = index_->numbers_[node().first];
+  if (kind() == JsonIndex::Kind::Integer) return static_cast<double>(bits);
+  return kind() == JsonIndex::Kind::Real ? std::bit_cast<double>(bits) : 0.0;
+}
+
+JsonNode JsonNode::operator[](size_t i) const {
+  if (i >= size()) throw std::logic_error("no JSON element " + std::to_string(i));
+  return JsonNode(index_, index_->children_[node().first + i]);
+}
+
+std::optional<JsonNode> JsonNode::find(std::string_view key) const {
+  const uint32_t n = index_->member(node_, key);
+  if (n == JsonIndex::kNone) return std::nullopt;
+  return JsonNode(index_, n);
+}
+
+SourceRef JsonNode::ref() const {
+  return JsonDocument::ref_to(*index_, node_);
+}
+
+Json JsonNode::to_json() const {
+  switch (kind()) {
+    case JsonIndex::Kind::Null:
+      return Json(nullptr);
+    case JsonIndex::Kind::Bool:
+      return Json(boolean());
+    case JsonIndex::Kind::Integer:
+      return Json(index_->numbers_[node().first]);
+    case JsonIndex::Kind::Real:
+      return Json(number());
+    case JsonIndex::Kind::String:
+      return Json(std::string(string()));
+    case JsonIndex::Kind::Array: {
+      Json array = Json::array();
+      for (size_t i = 0; i < size(); ++i) array.push_back((*this)[i].to_json());
+      return array;
+    }
+    case JsonIndex::Kind::Object: {
+      Json object = Json::object();
+      auto& members = object.get_ref<Json::object_t&>();
+      for (size_t i = 0; i < size(); ++i) {
+        const JsonNode m = (*this)[i];
+        members.Json::object_t::Container::emplace_back(std::string(m.key()), m.to_json());
+      }
+      return object;
+    }
+  }
+  return Json(nullptr);
+}
+
 // --- SourceRef ------------------------------------------------------------------------------
 
 SourceRef SourceRef::fixed(SourceLoc loc) {
@@ -999,12 +1112,13 @@ SourceRef SourceRef::key() const {
 // --- entry points ---------------------------------------------------------------------------
 
 std::optional<JsonDocument> parse_json(std::string_view text, const std::string& file,
-                                       Diagnostics& diags, const JsonLimits& limits) {
-  return JsonParser(text, file, diags, limits).run();
+                                       Diagnostics& diags, const JsonLimits& limits,
+                                       JsonTree tree) {
+  return JsonParser(text, file, diags, limits, tree).run();
 }
 
 std::optional<JsonDocument> read_json_file(const std::string& path, Diagnostics& diags,
-                                           const JsonLimits& limits) {
+                                           const JsonLimits& limits, JsonTree tree) {
   const SourceLoc where{path, 0, 0, ""};
   std::error_code ec;
   const auto status = std::filesystem::status(path, ec);
@@ -1058,7 +1172,7 @@ std::optional<JsonDocument> read_json_file(const std::string& path, Diagnostics&
               "split the file, or check that it is the file you meant");
     return std::nullopt;
   }
-  return parse_json(text, path, diags, limits);
+  return parse_json(text, path, diags, limits, tree);
 }
 
 std::string json_pointer_escape(std::string_view key) {

@@ -32,9 +32,10 @@ struct JsonPos {
   friend bool operator==(const JsonPos&, const JsonPos&) = default;
 };
 
-/// Where each value of a parsed JSON file starts. Shared by the document and by every
-/// SourceRef into it, so that a diagram spec can keep positions after the document is gone.
-class JsonIndex {
+/// Where each value of a parsed JSON file starts, and the values themselves (JsonNode reads
+/// them). Shared by the document and by every SourceRef into it, so that a diagram spec can
+/// keep positions after the document is gone.
+class JsonIndex : public std::enable_shared_from_this<JsonIndex> {
  public:
   /// {file, line, column, pointer} of a node: where its key is written when key is set and
   /// it has one (an object member), else where its value starts.
@@ -51,19 +52,23 @@ class JsonIndex {
  private:
   friend class JsonParser;
   friend struct JsonDocument;
+  friend class JsonNode;
   // A tree of positions mirroring the document, instead of a map from pointer strings, so
   // that no pointer is built while parsing (a deep file would make that quadratic in
   // memory); a pointer is built from the tree only when a diagnostic asks for one.
-  enum class Kind : uint8_t { Scalar, Array, Object };
+  enum class Kind : uint8_t { Null, Bool, Integer, Real, String, Array, Object };
   struct Node {
     JsonPos value;
     JsonPos key;             // object members only
     uint32_t key_begin = 0;  // the member's key, unescaped, in keys_
     uint32_t key_size = 0;
-    uint32_t first = 0;  // containers: children in file order at children_[first, first+count)
-    uint32_t count = 0;  // objects also: member ordinals sorted by key at by_key_[first, ...)
+    // Containers: children in file order at children_[first, first+count); objects also:
+    // member ordinals sorted by key at by_key_[first, ...). Strings: the unescaped text at
+    // strings_[first, first+count). Numbers: numbers_[first]. Booleans: first is the value.
+    uint32_t first = 0;
+    uint32_t count = 0;
     uint32_t parent = kNone;
-    Kind kind = Kind::Scalar;
+    Kind kind = Kind::Null;
   };
 
   std::string_view key(uint32_t node) const {
@@ -76,11 +81,59 @@ class JsonIndex {
   std::vector<uint32_t> children_;
   std::vector<uint32_t> by_key_;  // parallel to children_ (unused for arrays)
   std::string keys_;              // every member key, unescaped, back to back
+  std::string strings_;           // every string value, unescaped, back to back
+  std::vector<int64_t> numbers_;  // integers as they are, other numbers as their double's bits
+};
+
+/// One value of a parsed file, read from the position index rather than from the
+/// nlohmann tree: the loader reads diagrams this way, so that a diagram file needs no
+/// tree. Cheap to copy; valid while its document's index lives.
+///   JsonNode blocks = doc.node().find("blocks").value();
+///   for (size_t i = 0; i < blocks.size(); ++i) use(blocks[i].find("id")->string());
+class JsonNode {
+ public:
+  using value_t = nlohmann::ordered_json::value_t;
+
+  /// The type as nlohmann names it; integers are number_integer, other numbers number_float.
+  value_t type() const;
+  bool is_object() const { return kind() == JsonIndex::Kind::Object; }
+  bool is_array() const { return kind() == JsonIndex::Kind::Array; }
+  bool is_string() const { return kind() == JsonIndex::Kind::String; }
+  bool is_number() const {
+    return kind() == JsonIndex::Kind::Integer || kind() == JsonIndex::Kind::Real;
+  }
+
+  /// A string's text; a number's value (as a double); a boolean's.
+  std::string_view string() const;
+  double number() const;
+  bool boolean() const { return node().first != 0; }
+
+  /// The elements of an array or the members of an object, in file order.
+  size_t size() const { return is_array() || is_object() ? node().count : 0; }
+  JsonNode operator[](size_t i) const;
+  /// The key of an object member (for the members operator[] gives).
+  std::string_view key() const { return index_->key(node_); }
+  /// An object's member by key, if it has one.
+  std::optional<JsonNode> find(std::string_view key) const;
+
+  /// Where the value is (and, through SourceRef::key(), where its key is written).
+  SourceRef ref() const;
+  /// The value as an nlohmann tree (for messages that quote it, and literals).
+  nlohmann::ordered_json to_json() const;
+
+ private:
+  friend struct JsonDocument;
+  JsonNode(const JsonIndex* index, uint32_t node) : index_(index), node_(node) {}
+  const JsonIndex::Node& node() const { return index_->nodes_[node_]; }
+  JsonIndex::Kind kind() const { return node().kind; }
+
+  const JsonIndex* index_;
+  uint32_t node_;
 };
 
 /// A parsed JSON file and where each of its values starts.
 struct JsonDocument {
-  nlohmann::ordered_json root;  // object keys keep file order
+  nlohmann::ordered_json root;  // object keys keep file order; null when read without a tree
   std::string file;             // as given to the reader
 
   /// Where the value at a JSON pointer starts ("/blocks/3/params/L"; "" is the root). For a
@@ -99,9 +152,14 @@ struct JsonDocument {
   /// The value must exist (std::logic_error otherwise).
   ///   SourceRef wire = doc.ref("/wires/3");  SourceRef to = wire.member("to");
   SourceRef ref(std::string_view pointer) const;
+  /// The value at a JSON pointer as a JsonNode; it must exist (std::logic_error otherwise).
+  JsonNode node(std::string_view pointer = "") const;
 
  private:
   friend class JsonParser;
+  friend class JsonNode;
+  // SourceRef lets only the document make refs into an index.
+  static SourceRef ref_to(const JsonIndex& index, uint32_t node);
   // Walked independently of root: editing root afterwards cannot make a lookup read out of
   // bounds, edited parts simply keep their parsed positions.
   std::shared_ptr<const JsonIndex> index_;
@@ -114,16 +172,23 @@ struct JsonLimits {
   int max_depth = 256;  // arrays and objects nested in each other; the root container is 1
 };
 
+/// Whether a document gets an nlohmann tree (JsonDocument::root). Without one, root is null
+/// and the values are read through JsonDocument::node(); building and destroying the tree
+/// is most of the cost of reading a large diagram.
+enum class JsonTree : uint8_t { Build, Skip };
+
 /// Reads and parses a JSON file. On failure adds one or more diagnostics and returns nullopt:
 /// E007 cannot read, E006 too large, E002 empty, E004 not UTF-8 text (NUL bytes or invalid
 /// UTF-8), E005 nested deeper than max_depth, E001 malformed JSON (including duplicate keys)
 /// at the position where parsing stopped, saying what was expected.
 std::optional<JsonDocument> read_json_file(const std::string& path, Diagnostics& diags,
-                                           const JsonLimits& limits = {});
+                                           const JsonLimits& limits = {},
+                                           JsonTree tree = JsonTree::Build);
 
 /// Parses text as if read from file (used only in positions and messages).
 std::optional<JsonDocument> parse_json(std::string_view text, const std::string& file,
-                                       Diagnostics& diags, const JsonLimits& limits = {});
+                                       Diagnostics& diags, const JsonLimits& limits = {},
+                                       JsonTree tree = JsonTree::Build);
 
 /// Escapes one key for use as a JSON pointer token: "~" becomes "~0", "/" becomes "~1".
 ///   "/params/" + json_pointer_escape("a/b")  ->  "/params/a~1b"

@@ -97,8 +97,8 @@ json value_to_json(const Value& v) {
 
 namespace {
 
-const char* json_kind(const json& j) {
-  switch (j.type()) {
+const char* json_kind(json::value_t type) {
+  switch (type) {
     case json::value_t::object:
       return "an object";
     case json::value_t::array:
@@ -114,6 +114,9 @@ const char* json_kind(const json& j) {
   }
 }
 
+// Reads from the document's index, not its nlohmann tree (a diagram file has none). Each
+// function takes the JSON pointer of what it reads as a function that makes it: pointers
+// appear only in diagnostics, so only a diagnostic builds one.
 struct Reader {
   const JsonDocument& doc;
   Diagnostics& diags;
@@ -121,101 +124,111 @@ struct Reader {
   SourceLoc at(const std::string& pointer) const { return doc.loc(pointer); }
   SourceLoc key_at(const std::string& pointer) const { return doc.key_loc(pointer); }
 
-  bool expect(const json& j, json::value_t type, const std::string& pointer, const char* what) {
+  template <class Pointer>
+  bool expect(const JsonNode& j, json::value_t type, const Pointer& pointer, const char* what) {
     bool ok = j.type() == type || (type == json::value_t::number_float && j.is_number());
     if (!ok) {
       const char* wanted = type == json::value_t::object   ? "an object"
                            : type == json::value_t::array  ? "a list"
                            : type == json::value_t::string ? "a string"
                                                            : "a number";
-      diags.add("E008", at(pointer),
-                std::string(what) + " must be " + wanted + ", not " + json_kind(j));
+      diags.add("E008", at(pointer()),
+                std::string(what) + " must be " + wanted + ", not " + json_kind(j.type()));
     }
     return ok;
   }
 
-  void check_keys(const json& obj, const std::string& pointer,
+  template <class Pointer>
+  void check_keys(const JsonNode& obj, const Pointer& pointer,
                   std::initializer_list<std::string_view> allowed, const char* what) {
-    for (const auto& [key, value] : obj.items()) {
+    for (size_t i = 0; i < obj.size(); ++i) {
+      const std::string_view key = obj[i].key();
       if (std::find(allowed.begin(), allowed.end(), key) != allowed.end()) continue;
       std::vector<std::string> names(allowed.begin(), allowed.end());
-      diags.add("E009", key_at(pointer + "/" + json_pointer_escape(key)),
-                "unknown key '" + key + "' in " + what, did_you_mean(key, names));
+      diags.add("E009", key_at(pointer() + "/" + json_pointer_escape(key)),
+                "unknown key '" + std::string(key) + "' in " + what, did_you_mean(key, names));
     }
   }
 
-  std::string string_field(const json& obj, const std::string& pointer, const char* key) {
-    auto it = obj.find(key);
-    if (it == obj.end()) return {};
-    if (!it->is_string()) {
-      diags.add("E008", at(pointer + "/" + key),
-                std::string("'") + key + "' must be a string, not " + json_kind(*it));
+  template <class Pointer>
+  std::string string_field(const JsonNode& obj, const Pointer& pointer, const char* key) {
+    auto field = obj.find(key);
+    if (!field) return {};
+    if (!field->is_string()) {
+      diags.add("E008", at(pointer() + "/" + key),
+                std::string("'") + key + "' must be a string, not " + json_kind(field->type()));
       return {};
     }
-    return it->get<std::string>();
+    return std::string(field->string());
   }
 
-  std::optional<Type> type_field(const json& obj, const std::string& pointer,
+  std::optional<Type> type_field(const JsonNode& obj, const std::string& pointer,
                                  const char* missing_code) {
-    auto it = obj.find("type");
-    if (it == obj.end()) {
+    auto field = obj.find("type");
+    if (!field) {
       diags.add(missing_code, at(pointer), "declaration without a 'type'",
                 "write e.g. \"type\": \"number\"");
       return std::nullopt;
     }
-    if (!it->is_string()) {
+    if (!field->is_string()) {
       diags.add("E008", at(pointer + "/type"), "'type' must be a string");
       return std::nullopt;
     }
-    auto t = Type::parse(it->get<std::string>());
+    const std::string name(field->string());
+    auto t = Type::parse(name);
     if (!t) {
       std::string hint =
           "types are bool, int, number, string, list<T>, vec2, pose, or {field: type, ...}";
-      std::string best = closest_name(it->get<std::string>(),
-                                      {"any", "bool", "int", "number", "string", "vec2", "pose"});
+      std::string best =
+          closest_name(name, {"any", "bool", "int", "number", "string", "vec2", "pose"});
       if (!best.empty()) hint = "did you mean '" + best + "'? " + hint;
-      diags.add("E037", at(pointer + "/type"), "unknown type '" + it->get<std::string>() + "'",
-                hint);
+      diags.add("E037", at(pointer + "/type"), "unknown type '" + name + "'", hint);
     }
     return t;
   }
 
   // params, inputs, outputs, variables: objects of name -> declaration.
-  std::vector<DeclSpec> declarations(const json& root, const char* section, const char* value_key,
-                                     const char* bad_code, bool value_required) {
+  std::vector<DeclSpec> declarations(const JsonNode& root, const char* section,
+                                     const char* value_key, const char* bad_code,
+                                     bool value_required) {
     std::vector<DeclSpec> out;
-    auto it = root.find(section);
-    if (it == root.end()) return out;
+    auto found = root.find(section);
+    if (!found) return out;
     std::string base = std::string("/") + section;
-    if (!expect(*it, json::value_t::object, base, section)) return out;
-    for (const auto& [name, decl] : it->items()) {
+    if (!expect(
+            *found, json::value_t::object, [&] { return base; }, section))
+      return out;
+    for (size_t i = 0; i < found->size(); ++i) {
+      const JsonNode decl = (*found)[i];
+      const std::string name(decl.key());
       std::string pointer = base + "/" + json_pointer_escape(name);
+      const auto at_pointer = [&] { return pointer; };
       if (!is_valid_id(name)) {
         diags.add("E013", key_at(pointer), "invalid name '" + name + "'",
                   "names are letters, digits and underscores");
         continue;
       }
-      if (!expect(decl, json::value_t::object, pointer, "a declaration")) continue;
+      if (!expect(decl, json::value_t::object, at_pointer, "a declaration")) continue;
       if (value_key) {
-        check_keys(decl, pointer, {"type", "doc", "unit", "min", "max", value_key},
+        check_keys(decl, at_pointer, {"type", "doc", "unit", "min", "max", value_key},
                    "a declaration");
       } else {
-        check_keys(decl, pointer, {"type", "doc", "unit", "min", "max"}, "a declaration");
+        check_keys(decl, at_pointer, {"type", "doc", "unit", "min", "max"}, "a declaration");
       }
       DeclSpec d;
       d.name = name;
       // Not a ref: pointer leaves out the diagram's base pointer (see diagram_from_json), so
       // inside a case file it names no value, and key_at() gives its nearest ancestor.
       d.loc = SourceRef::fixed(key_at(pointer));
-      d.doc = string_field(decl, pointer, "doc");
-      d.unit = string_field(decl, pointer, "unit");
+      d.doc = string_field(decl, at_pointer, "doc");
+      d.unit = string_field(decl, at_pointer, "unit");
       // An invalid declaration is still declared, as type any without a value, so that its
       // uses are not reported again as undeclared (the compiler skips what has no value).
       auto t = type_field(decl, pointer, bad_code);
       d.type = t ? *t : Type::any();
       if (t && value_key) {
         auto v = decl.find(value_key);
-        if (v == decl.end()) {
+        if (!v) {
           if (value_required) {
             diags.add(bad_code, at(pointer),
                       std::string("'") + name + "' needs " + (value_key[0] == 'i' ? "an" : "a") +
@@ -223,7 +236,7 @@ struct Reader {
                       std::string("add \"") + value_key + "\": <" + d.type.short_str() + ">");
           }
         } else {
-          auto value = value_from_json(*v);
+          auto value = value_from_json(v->to_json());
           if (!value || !assignable(value->type(), d.type)) {
             diags.add(bad_code, at(pointer + "/" + value_key),
                       std::string("'") + value_key + "' of '" + name + "' is " +
@@ -244,100 +257,103 @@ struct Reader {
 
 std::optional<DiagramSpec> diagram_from_json(const JsonDocument& doc, std::string_view base_pointer,
                                              Diagnostics& diags) {
-  const json& root =
-      base_pointer.empty() ? doc.root : doc.root.at(json::json_pointer(std::string(base_pointer)));
+  const JsonNode root = doc.node(base_pointer);
   Reader r{doc, diags};
   std::string base(base_pointer);
+  const auto at_base = [&] { return base; };
   if (!root.is_object()) {
     diags.add("E008", doc.loc(base),
-              std::string("a diagram must be a JSON object, not ") + json_kind(root));
+              std::string("a diagram must be a JSON object, not ") + json_kind(root.type()));
     return std::nullopt;
   }
   DiagramSpec spec;
   spec.file = doc.file;
-  spec.loc = doc.ref(base);
-  r.check_keys(root, base,
+  spec.loc = root.ref();
+  r.check_keys(root, at_base,
                {"format", "name", "doc", "params", "inputs", "outputs", "variables", "blocks",
                 "wires", "view"},
                "a diagram");
 
   auto format = root.find("format");
-  if (format == root.end()) {
+  if (!format) {
     diags.add("E003", doc.loc(base), "the diagram has no \"format\"",
               std::string("start the file with \"format\": \"") + kDiagramFormat + "\"");
-  } else if (!format->is_string() || format->get<std::string>() != kDiagramFormat) {
-    diags.add("E003", doc.loc(base + "/format"), "unsupported format " + format->dump() + "",
+  } else if (!format->is_string() || format->string() != kDiagramFormat) {
+    diags.add("E003", doc.loc(base + "/format"), "unsupported format " + format->to_json().dump(),
               std::string("this version of Formica reads \"") + kDiagramFormat + "\"");
   } else {
     spec.format = kDiagramFormat;
   }
-  spec.name = r.string_field(root, base, "name");
-  spec.doc = r.string_field(root, base, "doc");
+  spec.name = r.string_field(root, at_base, "name");
+  spec.doc = r.string_field(root, at_base, "doc");
 
   spec.params = r.declarations(root, "params", "default", "E035", true);
   spec.inputs = r.declarations(root, "inputs", nullptr, "E061", false);
   spec.outputs = r.declarations(root, "outputs", nullptr, "E061", false);
   spec.variables = r.declarations(root, "variables", "initial", "E071", true);
 
-  if (auto blocks = root.find("blocks"); blocks != root.end()) {
-    if (r.expect(*blocks, json::value_t::array, base + "/blocks", "'blocks'")) {
+  if (auto blocks = root.find("blocks")) {
+    if (r.expect(
+            *blocks, json::value_t::array, [&] { return base + "/blocks"; }, "'blocks'")) {
       // Views of the ids in the document, which outlives the loop: no copy per block.
       std::set<std::string_view> seen;
-      const SourceRef blocks_at = doc.ref(base + "/blocks");
       spec.blocks.reserve(blocks->size());
       for (size_t i = 0; i < blocks->size(); ++i) {
-        const json& b = (*blocks)[i];
-        std::string pointer = base + "/blocks/" + std::to_string(i);
+        const JsonNode b = (*blocks)[i];
+        const auto pointer = [&] { return base + "/blocks/" + std::to_string(i); };
         if (!r.expect(b, json::value_t::object, pointer, "a block")) continue;
         r.check_keys(b, pointer, {"id", "type", "doc", "params"}, "a block");
+        const auto id = b.find("id");
+        const auto type = b.find("type");
         BlockSpec block;
-        block.loc = blocks_at.element(i);
+        block.loc = b.ref();
         block.id = r.string_field(b, pointer, "id");
         block.type = r.string_field(b, pointer, "type");
         block.doc = r.string_field(b, pointer, "doc");
-        block.type_loc = b.contains("type") ? block.loc.member("type") : block.loc;
-        if (!b.contains("id")) {
+        block.type_loc = type ? type->ref() : block.loc;
+        if (!id) {
           diags.add("E011", block.loc, "block " + std::to_string(i) + " has no \"id\"",
                     "give it a short readable id, e.g. \"id\": \"target\"");
           continue;
         }
         // Positions cost a lookup each: make them only for the diagnostic that needs one.
-        auto id_loc = [&] { return doc.loc(pointer + "/id"); };
+        auto id_loc = [&] { return doc.loc(pointer() + "/id"); };
         if (!is_valid_id(block.id) || block.id == kInputsId || block.id == kOutputsId) {
           diags.add("E013", id_loc(), "invalid block id '" + block.id + "'",
                     "ids are letters, digits and underscores; 'inputs' and 'outputs' are reserved",
                     block.id);
           continue;
         }
-        if (!seen.insert(b.at("id").get_ref<const std::string&>()).second) {
+        if (!seen.insert(id->string()).second) {
           diags.add("E012", id_loc(), "duplicate block id '" + block.id + "'",
                     "each block in a diagram needs its own id", block.id);
           continue;
         }
         // A block without a type is kept, typeless, so that its wires are not reported too.
-        if (!b.contains("type") || (b.at("type").is_string() && block.type.empty())) {
+        if (!type || (type->is_string() && block.type.empty())) {
           diags.add("E014", block.type_loc,
-                    "block '" + block.id + "' has " + (b.contains("type") ? "an empty" : "no") +
-                        " \"type\"",
+                    "block '" + block.id + "' has " + (type ? "an empty" : "no") + " \"type\"",
                     "e.g. \"type\": \"math.add\"", block.id);
         }
-        if (auto params = b.find("params"); params != b.end()) {
-          if (r.expect(*params, json::value_t::object, pointer + "/params", "'params'")) {
-            const SourceRef params_at = block.loc.member("params");
-            for (const auto& [name, value] : params->items()) {
+        if (auto params = b.find("params")) {
+          if (r.expect(
+                  *params, json::value_t::object, [&] { return pointer() + "/params"; },
+                  "'params'")) {
+            for (size_t k = 0; k < params->size(); ++k) {
+              const JsonNode value = (*params)[k];
+              const std::string_view text = value.string();
               ParamSpec p;
-              p.name = name;
-              p.loc = params_at.member(name);
-              if (value.is_string() && value.get<std::string>().size() > 1 &&
-                  value.get<std::string>()[0] == '$' && value.get<std::string>()[1] != '$') {
-                p.reference = value.get<std::string>().substr(1);
-              } else if (value.is_string() && value.get<std::string>().rfind("$$", 0) == 0) {
-                p.literal = Value(value.get<std::string>().substr(1));  // "$$x" is the text "$x"
+              p.name = value.key();
+              p.loc = value.ref();
+              if (value.is_string() && text.size() > 1 && text[0] == '$' && text[1] != '$') {
+                p.reference = text.substr(1);
+              } else if (value.is_string() && text.starts_with("$$")) {
+                p.literal = Value(std::string(text.substr(1)));  // "$$x" is the text "$x"
               } else {
-                auto v = value_from_json(value);
+                auto v = value_from_json(value.to_json());
                 if (!v) {
                   diags.add("E031", p.loc,
-                            "parameter '" + name + "' of block '" + block.id + "' is null",
+                            "parameter '" + p.name + "' of block '" + block.id + "' is null",
                             "give a value or leave it out", block.id);
                   continue;
                 }
@@ -352,29 +368,28 @@ std::optional<DiagramSpec> diagram_from_json(const JsonDocument& doc, std::strin
     }
   }
 
-  if (auto wires = root.find("wires"); wires != root.end()) {
-    if (r.expect(*wires, json::value_t::array, base + "/wires", "'wires'")) {
-      const SourceRef wires_at = doc.ref(base + "/wires");
+  if (auto wires = root.find("wires")) {
+    if (r.expect(
+            *wires, json::value_t::array, [&] { return base + "/wires"; }, "'wires'")) {
       spec.wires.reserve(wires->size());
       for (size_t i = 0; i < wires->size(); ++i) {
-        const json& w = (*wires)[i];
-        std::string pointer = base + "/wires/" + std::to_string(i);
+        const JsonNode w = (*wires)[i];
+        const auto pointer = [&] { return base + "/wires/" + std::to_string(i); };
         if (!r.expect(w, json::value_t::object, pointer, "a wire")) continue;
         r.check_keys(w, pointer, {"from", "to", "doc"}, "a wire");
-        const SourceRef wire_at = wires_at.element(i);
         WireSpec wire;
         bool ok = true;
         for (const char* end : {"from", "to"}) {
           auto it = w.find(end);
-          SourceRef loc = it == w.end() ? wire_at : wire_at.member(end);
+          SourceRef loc = it ? it->ref() : w.ref();
           Endpoint e;
-          if (it == w.end() || !it->is_string() || !parse_endpoint(it->get<std::string>(), e)) {
+          if (!it || !it->is_string() || !parse_endpoint(it->string(), e)) {
             diags.add(
                 "E023", loc,
                 std::string("wire ") + std::to_string(i) + ": '" + end + "' " +
-                    (it == w.end()      ? "is missing"
+                    (!it                ? "is missing"
                      : !it->is_string() ? "must be a string"
-                                        : "'" + it->get<std::string>() + "' is not block.port"),
+                                        : "'" + std::string(it->string()) + "' is not block.port"),
                 "write wire ends as \"block.port\", e.g. \"tick.out\"");
             ok = false;
             continue;
@@ -387,11 +402,14 @@ std::optional<DiagramSpec> diagram_from_json(const JsonDocument& doc, std::strin
     }
   }
 
-  if (auto view = root.find("view"); view != root.end()) {
-    if (r.expect(*view, json::value_t::object, base + "/view", "'view'")) {
-      for (const auto& [id, pos] : view->items()) {
+  if (auto view = root.find("view")) {
+    if (r.expect(
+            *view, json::value_t::object, [&] { return base + "/view"; }, "'view'")) {
+      for (size_t i = 0; i < view->size(); ++i) {
+        const JsonNode pos = (*view)[i];
+        const std::string id(pos.key());
         if (pos.is_array() && pos.size() == 2 && pos[0].is_number() && pos[1].is_number()) {
-          spec.view[id] = {pos[0].get<double>(), pos[1].get<double>()};
+          spec.view[id] = {pos[0].number(), pos[1].number()};
         } else {
           diags.add("E008", doc.loc(base + "/view/" + json_pointer_escape(id)),
                     "view position of '" + id + "' must be [x, y]");
@@ -404,13 +422,14 @@ std::optional<DiagramSpec> diagram_from_json(const JsonDocument& doc, std::strin
 
 std::optional<DiagramSpec> load_diagram_text(std::string_view text, const std::string& file,
                                              Diagnostics& diags) {
-  auto doc = parse_json(text, file, diags);
+  auto doc = parse_json(text, file, diags, {}, JsonTree::Skip);
   if (!doc) return std::nullopt;
   return diagram_from_json(*doc, "", diags);
 }
 
 std::optional<DiagramSpec> load_diagram_file(const std::string& path, Diagnostics& diags) {
-  auto doc = read_json_file(path, diags);
+  // The loader reads the index, so a diagram file needs no nlohmann tree.
+  auto doc = read_json_file(path, diags, {}, JsonTree::Skip);
   if (!doc) return std::nullopt;
   return diagram_from_json(*doc, "", diags);
 }

@@ -426,6 +426,29 @@ TEST(JsonSourceTest, RoundTripOfADiagramMatchesNlohmann) {
   EXPECT_EQ(doc.root.begin().key(), "format");
 }
 
+// A document read without a tree has the same values, read through its nodes.
+TEST(JsonSourceTest, NodesWithoutATreeReadTheSameValues) {
+  Diagnostics diags;
+  const auto doc = parse_json(kDiagram, "t.json", diags, {}, JsonTree::Skip);
+  ASSERT_TRUE(doc) << format_diagnostics(diags);
+  EXPECT_TRUE(doc->root.is_null());
+  const Json expected = Json::parse(kDiagram);
+  EXPECT_EQ(doc->node().to_json().dump(), expected.dump());
+  const JsonNode root = doc->node();
+  ASSERT_TRUE(root.is_object());
+  EXPECT_EQ(root.size(), expected.size());
+  EXPECT_EQ(root[0].key(), "format");
+  EXPECT_EQ(root.find("format")->string(), expected["format"].get<std::string>());
+  EXPECT_FALSE(root.find("paramz"));
+  const JsonNode blocks = doc->node("/blocks");
+  ASSERT_TRUE(blocks.is_array());
+  EXPECT_EQ(blocks.size(), expected["blocks"].size());
+  EXPECT_EQ(blocks[1].find("id")->string(), expected["blocks"][1]["id"].get<std::string>());
+  EXPECT_EQ(SourceLoc(blocks[1].ref()).pointer, "/blocks/1");
+  EXPECT_EQ(SourceLoc(blocks[1].ref()).line, doc->position("/blocks/1").line);
+  EXPECT_THROW(doc->node("/nothing"), std::logic_error);
+}
+
 // Both readers must accept and reject the same texts, and agree on the values, apart from
 // duplicate keys (nlohmann keeps the last). Mutations of a diagram with a fixed seed cover
 // the error paths without a fuzzer.
@@ -469,6 +492,7 @@ TEST(JsonSourceTest, AgreesWithNlohmannOnMutatedDiagrams) {
       ++accepted;
       ASSERT_TRUE(ok) << "nlohmann rejects what parse_json accepts";
       ASSERT_EQ(doc->root.dump(), expected.dump());
+      ASSERT_EQ(doc->node().to_json().dump(), expected.dump());
     } else {
       ASSERT_FALSE(diags.items().empty());
       const bool duplicate = diags.items()[0].message.rfind("duplicate key", 0) == 0;
