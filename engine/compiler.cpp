@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <functional>
 #include <set>
+#include <unordered_map>
 
 #include "engine/fire_context.h"
 #include "engine/loader.h"
@@ -397,6 +398,8 @@ void Compiler::flatten(const DiagramSpec& spec, const std::string& prefix,
     levels_.push_back(std::move(level));
   }
   std::vector<bool> used(spec.params.size(), false);
+  // Sub-diagrams add more, but most diagrams have none.
+  if (root) nodes_.reserve(spec.inputs.size() + spec.outputs.size() + spec.blocks.size());
 
   // The diagram's own interface.
   std::map<std::string, int> inputs;
@@ -428,7 +431,10 @@ void Compiler::flatten(const DiagramSpec& spec, const std::string& prefix,
     if (root) root_outputs_.emplace_back(d.name, outputs[d.name]);
   }
 
-  std::map<std::string, LocalBlock> local;
+  // Keyed by views of the spec's ids, which outlive this call; only looked up, never walked,
+  // so its order cannot reach the schedule.
+  std::unordered_map<std::string_view, LocalBlock> local;
+  local.reserve(spec.blocks.size());
   std::vector<std::pair<int, std::string>> notifies;  // node, output name
   for (const auto& b : spec.blocks) {
     std::string path = prefix + b.id;
@@ -524,11 +530,11 @@ void Compiler::flatten(const DiagramSpec& spec, const std::string& prefix,
     n.params.resize(info->params.size());
     n.given.assign(info->params.size(), false);
     n.param_locs.assign(info->params.size(), b.loc);
-    std::vector<std::string> param_names;
-    for (const auto& p : info->params) param_names.push_back(p.name);
     for (const auto& p : b.params) {
       int k = info->param_index(p.name);
       if (k < 0) {
+        std::vector<std::string> param_names;
+        for (const auto& q : info->params) param_names.push_back(q.name);
         diags_.add("E030", p.loc, "block type " + info->type + " has no parameter '" + p.name + "'",
                    param_names.empty() ? info->type + " takes no parameters"
                                        : did_you_mean(p.name, param_names, "one of"),
@@ -598,8 +604,12 @@ void Compiler::flatten(const DiagramSpec& spec, const std::string& prefix,
             nodes_[index].path + " -> outputs." + name);
   }
 
-  std::vector<std::string> ids;
-  for (const auto& b : spec.blocks) ids.push_back(b.id);
+  // For did-you-mean in messages only.
+  auto ids = [&] {
+    std::vector<std::string> names;
+    for (const auto& b : spec.blocks) names.push_back(b.id);
+    return names;
+  };
   auto port_names = [](const std::vector<PortInfo>& ports) {
     std::vector<std::string> names;
     for (const auto& p : ports) names.push_back(p.name);
@@ -630,7 +640,7 @@ void Compiler::flatten(const DiagramSpec& spec, const std::string& prefix,
     } else if (auto it = local.find(w.from.block); it == local.end()) {
       diags_.add("E020", w.from_loc,
                  "wire " + wire_text(w) + " starts at unknown block '" + w.from.block + "'",
-                 did_you_mean(w.from.block, ids, "a block id"));
+                 did_you_mean(w.from.block, ids(), "a block id"));
     } else if (it->second.failed) {
       // The block's own error is reported.
     } else if (it->second.is_sub) {
@@ -694,7 +704,7 @@ void Compiler::flatten(const DiagramSpec& spec, const std::string& prefix,
     } else if (auto it = local.find(w.to.block); it == local.end()) {
       diags_.add("E020", w.to_loc,
                  "wire " + wire_text(w) + " ends at unknown block '" + w.to.block + "'",
-                 did_you_mean(w.to.block, ids, "a block id"));
+                 did_you_mean(w.to.block, ids(), "a block id"));
     } else if (it->second.failed) {
       // The block's own error is reported.
     } else if (it->second.is_sub) {
