@@ -1,5 +1,6 @@
 #include "engine/loader.h"
 
+#include <array>
 #include <cctype>
 #include <set>
 
@@ -138,21 +139,32 @@ struct Reader {
     return ok;
   }
 
-  template <class Pointer>
-  void check_keys(const JsonNode& obj, const Pointer& pointer,
-                  std::initializer_list<std::string_view> allowed, const char* what) {
+  // Reports every key of obj that allowed does not name (E009), and returns the members it
+  // does name, in the order of allowed (nullopt for those obj does not have): one pass over
+  // the members instead of a lookup per key.
+  template <size_t N, class Pointer>
+  std::array<std::optional<JsonNode>, N> check_keys(const JsonNode& obj, const Pointer& pointer,
+                                                    const std::string_view (&allowed)[N],
+                                                    const char* what) {
+    std::array<std::optional<JsonNode>, N> found;
     for (size_t i = 0; i < obj.size(); ++i) {
-      const std::string_view key = obj[i].key();
-      if (std::find(allowed.begin(), allowed.end(), key) != allowed.end()) continue;
-      std::vector<std::string> names(allowed.begin(), allowed.end());
+      const JsonNode member = obj[i];
+      const std::string_view key = member.key();
+      const auto known = std::find(std::begin(allowed), std::end(allowed), key);
+      if (known != std::end(allowed)) {
+        found[static_cast<size_t>(known - std::begin(allowed))] = member;
+        continue;
+      }
+      std::vector<std::string> names(std::begin(allowed), std::end(allowed));
       diags.add("E009", key_at(pointer() + "/" + json_pointer_escape(key)),
                 "unknown key '" + std::string(key) + "' in " + what, did_you_mean(key, names));
     }
+    return found;
   }
 
   template <class Pointer>
-  std::string string_field(const JsonNode& obj, const Pointer& pointer, const char* key) {
-    auto field = obj.find(key);
+  std::string string_field(const std::optional<JsonNode>& field, const Pointer& pointer,
+                           const char* key) {
     if (!field) return {};
     if (!field->is_string()) {
       diags.add("E008", at(pointer() + "/" + key),
@@ -220,8 +232,8 @@ struct Reader {
       // Not a ref: pointer leaves out the diagram's base pointer (see diagram_from_json), so
       // inside a case file it names no value, and key_at() gives its nearest ancestor.
       d.loc = SourceRef::fixed(key_at(pointer));
-      d.doc = string_field(decl, at_pointer, "doc");
-      d.unit = string_field(decl, at_pointer, "unit");
+      d.doc = string_field(decl.find("doc"), at_pointer, "doc");
+      d.unit = string_field(decl.find("unit"), at_pointer, "unit");
       // An invalid declaration is still declared, as type any without a value, so that its
       // uses are not reported again as undeclared (the compiler skips what has no value).
       auto t = type_field(decl, pointer, bad_code);
@@ -284,8 +296,8 @@ std::optional<DiagramSpec> diagram_from_json(const JsonDocument& doc, std::strin
   } else {
     spec.format = kDiagramFormat;
   }
-  spec.name = r.string_field(root, at_base, "name");
-  spec.doc = r.string_field(root, at_base, "doc");
+  spec.name = r.string_field(root.find("name"), at_base, "name");
+  spec.doc = r.string_field(root.find("doc"), at_base, "doc");
 
   spec.params = r.declarations(root, "params", "default", "E035", true);
   spec.inputs = r.declarations(root, "inputs", nullptr, "E061", false);
@@ -302,14 +314,13 @@ std::optional<DiagramSpec> diagram_from_json(const JsonDocument& doc, std::strin
         const JsonNode b = (*blocks)[i];
         const auto pointer = [&] { return base + "/blocks/" + std::to_string(i); };
         if (!r.expect(b, json::value_t::object, pointer, "a block")) continue;
-        r.check_keys(b, pointer, {"id", "type", "doc", "params"}, "a block");
-        const auto id = b.find("id");
-        const auto type = b.find("type");
+        const auto [id, type, block_doc, params] =
+            r.check_keys(b, pointer, {"id", "type", "doc", "params"}, "a block");
         BlockSpec block;
         block.loc = b.ref();
-        block.id = r.string_field(b, pointer, "id");
-        block.type = r.string_field(b, pointer, "type");
-        block.doc = r.string_field(b, pointer, "doc");
+        block.id = r.string_field(id, pointer, "id");
+        block.type = r.string_field(type, pointer, "type");
+        block.doc = r.string_field(block_doc, pointer, "doc");
         block.type_loc = type ? type->ref() : block.loc;
         if (!id) {
           diags.add("E011", block.loc, "block " + std::to_string(i) + " has no \"id\"",
@@ -335,7 +346,7 @@ std::optional<DiagramSpec> diagram_from_json(const JsonDocument& doc, std::strin
                     "block '" + block.id + "' has " + (type ? "an empty" : "no") + " \"type\"",
                     "e.g. \"type\": \"math.add\"", block.id);
         }
-        if (auto params = b.find("params")) {
+        if (params) {
           if (r.expect(
                   *params, json::value_t::object, [&] { return pointer() + "/params"; },
                   "'params'")) {
@@ -376,11 +387,11 @@ std::optional<DiagramSpec> diagram_from_json(const JsonDocument& doc, std::strin
         const JsonNode w = (*wires)[i];
         const auto pointer = [&] { return base + "/wires/" + std::to_string(i); };
         if (!r.expect(w, json::value_t::object, pointer, "a wire")) continue;
-        r.check_keys(w, pointer, {"from", "to", "doc"}, "a wire");
+        const auto [from, to, wire_doc] = r.check_keys(w, pointer, {"from", "to", "doc"}, "a wire");
         WireSpec wire;
         bool ok = true;
         for (const char* end : {"from", "to"}) {
-          auto it = w.find(end);
+          const auto& it = std::string_view(end) == "from" ? from : to;
           SourceRef loc = it ? it->ref() : w.ref();
           Endpoint e;
           if (!it || !it->is_string() || !parse_endpoint(it->string(), e)) {
