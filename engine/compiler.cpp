@@ -780,13 +780,13 @@ bool Compiler::sort(std::vector<int>& order) {
       consumers[src.node].push_back(static_cast<int>(i));
     }
   }
-  // Rank every node by path once; the ready set then orders plain integers.
-  std::vector<int> by_path(nodes_.size());
-  for (size_t i = 0; i < nodes_.size(); ++i) by_path[i] = static_cast<int>(i);
-  std::sort(by_path.begin(), by_path.end(),
-            [&](int a, int b) { return nodes_[a].path < nodes_[b].path; });
+  // Rank every node by path once; the ready set then orders plain integers. Paths are
+  // unique; sorting them beside their nodes spares each comparison two lookups.
+  std::vector<std::pair<std::string_view, int>> by_path(nodes_.size());
+  for (size_t i = 0; i < nodes_.size(); ++i) by_path[i] = {nodes_[i].path, static_cast<int>(i)};
+  std::sort(by_path.begin(), by_path.end());
   std::vector<int> rank(nodes_.size());
-  for (size_t r = 0; r < by_path.size(); ++r) rank[by_path[r]] = static_cast<int>(r);
+  for (size_t r = 0; r < by_path.size(); ++r) rank[by_path[r].second] = static_cast<int>(r);
   // The ready ranks as a min-heap: the same order as a sorted set, without a node per block.
   std::vector<int> ready;
   ready.reserve(nodes_.size());
@@ -798,7 +798,7 @@ bool Compiler::sort(std::vector<int>& order) {
   order.reserve(nodes_.size());
   while (!ready.empty()) {
     std::pop_heap(ready.begin(), ready.end(), later);
-    int n = by_path[ready.back()];
+    int n = by_path[ready.back()].second;
     ready.pop_back();
     order.push_back(n);
     for (int c : consumers[n]) {

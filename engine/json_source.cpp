@@ -795,7 +795,12 @@ class JsonParser {
           by_key[j] = o;
         }
       } else {
-        std::sort(by_key.begin() + first, by_key.end(), before);
+        // A large object (a diagram's view): sort the keys themselves, rather than ordinals
+        // that every comparison has to look up.
+        std::vector<std::pair<std::string_view, uint32_t>> sorted(count);
+        for (uint32_t i = 0; i < count; ++i) sorted[i] = {keys(i), i};
+        std::sort(sorted.begin(), sorted.end());
+        for (uint32_t i = 0; i < count; ++i) by_key[first + i] = sorted[i].second;
       }
       for (size_t i = first + 1, run = first; i < by_key.size(); ++i) {
         if (keys(by_key[i]) != keys(by_key[run])) {

@@ -2,7 +2,7 @@
 
 #include <array>
 #include <cctype>
-#include <set>
+#include <unordered_set>
 
 namespace formica {
 
@@ -24,9 +24,11 @@ bool parse_endpoint(std::string_view text, Endpoint& out) {
   if (dot == std::string_view::npos || text.find('.', dot + 1) != std::string_view::npos) {
     return false;
   }
-  out.block = std::string(text.substr(0, dot));
-  out.port = std::string(text.substr(dot + 1));
-  return is_valid_id(out.block) && is_valid_id(out.port);
+  const std::string_view block = text.substr(0, dot);
+  const std::string_view port = text.substr(dot + 1);
+  out.block.assign(block);
+  out.port.assign(port);
+  return is_valid_id(block) && is_valid_id(port);
 }
 
 std::optional<Value> value_from_json(const json& j) {
@@ -307,8 +309,10 @@ std::optional<DiagramSpec> diagram_from_json(const JsonDocument& doc, std::strin
   if (auto blocks = root.find("blocks")) {
     if (r.expect(
             *blocks, json::value_t::array, [&] { return base + "/blocks"; }, "'blocks'")) {
-      // Views of the ids in the document, which outlives the loop: no copy per block.
-      std::set<std::string_view> seen;
+      // Views of the ids in the document, which outlives the loop: no copy per block. Only
+      // asked whether it holds an id, so its order does not matter.
+      std::unordered_set<std::string_view> seen;
+      seen.reserve(blocks->size());
       spec.blocks.reserve(blocks->size());
       for (size_t i = 0; i < blocks->size(); ++i) {
         const JsonNode b = (*blocks)[i];
