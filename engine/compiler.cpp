@@ -580,7 +580,7 @@ void Compiler::flatten(const DiagramSpec& spec, const std::string& prefix,
     n.in_from.resize(n.inputs.size());
     int index = add_node(std::move(n));
     local[b.id] = LocalBlock{index, false, {}};
-    if (info->type == "flow.notify" || info->type == "flow.reply") {
+    if (std::string_view type = info->type; type == "flow.notify" || type == "flow.reply") {
       const Value& out = nodes_[index].params[0];
       if (out.is_string()) notifies.emplace_back(index, out.as_string());
     }
@@ -625,7 +625,10 @@ void Compiler::flatten(const DiagramSpec& spec, const std::string& prefix,
     // The producing end.
     int from_node = -1;
     int from_port = -1;
-    if (w.from.block == kInputsId) {
+    // Compared as views: their lengths first, not a strlen and a compare per wire end.
+    const std::string_view from_block = w.from.block;
+    const std::string_view to_block = w.to.block;
+    if (from_block == kInputsId) {
       auto it = inputs.find(w.from.port);
       if (it == inputs.end()) {
         diags_.add("E061", w.from_loc, "the diagram has no input '" + w.from.port + "'",
@@ -634,7 +637,7 @@ void Compiler::flatten(const DiagramSpec& spec, const std::string& prefix,
         from_node = it->second;
         from_port = 0;
       }
-    } else if (w.from.block == kOutputsId) {
+    } else if (from_block == kOutputsId) {
       diags_.add("E022", w.from_loc, "a wire cannot start at the diagram's outputs",
                  "wire into \"outputs.NAME\" instead");
     } else if (auto it = local.find(w.from.block); it == local.end()) {
@@ -686,7 +689,7 @@ void Compiler::flatten(const DiagramSpec& spec, const std::string& prefix,
     // The consuming end.
     int to_node = -1;
     int to_port = -1;
-    if (w.to.block == kOutputsId) {
+    if (to_block == kOutputsId) {
       auto it = outputs.find(w.to.port);
       if (it == outputs.end()) {
         diags_.add("E061", w.to_loc, "the diagram has no output '" + w.to.port + "'",
@@ -698,7 +701,7 @@ void Compiler::flatten(const DiagramSpec& spec, const std::string& prefix,
         to_node = it->second;
         to_port = 0;
       }
-    } else if (w.to.block == kInputsId) {
+    } else if (to_block == kInputsId) {
       diags_.add("E021", w.to_loc, "a wire cannot end at the diagram's inputs",
                  "wire from \"inputs.NAME\" instead");
     } else if (auto it = local.find(w.to.block); it == local.end()) {
