@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <functional>
 #include <set>
+#include <unordered_map>
 
 #include "engine/fire_context.h"
 #include "engine/loader.h"
@@ -397,6 +398,8 @@ void Compiler::flatten(const DiagramSpec& spec, const std::string& prefix,
     levels_.push_back(std::move(level));
   }
   std::vector<bool> used(spec.params.size(), false);
+  // Sub-diagrams add more, but most diagrams have none.
+  if (root) nodes_.reserve(spec.inputs.size() + spec.outputs.size() + spec.blocks.size());
 
   // The diagram's own interface.
   std::map<std::string, int> inputs;
@@ -428,7 +431,10 @@ void Compiler::flatten(const DiagramSpec& spec, const std::string& prefix,
     if (root) root_outputs_.emplace_back(d.name, outputs[d.name]);
   }
 
-  std::map<std::string, LocalBlock> local;
+  // Keyed by views of the spec's ids, which outlive this call; only looked up, never walked,
+  // so its order cannot reach the schedule.
+  std::unordered_map<std::string_view, LocalBlock> local;
+  local.reserve(spec.blocks.size());
   std::vector<std::pair<int, std::string>> notifies;  // node, output name
   for (const auto& b : spec.blocks) {
     std::string path = prefix + b.id;
@@ -524,11 +530,11 @@ void Compiler::flatten(const DiagramSpec& spec, const std::string& prefix,
     n.params.resize(info->params.size());
     n.given.assign(info->params.size(), false);
     n.param_locs.assign(info->params.size(), b.loc);
-    std::vector<std::string> param_names;
-    for (const auto& p : info->params) param_names.push_back(p.name);
     for (const auto& p : b.params) {
       int k = info->param_index(p.name);
       if (k < 0) {
+        std::vector<std::string> param_names;
+        for (const auto& q : info->params) param_names.push_back(q.name);
         diags_.add("E030", p.loc, "block type " + info->type + " has no parameter '" + p.name + "'",
                    param_names.empty() ? info->type + " takes no parameters"
                                        : did_you_mean(p.name, param_names, "one of"),
@@ -574,7 +580,7 @@ void Compiler::flatten(const DiagramSpec& spec, const std::string& prefix,
     n.in_from.resize(n.inputs.size());
     int index = add_node(std::move(n));
     local[b.id] = LocalBlock{index, false, {}};
-    if (info->type == "flow.notify" || info->type == "flow.reply") {
+    if (std::string_view type = info->type; type == "flow.notify" || type == "flow.reply") {
       const Value& out = nodes_[index].params[0];
       if (out.is_string()) notifies.emplace_back(index, out.as_string());
     }
@@ -598,8 +604,12 @@ void Compiler::flatten(const DiagramSpec& spec, const std::string& prefix,
             nodes_[index].path + " -> outputs." + name);
   }
 
-  std::vector<std::string> ids;
-  for (const auto& b : spec.blocks) ids.push_back(b.id);
+  // For did-you-mean in messages only.
+  auto ids = [&] {
+    std::vector<std::string> names;
+    for (const auto& b : spec.blocks) names.push_back(b.id);
+    return names;
+  };
   auto port_names = [](const std::vector<PortInfo>& ports) {
     std::vector<std::string> names;
     for (const auto& p : ports) names.push_back(p.name);
@@ -615,7 +625,10 @@ void Compiler::flatten(const DiagramSpec& spec, const std::string& prefix,
     // The producing end.
     int from_node = -1;
     int from_port = -1;
-    if (w.from.block == kInputsId) {
+    // Compared as views: their lengths first, not a strlen and a compare per wire end.
+    const std::string_view from_block = w.from.block;
+    const std::string_view to_block = w.to.block;
+    if (from_block == kInputsId) {
       auto it = inputs.find(w.from.port);
       if (it == inputs.end()) {
         diags_.add("E061", w.from_loc, "the diagram has no input '" + w.from.port + "'",
@@ -624,13 +637,13 @@ void Compiler::flatten(const DiagramSpec& spec, const std::string& prefix,
         from_node = it->second;
         from_port = 0;
       }
-    } else if (w.from.block == kOutputsId) {
+    } else if (from_block == kOutputsId) {
       diags_.add("E022", w.from_loc, "a wire cannot start at the diagram's outputs",
                  "wire into \"outputs.NAME\" instead");
     } else if (auto it = local.find(w.from.block); it == local.end()) {
       diags_.add("E020", w.from_loc,
                  "wire " + wire_text(w) + " starts at unknown block '" + w.from.block + "'",
-                 did_you_mean(w.from.block, ids, "a block id"));
+                 did_you_mean(w.from.block, ids(), "a block id"));
     } else if (it->second.failed) {
       // The block's own error is reported.
     } else if (it->second.is_sub) {
@@ -676,7 +689,7 @@ void Compiler::flatten(const DiagramSpec& spec, const std::string& prefix,
     // The consuming end.
     int to_node = -1;
     int to_port = -1;
-    if (w.to.block == kOutputsId) {
+    if (to_block == kOutputsId) {
       auto it = outputs.find(w.to.port);
       if (it == outputs.end()) {
         diags_.add("E061", w.to_loc, "the diagram has no output '" + w.to.port + "'",
@@ -688,13 +701,13 @@ void Compiler::flatten(const DiagramSpec& spec, const std::string& prefix,
         to_node = it->second;
         to_port = 0;
       }
-    } else if (w.to.block == kInputsId) {
+    } else if (to_block == kInputsId) {
       diags_.add("E021", w.to_loc, "a wire cannot end at the diagram's inputs",
                  "wire from \"inputs.NAME\" instead");
     } else if (auto it = local.find(w.to.block); it == local.end()) {
       diags_.add("E020", w.to_loc,
                  "wire " + wire_text(w) + " ends at unknown block '" + w.to.block + "'",
-                 did_you_mean(w.to.block, ids, "a block id"));
+                 did_you_mean(w.to.block, ids(), "a block id"));
     } else if (it->second.failed) {
       // The block's own error is reported.
     } else if (it->second.is_sub) {
@@ -770,13 +783,13 @@ bool Compiler::sort(std::vector<int>& order) {
       consumers[src.node].push_back(static_cast<int>(i));
     }
   }
-  // Rank every node by path once; the ready set then orders plain integers.
-  std::vector<int> by_path(nodes_.size());
-  for (size_t i = 0; i < nodes_.size(); ++i) by_path[i] = static_cast<int>(i);
-  std::sort(by_path.begin(), by_path.end(),
-            [&](int a, int b) { return nodes_[a].path < nodes_[b].path; });
+  // Rank every node by path once; the ready set then orders plain integers. Paths are
+  // unique; sorting them beside their nodes spares each comparison two lookups.
+  std::vector<std::pair<std::string_view, int>> by_path(nodes_.size());
+  for (size_t i = 0; i < nodes_.size(); ++i) by_path[i] = {nodes_[i].path, static_cast<int>(i)};
+  std::sort(by_path.begin(), by_path.end());
   std::vector<int> rank(nodes_.size());
-  for (size_t r = 0; r < by_path.size(); ++r) rank[by_path[r]] = static_cast<int>(r);
+  for (size_t r = 0; r < by_path.size(); ++r) rank[by_path[r].second] = static_cast<int>(r);
   // The ready ranks as a min-heap: the same order as a sorted set, without a node per block.
   std::vector<int> ready;
   ready.reserve(nodes_.size());
@@ -788,7 +801,7 @@ bool Compiler::sort(std::vector<int>& order) {
   order.reserve(nodes_.size());
   while (!ready.empty()) {
     std::pop_heap(ready.begin(), ready.end(), later);
-    int n = by_path[ready.back()];
+    int n = by_path[ready.back()].second;
     ready.pop_back();
     order.push_back(n);
     for (int c : consumers[n]) {
