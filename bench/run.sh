@@ -10,7 +10,8 @@ reps=${FORMICA_BENCH_REPS:-7}
 echo "machine: $(nproc) cores, $(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2 | xargs), load $(cut -d' ' -f1-3 /proc/loadavg)"
 for b in engine_bench blocks_bench; do
   [ -x "$build/bench/$b" ] || continue
-  "$build/bench/$b" --benchmark_repetitions="$reps" --benchmark_report_aggregates_only=true \
+  "$build/bench/$b" --benchmark_repetitions="$reps" --benchmark_enable_random_interleaving=true \
+    --benchmark_report_aggregates_only=true \
     --benchmark_format=json > "$out/$b.json"
 done
 if [ -x "$build/bench/scenario_bench" ]; then

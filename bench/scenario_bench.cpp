@@ -40,7 +40,7 @@ ScenarioSpec arena(int robots) {
   spec.world.seed = 7;
   // FORMICA_BENCH_PROFILE=1 times the world's phases (a few clock reads per step).
   spec.world.profile = std::getenv("FORMICA_BENCH_PROFILE") != nullptr;
-  spec.duration = 1000 * kSecond;
+  spec.duration = 100000 * kSecond;  // far beyond any benchmark run
   double spacing = 3.0;  // m between robots in the start grid
   int side = static_cast<int>(std::ceil(std::sqrt(static_cast<double>(robots))));
   double half = spacing * side / 2.0 + 1.5;
@@ -118,14 +118,21 @@ void BM_ScenarioRealTimeFactor(benchmark::State& state) {
   const WorldProfile p0 = runner.world().profile();
   double cpu0 = thread_cpu();
   const auto wall0 = std::chrono::steady_clock::now();
+  const Time start = t;
   for (auto _ : state) {
     t += kSecond;
     runner.run(t);
   }
+  // The simulated time is the world's clock, so a run that stopped early (its duration
+  // reached) cannot pass for a fast one.
+  if (runner.world().now() < t) {
+    state.SkipWithError("the scenario ended before the benchmark did: raise its duration");
+    return;
+  }
   const double wall =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
   double cpu = thread_cpu() - cpu0;
-  double simulated = static_cast<double>(state.iterations());
+  double simulated = to_seconds(runner.world().now() - start);
   double world = runner.world_seconds() - world0;
   double diagrams = runner.diagram_seconds() - diagrams0;
   state.counters["rtf"] = benchmark::Counter(simulated, benchmark::Counter::kIsRate);
