@@ -179,7 +179,16 @@ void Runtime::start() {
 }
 
 void Runtime::push(InstanceState& inst, uint32_t block, Instant at, Value&& payload, uint64_t tag) {
-  queue_.push(Event{at, inst.rank, block, seq_++, inst.index, tag, std::move(payload)});
+  uint32_t slot;
+  if (free_payloads_.empty()) {
+    slot = static_cast<uint32_t>(payloads_.size());
+    payloads_.push_back(std::move(payload));
+  } else {
+    slot = free_payloads_.back();
+    free_payloads_.pop_back();
+    payloads_[slot] = std::move(payload);
+  }
+  queue_.push(Event{at, inst.rank, block, seq_++, inst.index, slot, tag});
 }
 
 void Runtime::schedule_event(InstanceState& inst, uint32_t block, Time delay, Value payload,
@@ -257,13 +266,14 @@ std::optional<Instant> Runtime::next_event() const {
 bool Runtime::step() {
   if (!started_) start();
   if (queue_.empty()) return false;
-  // Moving out of the top is safe: pop() orders by the key fields, which a move leaves.
-  Event e = std::move(const_cast<Event&>(queue_.top()));
+  Event e = queue_.top();
   queue_.pop();
+  Value payload = std::move(payloads_[e.payload]);
+  free_payloads_.push_back(e.payload);
   now_ = e.at;
   InstanceState& inst = *instances_[e.instance];
   inst.now = e.at;
-  wave(inst, e.block, e.payload, e.tag);
+  wave(inst, e.block, payload, e.tag);
   return true;
 }
 

@@ -73,14 +73,16 @@ class Runtime {
   void raise_fault(InstanceState& inst, const FaultRecord& f);
 
  private:
+  // Events are plain data, so the queue moves them with a copy; their payloads wait in a
+  // pool of their own.
   struct Event {
     Instant at;
     uint32_t rank;
     uint32_t block;
     uint64_t seq;
     uint32_t instance;
+    uint32_t payload;  // into payloads_
     uint64_t tag;
-    Value payload;
   };
   struct Later {
     bool operator()(const Event& a, const Event& b) const {
@@ -102,6 +104,8 @@ class Runtime {
   std::vector<std::vector<uint32_t>> fired_;  // per instance, per block: epoch it last fired
   std::vector<std::shared_ptr<const Schedule>> schedules_;
   std::priority_queue<Event, std::vector<Event>, Later> queue_;
+  std::vector<Value> payloads_;
+  std::vector<uint32_t> free_payloads_;
   std::map<std::pair<InstanceId, uint32_t>, std::vector<Link>> links_;  // (instance, output block)
   // Resolved at start(), so that a message leaving an output looks nothing up by name:
   // per instance, per block, the name of the root output it is and the links it feeds.
