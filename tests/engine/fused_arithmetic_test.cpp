@@ -16,17 +16,21 @@ namespace {
 
 // root = sqrt(x) raises math.domain for x < 0; ratio = root / x raises math.div_zero for
 // x = 0, and its fault is wired to an output; sum = ratio + d needs d in the same wave, which
-// a wave started at x never has; twice = (x + x) * x is a second run after a boundary.
+// a wave started at x never has; twice = (x + x) * x; scaled = (1 / x) * x is a run of its own
+// after g_inv, an expression (not a kernel) that emits nothing for x = 0, so scaled's run
+// then lacks an input from outside it.
 const char* kDiagram = R"({
   "format": "formica-diagram/1", "name": "fused",
   "inputs": { "x": { "type": "number" }, "d": { "type": "number" } },
   "outputs": { "ratio": { "type": "number" }, "sum": { "type": "number" },
                "twice": { "type": "number" }, "problem": { "type": "fault" },
-               "neg": { "type": "number" } },
+               "neg": { "type": "number" }, "scaled": { "type": "number" } },
   "blocks": [
     { "id": "a_root", "type": "math.sqrt" }, { "id": "b_ratio", "type": "math.div" },
     { "id": "c_sum", "type": "math.add" }, { "id": "d_double", "type": "math.add" },
-    { "id": "e_twice", "type": "math.mul" }, { "id": "f_neg", "type": "math.neg" }
+    { "id": "e_twice", "type": "math.mul" }, { "id": "f_neg", "type": "math.neg" },
+    { "id": "g_inv", "type": "flow.calculate", "params": { "expression": "1 / value" } },
+    { "id": "h_scaled", "type": "math.mul" }
   ],
   "wires": [
     { "from": "inputs.x", "to": "a_root.x" },
@@ -38,7 +42,10 @@ const char* kDiagram = R"({
     { "from": "inputs.x", "to": "d_double.a" }, { "from": "inputs.x", "to": "d_double.b" },
     { "from": "d_double.out", "to": "e_twice.a" }, { "from": "inputs.x", "to": "e_twice.b" },
     { "from": "e_twice.out", "to": "outputs.twice" },
-    { "from": "e_twice.out", "to": "f_neg.x" }, { "from": "f_neg.out", "to": "outputs.neg" }
+    { "from": "e_twice.out", "to": "f_neg.x" }, { "from": "f_neg.out", "to": "outputs.neg" },
+    { "from": "inputs.x", "to": "g_inv.in" },
+    { "from": "g_inv.out", "to": "h_scaled.a" }, { "from": "inputs.x", "to": "h_scaled.b" },
+    { "from": "h_scaled.out", "to": "outputs.scaled" }
   ]
 })";
 
@@ -97,6 +104,7 @@ TEST(FusedArithmetic, FiresWhatTheFiringRulesSay) {
   EXPECT_TRUE(has(t1 + " ratio " + Value(std::sqrt(4.0) / 4.0).str()));
   EXPECT_TRUE(has(t1 + " twice " + Value((4.0 + 4.0) * 4.0).str()));
   EXPECT_TRUE(has(t1 + " neg " + Value(-(4.0 + 4.0) * 4.0).str()));
+  EXPECT_TRUE(has(t1 + " scaled " + Value((1.0 / 4.0) * 4.0).str()));
   // sqrt(-1): a_root raises math.domain (unhandled), so b_ratio does not fire at all.
   std::string t2 = std::to_string(2 * kMillisecond);
   int domain = 0;
@@ -116,6 +124,13 @@ TEST(FusedArithmetic, FiresWhatTheFiringRulesSay) {
     EXPECT_NE(line.rfind(t3 + " ratio", 0), 0u) << line;
   }
   EXPECT_TRUE(problem);
+  // 1 / 0 in g_inv: its fault is recorded, and h_scaled, missing an input, stays silent.
+  int inverse = 0;
+  for (const auto& line : log) {
+    if (line.rfind(t3 + " fault g_inv math.div_zero", 0) == 0) ++inverse;
+    EXPECT_NE(line.rfind(t3 + " scaled", 0), 0u) << line;
+  }
+  EXPECT_EQ(inverse, 1);
   // c_sum needs x's and d's messages in one wave; they are separate waves, so it never fires.
   for (const auto& line : log) EXPECT_EQ(line.find(" sum "), std::string::npos) << line;
 }
