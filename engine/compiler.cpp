@@ -154,7 +154,13 @@ class Compiler {
   void eliminate_aliases(const std::vector<int>& order);
   std::shared_ptr<Schedule> build(const std::vector<int>& order, const std::string& name);
   void analyse_waves(Schedule& s, const std::vector<int>& order);
-  static void fuse_runs(Schedule& s, std::vector<WaveStep>& steps);
+  // Stamps for fuse_runs: the run a block belongs to, and the run that already takes a slot
+  // from outside. Run ids are unique across sources, so one pair serves every source.
+  struct RunStamps {
+    std::vector<uint32_t> member_of;  // per block
+    std::vector<uint32_t> taken_by;   // per slot
+  };
+  static void fuse_runs(Schedule& s, std::vector<WaveStep>& steps, RunStamps& stamps);
 
   const BlockRegistry& registry_;
   Diagnostics& diags_;
@@ -1073,10 +1079,9 @@ static bool fusable(const Schedule& s, const CompiledBlock& cb) {
   return true;
 }
 
-void Compiler::fuse_runs(Schedule& s, std::vector<WaveStep>& steps) {
-  // Stamps: the run a block belongs to, and the run that already takes a slot from outside.
-  std::vector<uint32_t> member_of(s.blocks.size(), kNoSlot);
-  std::vector<uint32_t> taken_by(s.slot_count, kNoSlot);
+void Compiler::fuse_runs(Schedule& s, std::vector<WaveStep>& steps, RunStamps& stamps) {
+  auto& member_of = stamps.member_of;
+  auto& taken_by = stamps.taken_by;
   size_t i = 0;
   while (i < steps.size()) {
     if (!fusable(s, s.blocks[steps[i].block])) {
@@ -1123,6 +1128,7 @@ void Compiler::analyse_waves(Schedule& s, const std::vector<int>& order) {
   std::vector<std::vector<uint32_t>> sources_of(n);  // sources whose waves fire each block
   std::vector<uint32_t> mark(n, kNoSlot);
   std::vector<bool> reached_any(n, false);
+  RunStamps stamps{std::vector<uint32_t>(n, kNoSlot), std::vector<uint32_t>(s.slot_count, kNoSlot)};
   // The root's inputs count as one source for the Join check: a diagram checked on its own
   // is usually a part, whose inputs the enclosing diagram feeds from one wave.
   uint32_t first_input = kNoSlot;
@@ -1179,7 +1185,7 @@ void Compiler::analyse_waves(Schedule& s, const std::vector<int>& order) {
                                    [&](uint32_t slot) { return immediate[s.slot_block[slot]]; });
       if (reachable) s.waves[src].push_back({cb.fire, b, cb.ready_begin, cb.ready_count, cb.rule});
     }
-    fuse_runs(s, s.waves[src]);
+    fuse_runs(s, s.waves[src], stamps);
     s.updates[src] = std::move(updates);
   }
   for (auto& list : sources_of) {
