@@ -91,7 +91,8 @@ const Type& state_type() {
 }
 
 Value state_value(const Inputs& in) {
-  return Value::record(state_type(), {Value::pose(in.xm, in.zm, in.am), Value::pose(in.xs, in.zs, in.hs)});
+  return Value::record(state_type(),
+                       {Value::pose(in.xm, in.zm, in.am), Value::pose(in.xs, in.zs, in.hs)});
 }
 
 void BM_FollowerLawDiagram(benchmark::State& state) {
@@ -150,6 +151,122 @@ void BM_FollowerLawHandWritten(benchmark::State& state) {
   }
 }
 BENCHMARK(BM_FollowerLawHandWritten);
+
+// Fire functions, not fused kernels: records taken apart and built again, a Join, an If with
+// two cases, a Switch, a Merge, a Variable, a counter, a threshold, a select and a low-pass
+// filter. Every block here goes through FireContext (issue 9: the handles must not make the
+// hot path slower), so this is the figure to compare old and new binaries on.
+const char* kFireHeavy = R"({
+  "format": "formica-diagram/1", "name": "fire_heavy",
+  "doc": "A follower's bookkeeping step: distance and heading to the master, a mode, a count.",
+  "inputs": { "state": { "type": "{master: pose, self: pose}" } },
+  "outputs": { "speed": { "type": "number" }, "mode": { "type": "string" }, "count": { "type": "int" } },
+  "variables": { "last": { "type": "number", "initial": 0 } },
+  "blocks": [
+    { "id": "master", "type": "flow.calculate", "params": { "expression": "master" } },
+    { "id": "self", "type": "flow.calculate", "params": { "expression": "self" } },
+    { "id": "mpos", "type": "math.split_pose" },
+    { "id": "spos", "type": "math.split_pose" },
+    { "id": "delta", "type": "math.vec_sub" },
+    { "id": "dist", "type": "math.vec_norm" },
+    { "id": "heading", "type": "math.heading_to" },
+    { "id": "near", "type": "logic.compare", "params": { "op": "<" } },
+    { "id": "limit", "type": "flow.data", "params": { "value": 1.0 } },
+    { "id": "both", "type": "flow.join", "params": { "inputs": ["d", "h", "near"] } },
+    { "id": "decide", "type": "flow.if", "params": { "condition": ["near", "d > 3"] } },
+    { "id": "slow", "type": "flow.calculate", "params": { "expression": "d * 0.5" } },
+    { "id": "fast", "type": "flow.calculate", "params": { "expression": "d" } },
+    { "id": "cruise", "type": "flow.calculate", "params": { "expression": "d * 0.8" } },
+    { "id": "pick", "type": "flow.merge", "params": { "inputs": 3 } },
+    { "id": "smooth", "type": "control.low_pass", "params": { "tau": 0.5 } },
+    { "id": "hyst", "type": "logic.threshold", "params": { "low": 0.5, "high": 1.5 } },
+    { "id": "label", "type": "logic.select" },
+    { "id": "on", "type": "flow.data", "params": { "value": "far" } },
+    { "id": "off", "type": "flow.data", "params": { "value": "near" } },
+    { "id": "route", "type": "flow.switch", "params": { "cases": ["far", "near"] } },
+    { "id": "mode", "type": "flow.merge" },
+    { "id": "ticks", "type": "logic.counter" },
+    { "id": "store", "type": "flow.variable", "params": { "name": "last" } }
+  ],
+  "wires": [
+    { "from": "inputs.state", "to": "master.in" },
+    { "from": "inputs.state", "to": "self.in" },
+    { "from": "master.out", "to": "mpos.pose" },
+    { "from": "self.out", "to": "spos.pose" },
+    { "from": "mpos.position", "to": "delta.a" },
+    { "from": "spos.position", "to": "delta.b" },
+    { "from": "delta.out", "to": "dist.v" },
+    { "from": "spos.position", "to": "heading.from" },
+    { "from": "mpos.position", "to": "heading.to" },
+    { "from": "dist.out", "to": "near.a" },
+    { "from": "inputs.state", "to": "limit.trigger" },
+    { "from": "limit.out", "to": "near.b" },
+    { "from": "dist.out", "to": "both.d" },
+    { "from": "heading.heading", "to": "both.h" },
+    { "from": "near.out", "to": "both.near" },
+    { "from": "both.out", "to": "decide.in" },
+    { "from": "decide.case1", "to": "slow.in" },
+    { "from": "decide.case2", "to": "fast.in" },
+    { "from": "decide.else", "to": "cruise.in" },
+    { "from": "slow.out", "to": "pick.in1" },
+    { "from": "fast.out", "to": "pick.in2" },
+    { "from": "cruise.out", "to": "pick.in3" },
+    { "from": "pick.out", "to": "smooth.in" },
+    { "from": "smooth.out", "to": "outputs.speed" },
+    { "from": "smooth.out", "to": "store.set" },
+    { "from": "dist.out", "to": "hyst.x" },
+    { "from": "hyst.out", "to": "label.cond" },
+    { "from": "inputs.state", "to": "on.trigger" },
+    { "from": "inputs.state", "to": "off.trigger" },
+    { "from": "on.out", "to": "label.a" },
+    { "from": "off.out", "to": "label.b" },
+    { "from": "label.out", "to": "route.in" },
+    { "from": "route.far", "to": "ticks.increment" },
+    { "from": "route.near", "to": "mode.in1" },
+    { "from": "route.far", "to": "mode.in2" },
+    { "from": "mode.out", "to": "outputs.mode" },
+    { "from": "ticks.count", "to": "outputs.count" }
+  ]
+})";
+
+void BM_FireHeavyDiagram(benchmark::State& state) {
+  Diagnostics diags;
+  auto spec = load_diagram_text(kFireHeavy, "fire_heavy.diagram.json", diags);
+  auto schedule = spec ? compile(*spec, standard_library(), diags) : nullptr;
+  if (!schedule) {
+    state.SkipWithError(format_diagnostics(diags).c_str());
+    return;
+  }
+  Runtime runtime;
+  InstanceId id = runtime.add(schedule, "follower");
+  double speed = 0;
+  int64_t outputs = 0;
+  runtime.on_output([&](InstanceId, const std::string& o, Instant, const Value& v) {
+    if (o == "speed") speed = v.as_number();
+    ++outputs;
+  });
+  runtime.start();
+  std::vector<Value> values;
+  for (int i = 0; i < 500; ++i) values.push_back(state_value(inputs_at(i)));
+  int i = 0;
+  Time t = runtime.now().t;
+  for (auto _ : state) {
+    t += kMillisecond;
+    runtime.post_input(id, "state", t, values[static_cast<size_t>(i)]);
+    runtime.step();
+    i = (i + 1) % 500;
+  }
+  // Every wave must have produced its speed and its mode (and a count when far), or the
+  // figure would time a diagram that stopped half-way.
+  if (outputs < 2 * static_cast<int64_t>(state.iterations()) || !std::isfinite(speed) ||
+      speed <= 0) {
+    state.SkipWithError("the fire-heavy diagram did not produce its outputs");
+  }
+  state.counters["outputs_per_wave"] =
+      static_cast<double>(outputs) / static_cast<double>(state.iterations());
+  benchmark::DoNotOptimize(speed);
+}
+BENCHMARK(BM_FireHeavyDiagram);
 
 }  // namespace
 }  // namespace formica
