@@ -15,9 +15,9 @@
 #include <sstream>
 
 #include "blocks/library.h"
-#include "engine/compiler.h"
-#include "engine/loader.h"
-#include "engine/runtime.h"
+#include "engine/compile/compiler.h"
+#include "engine/load/loader.h"
+#include "engine/run/runtime.h"
 
 namespace formica {
 namespace {

@@ -8,7 +8,7 @@
 #include <string_view>
 
 #include "blocks/geometry.h"
-#include "engine/block.h"
+#include "engine/block/block.h"
 
 namespace formica::blocks {
 

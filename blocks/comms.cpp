@@ -2,7 +2,7 @@
 // earlier than the next microstep, so no robot sees another's output of the same instant.
 #include "blocks/library.h"
 #include "blocks/services.h"
-#include "engine/block.h"
+#include "engine/block/block.h"
 
 namespace formica {
 

@@ -4,9 +4,9 @@
 #include <cmath>
 
 #include "blocks/library.h"
-#include "engine/block.h"
-#include "engine/expr.h"
-#include "engine/loader.h"
+#include "engine/block/block.h"
+#include "engine/expr/expr.h"
+#include "engine/load/loader.h"
 
 namespace formica {
 

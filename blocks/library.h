@@ -1,7 +1,7 @@
 // The standard block library: one registration function per family, one line per block.
 #pragma once
 
-#include "engine/block_info.h"
+#include "engine/block/block_info.h"
 
 namespace formica {
 

@@ -5,7 +5,7 @@
 
 #include "blocks/library.h"
 #include "blocks/services.h"
-#include "engine/block.h"
+#include "engine/block/block.h"
 
 namespace formica {
 

@@ -11,9 +11,9 @@
 #include <string>
 #include <vector>
 
-#include "engine/fire_context.h"
-#include "engine/time.h"
-#include "engine/value.h"
+#include "engine/block/fire_context.h"
+#include "engine/core/time.h"
+#include "engine/core/value.h"
 
 namespace formica {
 

@@ -1,1 +1,1 @@
-formica_library(formica_engine DEPS nlohmann_json::nlohmann_json)
+formica_library(formica_engine RECURSE DEPS nlohmann_json::nlohmann_json)

@@ -7,7 +7,7 @@
 #include <vector>
 
 #include "blocks/services.h"
-#include "engine/time.h"
+#include "engine/core/time.h"
 #include "sim/types.h"
 
 namespace formica::sim {

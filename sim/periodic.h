@@ -4,7 +4,7 @@
 
 #include <cstdint>
 
-#include "engine/time.h"
+#include "engine/core/time.h"
 
 namespace formica::sim {
 

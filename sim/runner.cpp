@@ -8,8 +8,8 @@
 #include <sstream>
 
 #include "blocks/services.h"
-#include "engine/compiler.h"
-#include "engine/loader.h"
+#include "engine/compile/compiler.h"
+#include "engine/load/loader.h"
 
 namespace formica::sim {
 

@@ -18,9 +18,9 @@
 #include <string>
 #include <vector>
 
-#include "engine/block_info.h"
-#include "engine/diagnostics.h"
-#include "engine/runtime.h"
+#include "engine/block/block_info.h"
+#include "engine/core/diagnostics.h"
+#include "engine/run/runtime.h"
 #include "sim/scenario.h"
 #include "sim/world.h"
 

@@ -4,8 +4,8 @@
 #include <cmath>
 #include <filesystem>
 
-#include "engine/json_source.h"
-#include "engine/loader.h"
+#include "engine/json/json_source.h"
+#include "engine/load/loader.h"
 
 namespace formica::sim {
 

@@ -9,8 +9,8 @@
 #include <string>
 #include <vector>
 
-#include "engine/diagnostics.h"
-#include "engine/value.h"
+#include "engine/core/diagnostics.h"
+#include "engine/core/value.h"
 #include "sim/obstacle.h"
 #include "sim/robot.h"
 #include "sim/world.h"

@@ -10,7 +10,7 @@
 #include <string>
 
 #include "blocks/library.h"
-#include "engine/harness.h"
+#include "engine/run/harness.h"
 
 namespace formica::testing {
 

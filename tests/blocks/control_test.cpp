@@ -5,8 +5,8 @@
 #include <cmath>
 
 #include "block_test_util.h"
-#include "engine/compiler.h"
-#include "engine/loader.h"
+#include "engine/compile/compiler.h"
+#include "engine/load/loader.h"
 
 namespace formica {
 namespace {

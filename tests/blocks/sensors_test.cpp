@@ -5,7 +5,7 @@
 #include <cmath>
 
 #include "blocks/library.h"
-#include "engine/harness.h"
+#include "engine/run/harness.h"
 #include "fakes.h"
 
 namespace formica {

@@ -4,8 +4,8 @@
 #include <gtest/gtest.h>
 
 #include "blocks/library.h"
-#include "engine/compiler.h"
-#include "engine/runtime.h"
+#include "engine/compile/compiler.h"
+#include "engine/run/runtime.h"
 #include "support/paths.h"
 
 namespace formica {

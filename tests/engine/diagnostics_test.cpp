@@ -14,8 +14,8 @@
 #include <vector>
 
 #include "blocks/library.h"
-#include "engine/compiler.h"
-#include "engine/loader.h"
+#include "engine/compile/compiler.h"
+#include "engine/load/loader.h"
 
 namespace formica {
 namespace {

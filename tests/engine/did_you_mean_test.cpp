@@ -1,7 +1,7 @@
 // Suggestions for misspelt names: typos, swapped letters and case, but not unrelated words.
 #include <gtest/gtest.h>
 
-#include "engine/diagnostics.h"
+#include "engine/core/diagnostics.h"
 
 namespace formica {
 namespace {

@@ -1,4 +1,4 @@
-#include "engine/expr.h"
+#include "engine/expr/expr.h"
 
 #include <gtest/gtest.h>
 

@@ -3,7 +3,7 @@
 #include <gtest/gtest.h>
 
 #include "blocks/library.h"
-#include "engine/cases.h"
+#include "engine/run/cases.h"
 #include "support/paths.h"
 
 namespace formica {

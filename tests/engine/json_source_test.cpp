@@ -1,4 +1,4 @@
-#include "engine/json_source.h"
+#include "engine/json/json_source.h"
 
 #include <gtest/gtest.h>
 

@@ -3,7 +3,7 @@
 #include <gtest/gtest.h>
 
 #include "blocks/library.h"
-#include "engine/compiler.h"
+#include "engine/compile/compiler.h"
 #include "support/paths.h"
 
 namespace formica {

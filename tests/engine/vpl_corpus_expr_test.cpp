@@ -13,7 +13,7 @@
 #include <string>
 #include <vector>
 
-#include "engine/expr.h"
+#include "engine/expr/expr.h"
 
 #ifdef FORMICA_HAVE_PUGIXML
 #include <pugixml.hpp>

@@ -6,8 +6,8 @@
 #include <string_view>
 
 #include "blocks/library.h"
-#include "engine/compiler.h"
-#include "engine/loader.h"
+#include "engine/compile/compiler.h"
+#include "engine/load/loader.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   using namespace formica;

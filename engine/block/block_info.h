@@ -1,0 +1,213 @@
+// The block descriptor: one per block type. The loader's checks, the catalog
+// (`formica blocks`, docs/blocks.md) and the runtime all read from it, so what a block
+// accepts and what its documentation says cannot differ.
+#pragma once
+
+#include <cstddef>
+#include <limits>
+#include <new>
+#include <string>
+#include <vector>
+
+#include "engine/core/types.h"
+#include "engine/core/value.h"
+
+namespace formica {
+
+class FireContext;
+class SetupContext;
+class PortsContext;
+
+struct PortInfo {
+  std::string name;
+  Type type;
+  std::string doc;
+  /// A deferred input is read only at the end of the wave, in `update` (Variable.set,
+  /// Wait.in, Delay.in). It is not a same-wave dependency, so it breaks cycles.
+  bool deferred = false;
+  /// An optional input may stay unwired; the block checks FireContext::connected().
+  /// An unwired required input means the block can never fire (warning W026).
+  bool optional = false;
+};
+
+struct ParamInfo {
+  std::string name;
+  Type type;
+  Value default_value;  // nothing = required
+  std::string unit;
+  std::string doc;
+  double min = -std::numeric_limits<double>::infinity();
+  double max = std::numeric_limits<double>::infinity();
+  bool min_exclusive = false;
+  bool max_exclusive = false;
+  bool required() const { return default_value.is_nothing(); }
+  bool has_range() const {
+    return min != -std::numeric_limits<double>::infinity() ||
+           max != std::numeric_limits<double>::infinity();
+  }
+  std::string range_str() const;  // "[0, inf)", "(0, 1]"
+};
+
+/// When a block fires: All = every connected immediate input present (ordinary blocks,
+/// Join); Any = at least one present (Merge, Variable, If/Switch feed one input anyway).
+enum class FireRule : unsigned char { All, Any };
+
+using FireFn = void (*)(FireContext&);
+using EventFn = void (*)(FireContext&, const Value& payload, uint64_t tag);
+/// Compile-time checks and typing, called once per block in topological order. Returns
+/// false after reporting an error through the context.
+using SetupFn = bool (*)(SetupContext&);
+/// The arithmetic of a block whose whole behaviour is one number computed from at most two
+/// numbers (a unary block gets its input twice). A result that is not finite (NaN where the
+/// block has no result, such as the square root of a negative number) means that the block
+/// emits nothing and raises a fault.
+using NumberKernel = double (*)(double a, double b);
+/// Raises the fault of a kernel block whose result was not finite.
+using ExplainFn = void (*)(FireContext&, double result);
+/// Ports that depend on parameters (Join's inputs, Switch's cases).
+using PortsFn = void (*)(PortsContext&);
+
+struct StateOps {
+  size_t size = 0;
+  size_t align = 1;
+  void (*construct)(void*) = nullptr;
+  void (*destroy)(void*) = nullptr;
+};
+
+class BlockInfo {
+ public:
+  BlockInfo() = default;
+  BlockInfo(std::string type, std::string doc) : type(std::move(type)), doc(std::move(doc)) {}
+
+  BlockInfo& input(std::string name, Type t, std::string port_doc = {}) {
+    inputs.push_back({std::move(name), std::move(t), std::move(port_doc), false});
+    return *this;
+  }
+  BlockInfo& deferred_input(std::string name, Type t, std::string port_doc = {}) {
+    inputs.push_back({std::move(name), std::move(t), std::move(port_doc), true, true});
+    return *this;
+  }
+  BlockInfo& optional_input(std::string name, Type t, std::string port_doc = {}) {
+    inputs.push_back({std::move(name), std::move(t), std::move(port_doc), false, true});
+    return *this;
+  }
+  BlockInfo& output(std::string name, Type t, std::string port_doc = {}) {
+    outputs.push_back({std::move(name), std::move(t), std::move(port_doc), false});
+    return *this;
+  }
+  /// A parameter with a default; pass Value() as the default to make it required.
+  BlockInfo& param(std::string name, Type t, Value def, std::string unit, std::string param_doc) {
+    params.push_back(
+        {std::move(name), std::move(t), std::move(def), std::move(unit), std::move(param_doc)});
+    return *this;
+  }
+  /// Range of the last parameter added (numeric parameters only).
+  BlockInfo& range(double lo, double hi, bool lo_exclusive = false, bool hi_exclusive = false) {
+    auto& p = params.back();
+    p.min = lo;
+    p.max = hi;
+    p.min_exclusive = lo_exclusive;
+    p.max_exclusive = hi_exclusive;
+    return *this;
+  }
+  BlockInfo& positive() { return range(0, std::numeric_limits<double>::infinity(), true); }
+  BlockInfo& non_negative() { return range(0, std::numeric_limits<double>::infinity()); }
+
+  BlockInfo& category(std::string c) {
+    family = std::move(c);
+    return *this;
+  }
+  BlockInfo& fires_on_any() {
+    rule = FireRule::Any;
+    return *this;
+  }
+  /// Keeps state across waves; the block may then break a cycle through a deferred input.
+  template <class State>
+  BlockInfo& state() {
+    state_ops.size = sizeof(State);
+    state_ops.align = alignof(State);
+    state_ops.construct = [](void* p) { new (p) State(); };
+    state_ops.destroy = [](void* p) { static_cast<State*>(p)->~State(); };
+    return *this;
+  }
+  BlockInfo& on_fire(FireFn f) {
+    fire = f;
+    return *this;
+  }
+  /// A block that is its arithmetic: it fires through `kernel` and raises `explain`'s fault
+  /// when there is no finite result. The engine runs runs of such blocks in a wave without
+  /// a call per block (docs/semantics.md, "Fused arithmetic"); `fire` is made from the two,
+  /// so both ways give the same result.
+  BlockInfo& on_number(NumberKernel k, ExplainFn e) {
+    kernel = k;
+    explain = e;
+    fire = &fire_number_kernel;
+    return *this;
+  }
+  BlockInfo& on_update(FireFn f) {
+    update = f;
+    return *this;
+  }
+  BlockInfo& on_start(FireFn f) {
+    start = f;
+    return *this;
+  }
+  BlockInfo& on_event(EventFn f) {
+    event = f;
+    return *this;
+  }
+  BlockInfo& on_setup(SetupFn f) {
+    setup = f;
+    return *this;
+  }
+  BlockInfo& on_ports(PortsFn f) {
+    ports = f;
+    return *this;
+  }
+  /// Layout only (Comment): never compiled into the schedule.
+  BlockInfo& layout_only() {
+    is_layout_only = true;
+    return *this;
+  }
+
+  int input_index(std::string_view name) const;
+  int output_index(std::string_view name) const;
+  int param_index(std::string_view name) const;
+
+  std::string type;
+  std::string doc;
+  std::string family;
+  std::vector<PortInfo> inputs;
+  std::vector<PortInfo> outputs;
+  std::vector<ParamInfo> params;
+  FireRule rule = FireRule::All;
+  StateOps state_ops;
+  FireFn fire = nullptr;
+  FireFn update = nullptr;
+  FireFn start = nullptr;
+  EventFn event = nullptr;
+  SetupFn setup = nullptr;
+  PortsFn ports = nullptr;
+  NumberKernel kernel = nullptr;
+  ExplainFn explain = nullptr;
+  bool is_layout_only = false;
+
+  /// The fire function of every on_number block.
+  static void fire_number_kernel(FireContext& c);
+};
+
+/// Every block type known to a program. Registration is explicit: one line per block, in
+/// one function per family (see blocks/library.h).
+class BlockRegistry {
+ public:
+  /// Adds a descriptor; a second descriptor with the same type name is a programmer error.
+  void add(BlockInfo info);
+  const BlockInfo* find(std::string_view type) const;
+  std::vector<std::string> names() const;
+  const std::vector<BlockInfo>& all() const { return blocks_; }
+
+ private:
+  std::vector<BlockInfo> blocks_;  // sorted by type name
+};
+
+}  // namespace formica

@@ -1,0 +1,1323 @@
+#include "engine/compile/compiler.h"
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <functional>
+#include <set>
+#include <unordered_map>
+
+#include "engine/block/fire_context.h"
+#include "engine/load/loader.h"
+#include "engine/block/setup_context.h"
+
+namespace formica {
+
+namespace {
+
+// Boundary blocks of a diagram's interface. They are not in any library: the compiler
+// makes them for a diagram's declared inputs and outputs.
+const BlockInfo& root_input_info() {
+  static const BlockInfo info = [] {
+    BlockInfo b("formica.input", "A message arriving at an input of the root diagram");
+    b.output("out", Type::any());
+    b.on_event([](FireContext& c, const Value& payload, uint64_t) { c.emit(0, payload); });
+    return b;
+  }();
+  return info;
+}
+
+const BlockInfo& root_output_info() {
+  static const BlockInfo info = [] {
+    BlockInfo b("formica.output", "A message leaving through an output of the root diagram");
+    b.input("in", Type::any());
+    b.on_fire([](FireContext& c) { c.forward_output(c.in(0)); });
+    return b;
+  }();
+  return info;
+}
+
+// A sub-diagram's input or output. It disappears at compile time unless the value must be
+// widened on the way (int arriving at a number port).
+const BlockInfo& alias_info() {
+  static const BlockInfo info = [] {
+    BlockInfo b("formica.alias", "A sub-diagram boundary that widens int to number");
+    b.input("in", Type::any());
+    b.output("out", Type::any());
+    b.on_fire([](FireContext& c) { c.emit(0, widen(c.in(0), c.config<Type>())); });
+    return b;
+  }();
+  return info;
+}
+
+// Diagrams on the stack of sub-diagrams are compared by canonical path: "./x.diagram.json"
+// and "/abs/x.diagram.json" are the same file when a diagram uses itself.
+std::string canonical_key(const std::string& path) {
+  std::error_code ec;
+  auto canonical = std::filesystem::weakly_canonical(path, ec);
+  return ec ? path : canonical.lexically_normal().string();
+}
+
+std::string wire_text(const WireSpec& w) {
+  return w.from.block + "." + w.from.port + " -> " + w.to.block + "." + w.to.port;
+}
+
+}  // namespace
+
+struct CompileNode {
+  enum class Role { Block, RootInput, RootOutput, Alias };
+  struct Source {
+    int node = -1;
+    int port = -1;
+    SourceRef loc;                   // the wire's "to" end
+    const WireSpec* wire = nullptr;  // the wire as written, or null for a flow.notify's own
+    std::string implicit_wire;       // that one's text, "done -> outputs.done"
+
+    // "a.out -> b.in", for messages: made only when one is.
+    std::string wire_text() const { return wire ? formica::wire_text(*wire) : implicit_wire; }
+  };
+
+  const BlockInfo* info = nullptr;
+  Role role = Role::Block;
+  std::string path;
+  std::string type_name;  // as written (a block type or a sub-diagram's)
+  SourceRef loc;
+  int level = 0;
+  std::vector<Value> params;
+  std::vector<bool> given;
+  std::vector<SourceRef> param_locs;
+  std::vector<PortInfo> inputs;
+  std::vector<PortInfo> outputs;
+  std::vector<Source> in_from;  // per input
+  std::vector<Type> in_types;   // per input, the producer's type
+  std::shared_ptr<const void> config;
+  bool removed = false;      // aliases eliminated after typing
+  bool dead = false;         // can never fire (unwired required input)
+  bool broken_wire = false;  // a wire into it was reported: no W026 or E062 about its inputs
+  bool setup_failed = false;
+  bool setup_done = false;
+
+  bool is_source() const { return info && info->event; }
+};
+
+struct Level {
+  std::string prefix;
+  uint32_t var_base = 0;
+  std::vector<std::pair<std::string, Type>> vars;
+};
+
+class Compiler {
+ public:
+  Compiler(const BlockRegistry& registry, Diagnostics& diags)
+      : registry_(registry), diags_(diags) {}
+
+  std::shared_ptr<const Schedule> run(const DiagramSpec& root, const CompileOptions& options);
+
+  // Used by the contexts.
+  Diagnostics& diags() { return diags_; }
+  const Level& level(const CompileNode& n) const { return levels_[n.level]; }
+  CompileNode& node(int i) { return nodes_[i]; }
+
+ private:
+  struct SubInterface {
+    std::map<std::string, int> inputs;   // name -> alias node
+    std::map<std::string, int> outputs;  // name -> alias node
+  };
+  struct LocalBlock {
+    int node = -1;  // a plain block
+    bool is_sub = false;
+    bool failed = false;  // not made (unknown type, recursion): reported, and so are its wires
+    SubInterface sub;
+  };
+
+  void flatten(const DiagramSpec& spec, const std::string& prefix,
+               const std::vector<Value>& param_values, bool root, std::vector<std::string>& stack);
+  std::optional<Value> resolve_param(const ParamSpec& p, const DiagramSpec& spec,
+                                     const std::vector<Value>& param_values,
+                                     std::vector<bool>& used, const std::string& block_path);
+  bool check_param_value(Value& v, const Type& type, const ParamInfo* range,
+                         const std::string& name, const std::string& block_id,
+                         const std::string& block_path, const SourceRef& loc);
+  const DiagramSpec* load_sub(const std::string& path);
+  std::string find_sub_file(const std::string& type, const std::string& from_file) const;
+  int add_node(CompileNode n) {
+    nodes_.push_back(std::move(n));
+    return static_cast<int>(nodes_.size()) - 1;
+  }
+  void connect(int from_node, int from_port, int to_node, int to_port, const SourceRef& loc,
+               const WireSpec* wire, std::string implicit_wire = {});
+
+  bool sort(std::vector<int>& order);
+  void report_cycle(const std::vector<int>& remaining);
+  void setup_all(const std::vector<int>& order);
+  void report_mismatch(const CompileNode& n, size_t k, const Type& arriving, bool suggest_cast);
+  void eliminate_aliases(const std::vector<int>& order);
+  std::shared_ptr<Schedule> build(const std::vector<int>& order, const std::string& name);
+  void analyse_waves(Schedule& s, const std::vector<int>& order);
+  // Stamps for fuse_runs: the run a block belongs to, and the run that already takes a slot
+  // from outside. Run ids are unique across sources, so one pair serves every source.
+  struct RunStamps {
+    std::vector<uint32_t> member_of;  // per block
+    std::vector<uint32_t> taken_by;   // per slot
+  };
+  static void fuse_runs(Schedule& s, std::vector<WaveStep>& steps, RunStamps& stamps);
+
+  const BlockRegistry& registry_;
+  Diagnostics& diags_;
+  std::vector<CompileNode> nodes_;
+  std::vector<Level> levels_;
+  uint32_t var_count_ = 0;
+  std::vector<VariableInfo> variables_;
+  std::map<std::string, std::unique_ptr<DiagramSpec>> sub_cache_;
+  std::vector<std::pair<std::string, int>> root_inputs_;
+  std::vector<std::pair<std::string, int>> root_outputs_;
+};
+
+// ------------------------------------------------------------------------------------------
+// Contexts
+
+int PortsContext::param_index(std::string_view name) const {
+  return node_.info->param_index(name);
+}
+const Value& PortsContext::param(int i) const {
+  return node_.params.at(i);
+}
+SourceLoc PortsContext::param_loc(int i) const {
+  return node_.param_locs.at(i);
+}
+void PortsContext::add_input(std::string name, Type t, std::string doc, bool deferred) {
+  for (const auto& p : node_.inputs) {
+    if (p.name == name) {
+      error("E025", "block '" + node_.path + "' would have two inputs named '" + name + "'");
+      return;
+    }
+  }
+  node_.inputs.push_back({std::move(name), std::move(t), std::move(doc), deferred, deferred});
+}
+void PortsContext::add_output(std::string name, Type t, std::string doc) {
+  for (const auto& p : node_.outputs) {
+    if (p.name == name) {
+      error("E025", "block '" + node_.path + "' would have two outputs named '" + name + "'");
+      return;
+    }
+  }
+  // Dynamic outputs go before the implicit `error`, so `error` stays last.
+  auto at = node_.outputs.end();
+  if (!node_.outputs.empty() && node_.outputs.back().name == "error") --at;
+  node_.outputs.insert(at, {std::move(name), std::move(t), std::move(doc), false, false});
+}
+void PortsContext::error(std::string_view code, std::string message, std::string hint,
+                         const SourceLoc* at) {
+  compiler_.diags().add(code, at ? *at : node_.loc.loc(), std::move(message), std::move(hint),
+                        node_.path);
+}
+
+const std::string& SetupContext::path() const {
+  return node_.path;
+}
+SourceLoc SetupContext::loc() const {
+  return node_.loc;
+}
+int SetupContext::param_index(std::string_view name) const {
+  return node_.info->param_index(name);
+}
+const Value& SetupContext::param(int i) const {
+  return node_.params.at(i);
+}
+bool SetupContext::param_given(int i) const {
+  return node_.given.at(i);
+}
+SourceLoc SetupContext::param_loc(int i) const {
+  return node_.param_locs.at(i);
+}
+int SetupContext::input_count() const {
+  return static_cast<int>(node_.inputs.size());
+}
+const PortInfo& SetupContext::input(int i) const {
+  return node_.inputs.at(i);
+}
+bool SetupContext::connected(int i) const {
+  return node_.in_from.at(i).node >= 0;
+}
+const Type& SetupContext::input_type(int i) const {
+  if (!connected(i)) return node_.inputs.at(i).type;
+  // A deferred input's producer may come later in the order (a cycle through state).
+  if (node_.inputs[i].deferred && !compiler_.node(node_.in_from[i].node).setup_done) {
+    return node_.inputs.at(i).type;
+  }
+  return node_.in_types.at(i);
+}
+void SetupContext::set_input_type(int i, Type t) {
+  node_.inputs.at(i).type = std::move(t);
+}
+int SetupContext::output_count() const {
+  return static_cast<int>(node_.outputs.size());
+}
+const PortInfo& SetupContext::output(int o) const {
+  return node_.outputs.at(o);
+}
+void SetupContext::set_output_type(int o, Type t) {
+  node_.outputs.at(o).type = std::move(t);
+}
+int SetupContext::variable_index(std::string_view name) const {
+  const auto& vars = compiler_.level(node_).vars;
+  for (size_t i = 0; i < vars.size(); ++i) {
+    if (vars[i].first == name) return static_cast<int>(i);
+  }
+  return -1;
+}
+const Type& SetupContext::variable_type(int local) const {
+  return compiler_.level(node_).vars.at(local).second;
+}
+std::vector<std::string> SetupContext::variable_names() const {
+  std::vector<std::string> names;
+  for (const auto& v : compiler_.level(node_).vars) names.push_back(v.first);
+  return names;
+}
+std::vector<std::pair<std::string, Type>> SetupContext::variables() const {
+  return compiler_.level(node_).vars;
+}
+uint32_t SetupContext::variable_global(int local) const {
+  return compiler_.level(node_).var_base + static_cast<uint32_t>(local);
+}
+void SetupContext::error(std::string_view code, std::string message, std::string hint,
+                         const SourceLoc* at) {
+  compiler_.diags().add(code, at ? *at : node_.loc.loc(), std::move(message), std::move(hint),
+                        node_.path);
+}
+Diagnostics& SetupContext::diagnostics() {
+  return compiler_.diags();
+}
+void SetupContext::set_config_ptr(std::shared_ptr<const void> p) {
+  node_.config = std::move(p);
+}
+
+// ------------------------------------------------------------------------------------------
+// Flattening
+
+std::string Compiler::find_sub_file(const std::string& type, const std::string& from_file) const {
+  namespace fs = std::filesystem;
+  fs::path dir = from_file.empty() ? fs::current_path() : fs::path(from_file).parent_path();
+  std::vector<fs::path> candidates;
+  if (type.size() > 13 && type.ends_with(".diagram.json")) {
+    candidates.push_back(dir / type);
+  } else if (is_valid_id(type)) {
+    candidates.push_back(dir / (type + ".diagram.json"));
+  }
+  for (const auto& c : candidates) {
+    std::error_code ec;
+    if (fs::is_regular_file(c, ec)) return c.lexically_normal().string();
+  }
+  return {};
+}
+
+const DiagramSpec* Compiler::load_sub(const std::string& path) {
+  auto it = sub_cache_.find(path);
+  if (it != sub_cache_.end()) return it->second.get();
+  Diagnostics local;
+  auto spec = load_diagram_file(path, local);
+  diags_.append(local);
+  std::unique_ptr<DiagramSpec> owned =
+      spec && !local.has_errors() ? std::make_unique<DiagramSpec>(std::move(*spec)) : nullptr;
+  const DiagramSpec* raw = owned.get();
+  sub_cache_[path] = std::move(owned);
+  return raw;
+}
+
+bool Compiler::check_param_value(Value& v, const Type& type, const ParamInfo* info,
+                                 const std::string& name, const std::string& block_id,
+                                 const std::string& block_path, const SourceRef& loc) {
+  if (!assignable(v.type(), type) ||
+      (v.is_list() && v.as_list().empty() && type.kind() != Kind::List)) {
+    diags_.add("E031", loc,
+               "parameter '" + name + "' of block '" + block_id + "' must be " + type.short_str() +
+                   ", not " + v.type().short_str() + " (" + v.str() + ")",
+               info && !info->doc.empty() ? name + ": " + info->doc : std::string(), block_path);
+    return false;
+  }
+  v = widen(v, type);
+  if (info && info->has_range() && v.is_numeric()) {
+    double x = v.as_number();
+    bool below = info->min_exclusive ? !(x > info->min) : !(x >= info->min);
+    bool above = info->max_exclusive ? !(x < info->max) : !(x <= info->max);
+    if (below || above || std::isnan(x)) {
+      diags_.add("E032", loc,
+                 "parameter '" + name + "' of block '" + block_id + "' is " + v.str() +
+                     (info->unit.empty() ? "" : " " + info->unit) + ", outside " +
+                     info->range_str(),
+                 name + ": " + info->doc, block_path);
+      return false;
+    }
+  }
+  return true;
+}
+
+std::optional<Value> Compiler::resolve_param(const ParamSpec& p, const DiagramSpec& spec,
+                                             const std::vector<Value>& param_values,
+                                             std::vector<bool>& used,
+                                             const std::string& block_path) {
+  if (!p.is_reference()) return p.literal;
+  for (size_t i = 0; i < spec.params.size(); ++i) {
+    if (spec.params[i].name == p.reference) {
+      used[i] = true;
+      // No value: the declaration is invalid, and reported where it is written.
+      if (param_values[i].is_nothing()) return std::nullopt;
+      return param_values[i];
+    }
+  }
+  std::vector<std::string> declared;
+  for (const auto& d : spec.params) declared.push_back(d.name);
+  diags_.add("E034", p.loc,
+             "'$" + p.reference + "' names no parameter of diagram '" +
+                 (spec.name.empty() ? spec.file : spec.name) + "'",
+             declared.empty() ? "declare it in the diagram's \"params\""
+                              : did_you_mean(p.reference, declared, "a declared parameter"),
+             block_path);
+  return std::nullopt;
+}
+
+void Compiler::connect(int from_node, int from_port, int to_node, int to_port, const SourceRef& loc,
+                       const WireSpec* wire, std::string implicit_wire) {
+  auto& slot = nodes_[to_node].in_from[to_port];
+  if (slot.node >= 0) {
+    diags_.add("E024", loc,
+               "input '" + nodes_[to_node].inputs[to_port].name + "' of '" + nodes_[to_node].path +
+                   "' is already wired (" + slot.wire_text() + ")",
+               "an input takes one wire; combine streams with flow.merge or flow.join",
+               nodes_[to_node].path);
+    return;
+  }
+  slot = {from_node, from_port, loc, wire, std::move(implicit_wire)};
+}
+
+void Compiler::flatten(const DiagramSpec& spec, const std::string& prefix,
+                       const std::vector<Value>& param_values, bool root,
+                       std::vector<std::string>& stack) {
+  int level_index = static_cast<int>(levels_.size());
+  {
+    Level level{prefix, var_count_, {}};
+    for (const auto& v : spec.variables) {
+      level.vars.emplace_back(v.name, v.type);
+      variables_.push_back({prefix + v.name, v.type, v.value});
+    }
+    var_count_ += static_cast<uint32_t>(spec.variables.size());
+    levels_.push_back(std::move(level));
+  }
+  std::vector<bool> used(spec.params.size(), false);
+  // Sub-diagrams add more, but most diagrams have none.
+  if (root) nodes_.reserve(spec.inputs.size() + spec.outputs.size() + spec.blocks.size());
+
+  // The diagram's own interface.
+  std::map<std::string, int> inputs;
+  std::map<std::string, int> outputs;
+  for (const auto& d : spec.inputs) {
+    CompileNode n;
+    n.role = root ? CompileNode::Role::RootInput : CompileNode::Role::Alias;
+    n.info = root ? &root_input_info() : &alias_info();
+    n.path = prefix + kInputsId + "." + d.name;
+    n.loc = d.loc;
+    n.level = level_index;
+    if (!root) n.inputs.push_back({"in", d.type, d.doc});
+    n.outputs.push_back({"out", d.type, d.doc});
+    n.in_from.resize(n.inputs.size());
+    inputs[d.name] = add_node(std::move(n));
+    if (root) root_inputs_.emplace_back(d.name, inputs[d.name]);
+  }
+  for (const auto& d : spec.outputs) {
+    CompileNode n;
+    n.role = root ? CompileNode::Role::RootOutput : CompileNode::Role::Alias;
+    n.info = root ? &root_output_info() : &alias_info();
+    n.path = prefix + kOutputsId + "." + d.name;
+    n.loc = d.loc;
+    n.level = level_index;
+    n.inputs.push_back({"in", d.type, d.doc});
+    if (!root) n.outputs.push_back({"out", d.type, d.doc});
+    n.in_from.resize(1);
+    outputs[d.name] = add_node(std::move(n));
+    if (root) root_outputs_.emplace_back(d.name, outputs[d.name]);
+  }
+
+  // Keyed by views of the spec's ids, which outlive this call; only looked up, never walked,
+  // so its order cannot reach the schedule.
+  std::unordered_map<std::string_view, LocalBlock> local;
+  local.reserve(spec.blocks.size());
+  std::vector<std::pair<int, std::string>> notifies;  // node, output name
+  for (const auto& b : spec.blocks) {
+    std::string path = prefix + b.id;
+    if (b.type.empty()) {
+      // The loader reports a missing type (E014); a spec made in code may not have.
+      if (!diags_.has_errors()) {
+        diags_.add("E014", b.loc, "block '" + b.id + "' has no type", {}, path);
+      }
+      local[b.id] = LocalBlock{.failed = true};
+      continue;
+    }
+    const BlockInfo* info = registry_.find(b.type);
+    if (info && info->is_layout_only) {
+      local[b.id] = LocalBlock{};
+      continue;
+    }
+    if (!info) {
+      std::string file = find_sub_file(b.type, spec.file);
+      if (file.empty()) {
+        auto names = registry_.names();
+        std::string hint = did_you_mean(b.type, names, "a block type");
+        if (closest_name(b.type, names).empty()) {
+          hint = "not a block type (see `formica blocks`) nor a diagram file beside this one";
+        }
+        diags_.add("E010", b.type_loc, "unknown block type '" + b.type + "'", hint, path);
+        local[b.id] = LocalBlock{.failed = true};
+        continue;
+      }
+      const std::string key = canonical_key(file);
+      if (std::find(stack.begin(), stack.end(), key) != stack.end()) {
+        std::string chain;
+        for (const auto& f : stack) chain += std::filesystem::path(f).filename().string() + " -> ";
+        diags_.add("E060", b.type_loc,
+                   "diagram '" + b.type + "' uses itself: " + chain +
+                       std::filesystem::path(file).filename().string(),
+                   "a diagram cannot contain itself; loop with flow.wait or a variable instead",
+                   path);
+        local[b.id] = LocalBlock{.failed = true};
+        continue;
+      }
+      const DiagramSpec* sub = load_sub(file);
+      if (!sub || stack.size() > 64) {
+        if (sub) diags_.add("E060", b.type_loc, "diagrams nested more than 64 deep", {}, path);
+        local[b.id] = LocalBlock{.failed = true};  // a failed load reported its own errors
+        continue;
+      }
+      // The sub-diagram's parameters: declared defaults, overridden by the block's params.
+      std::vector<Value> sub_values;
+      for (const auto& d : sub->params) sub_values.push_back(d.value);
+      std::vector<std::string> declared;
+      for (const auto& d : sub->params) declared.push_back(d.name);
+      for (const auto& p : b.params) {
+        auto it = std::find(declared.begin(), declared.end(), p.name);
+        if (it == declared.end()) {
+          diags_.add("E030", p.loc, "diagram '" + b.type + "' has no parameter '" + p.name + "'",
+                     did_you_mean(p.name, declared, "one of its parameters"), path);
+          continue;
+        }
+        auto v = resolve_param(p, spec, param_values, used, path);
+        if (!v) continue;
+        size_t k = static_cast<size_t>(it - declared.begin());
+        if (check_param_value(*v, sub->params[k].type, nullptr, p.name, b.id, path, p.loc)) {
+          sub_values[k] = *v;
+        }
+      }
+      size_t first = nodes_.size();
+      stack.push_back(key);
+      flatten(*sub, path + "/", sub_values, false, stack);
+      stack.pop_back();
+      LocalBlock lb;
+      lb.is_sub = true;
+      for (size_t i = first; i < nodes_.size(); ++i) {
+        const auto& n = nodes_[i];
+        if (n.role != CompileNode::Role::Alias || n.level == level_index) continue;
+        std::string in_prefix = path + "/" + kInputsId + ".";
+        std::string out_prefix = path + "/" + kOutputsId + ".";
+        if (n.path.rfind(in_prefix, 0) == 0)
+          lb.sub.inputs[n.path.substr(in_prefix.size())] = int(i);
+        if (n.path.rfind(out_prefix, 0) == 0) {
+          lb.sub.outputs[n.path.substr(out_prefix.size())] = int(i);
+        }
+      }
+      local[b.id] = std::move(lb);
+      continue;
+    }
+
+    CompileNode n;
+    n.info = info;
+    n.path = path;
+    n.type_name = b.type;
+    n.loc = b.loc;
+    n.level = level_index;
+    n.params.resize(info->params.size());
+    n.given.assign(info->params.size(), false);
+    n.param_locs.assign(info->params.size(), b.loc);
+    for (const auto& p : b.params) {
+      int k = info->param_index(p.name);
+      if (k < 0) {
+        std::vector<std::string> param_names;
+        for (const auto& q : info->params) param_names.push_back(q.name);
+        diags_.add("E030", p.loc, "block type " + info->type + " has no parameter '" + p.name + "'",
+                   param_names.empty() ? info->type + " takes no parameters"
+                                       : did_you_mean(p.name, param_names, "one of"),
+                   path);
+        continue;
+      }
+      auto v = resolve_param(p, spec, param_values, used, path);
+      n.param_locs[k] = p.loc;
+      if (!v) {
+        n.given[k] = true;  // reported; do not also report it missing
+        continue;
+      }
+      if (check_param_value(*v, info->params[k].type, &info->params[k], p.name, b.id, path,
+                            p.loc)) {
+        n.params[k] = *v;
+      }
+      n.given[k] = true;
+    }
+    bool params_ok = true;
+    for (size_t k = 0; k < info->params.size(); ++k) {
+      if (n.given[k]) {
+        if (n.params[k].is_nothing()) params_ok = false;
+        continue;
+      }
+      if (info->params[k].required()) {
+        diags_.add("E033", b.loc,
+                   "block '" + b.id + "' (" + info->type + ") needs parameter '" +
+                       info->params[k].name + "'",
+                   info->params[k].name + ": " + info->params[k].doc, path);
+        params_ok = false;
+      } else {
+        n.params[k] = info->params[k].default_value;
+      }
+    }
+    n.inputs = info->inputs;
+    n.outputs = info->outputs;
+    if (info->ports && params_ok) {
+      CompileNode& tmp = n;
+      PortsContext pc(*this, tmp);
+      info->ports(pc);
+    }
+    if (!params_ok) n.setup_failed = true;
+    n.in_from.resize(n.inputs.size());
+    int index = add_node(std::move(n));
+    local[b.id] = LocalBlock{index, false, {}};
+    if (std::string_view type = info->type; type == "flow.notify" || type == "flow.reply") {
+      const Value& out = nodes_[index].params[0];
+      if (out.is_string()) notifies.emplace_back(index, out.as_string());
+    }
+  }
+
+  // flow.notify / flow.reply: feed the diagram's named output.
+  for (const auto& [index, name] : notifies) {
+    auto it = outputs.find(name);
+    if (it == outputs.end()) {
+      std::vector<std::string> names;
+      for (const auto& [k, v] : outputs) names.push_back(k);
+      diags_.add("E061", nodes_[index].param_locs[0],
+                 "'" + nodes_[index].path + "' sends to output '" + name +
+                     "', which the diagram does not declare",
+                 names.empty() ? "declare it in the diagram's \"outputs\""
+                               : did_you_mean(name, names, "a declared output"),
+                 nodes_[index].path);
+      continue;
+    }
+    connect(index, 0, it->second, 0, nodes_[index].loc, nullptr,
+            nodes_[index].path + " -> outputs." + name);
+  }
+
+  // For did-you-mean in messages only.
+  auto ids = [&] {
+    std::vector<std::string> names;
+    for (const auto& b : spec.blocks) names.push_back(b.id);
+    return names;
+  };
+  auto port_names = [](const std::vector<PortInfo>& ports) {
+    std::vector<std::string> names;
+    for (const auto& p : ports) names.push_back(p.name);
+    return names;
+  };
+  auto interface_names = [](const std::map<std::string, int>& m) {
+    std::vector<std::string> names;
+    for (const auto& [k, v] : m) names.push_back(k);
+    return names;
+  };
+
+  for (const auto& w : spec.wires) {
+    // The producing end.
+    int from_node = -1;
+    int from_port = -1;
+    // Compared as views: their lengths first, not a strlen and a compare per wire end.
+    const std::string_view from_block = w.from.block;
+    const std::string_view to_block = w.to.block;
+    if (from_block == kInputsId) {
+      auto it = inputs.find(w.from.port);
+      if (it == inputs.end()) {
+        diags_.add("E061", w.from_loc, "the diagram has no input '" + w.from.port + "'",
+                   did_you_mean(w.from.port, interface_names(inputs), "a declared input"));
+      } else {
+        from_node = it->second;
+        from_port = 0;
+      }
+    } else if (from_block == kOutputsId) {
+      diags_.add("E022", w.from_loc, "a wire cannot start at the diagram's outputs",
+                 "wire into \"outputs.NAME\" instead");
+    } else if (auto it = local.find(w.from.block); it == local.end()) {
+      diags_.add("E020", w.from_loc,
+                 "wire " + wire_text(w) + " starts at unknown block '" + w.from.block + "'",
+                 did_you_mean(w.from.block, ids(), "a block id"));
+    } else if (it->second.failed) {
+      // The block's own error is reported.
+    } else if (it->second.is_sub) {
+      auto out = it->second.sub.outputs.find(w.from.port);
+      if (out == it->second.sub.outputs.end()) {
+        diags_.add("E022", w.from_loc,
+                   "sub-diagram '" + w.from.block + "' has no output '" + w.from.port + "'",
+                   did_you_mean(w.from.port, interface_names(it->second.sub.outputs), "one of"),
+                   prefix + w.from.block);
+      } else {
+        from_node = out->second;
+        from_port = 0;
+      }
+    } else if (it->second.node >= 0) {
+      const auto& n = nodes_[it->second.node];
+      int k = -1;
+      for (size_t i = 0; i < n.outputs.size(); ++i) {
+        if (n.outputs[i].name == w.from.port) k = static_cast<int>(i);
+      }
+      if (k < 0) {
+        diags_.add(
+            "E022", w.from_loc, "block '" + w.from.block + "' has no output '" + w.from.port + "'",
+            "outputs of " + n.info->type + " are: " +
+                [&] {
+                  std::string s;
+                  for (const auto& p : n.outputs) s += (s.empty() ? "" : ", ") + p.name;
+                  return s;
+                }() +
+                (closest_name(w.from.port, port_names(n.outputs)).empty()
+                     ? ""
+                     : " (did you mean '" + closest_name(w.from.port, port_names(n.outputs)) +
+                           "'?)"),
+            n.path);
+      } else {
+        from_node = it->second.node;
+        from_port = k;
+      }
+    } else {
+      diags_.add("E020", w.from_loc, "wire " + wire_text(w) + " starts at a comment", {},
+                 prefix + w.from.block);
+    }
+
+    // The consuming end.
+    int to_node = -1;
+    int to_port = -1;
+    if (to_block == kOutputsId) {
+      auto it = outputs.find(w.to.port);
+      if (it == outputs.end()) {
+        diags_.add("E061", w.to_loc, "the diagram has no output '" + w.to.port + "'",
+                   did_you_mean(w.to.port, interface_names(outputs), "a declared output"));
+        // A misspelt output: the one it probably meant is not also "never driven".
+        std::string meant = closest_name(w.to.port, interface_names(outputs));
+        if (!meant.empty()) nodes_[outputs[meant]].broken_wire = true;
+      } else {
+        to_node = it->second;
+        to_port = 0;
+      }
+    } else if (to_block == kInputsId) {
+      diags_.add("E021", w.to_loc, "a wire cannot end at the diagram's inputs",
+                 "wire from \"inputs.NAME\" instead");
+    } else if (auto it = local.find(w.to.block); it == local.end()) {
+      diags_.add("E020", w.to_loc,
+                 "wire " + wire_text(w) + " ends at unknown block '" + w.to.block + "'",
+                 did_you_mean(w.to.block, ids(), "a block id"));
+    } else if (it->second.failed) {
+      // The block's own error is reported.
+    } else if (it->second.is_sub) {
+      auto in = it->second.sub.inputs.find(w.to.port);
+      if (in == it->second.sub.inputs.end()) {
+        diags_.add("E021", w.to_loc,
+                   "sub-diagram '" + w.to.block + "' has no input '" + w.to.port + "'",
+                   did_you_mean(w.to.port, interface_names(it->second.sub.inputs), "one of"),
+                   prefix + w.to.block);
+      } else {
+        to_node = in->second;
+        to_port = 0;
+      }
+    } else if (it->second.node >= 0) {
+      const auto& n = nodes_[it->second.node];
+      int k = -1;
+      for (size_t i = 0; i < n.inputs.size(); ++i) {
+        if (n.inputs[i].name == w.to.port) k = static_cast<int>(i);
+      }
+      if (k < 0) {
+        std::string list;
+        for (const auto& p : n.inputs) list += (list.empty() ? "" : ", ") + p.name;
+        std::string best = closest_name(w.to.port, port_names(n.inputs));
+        diags_.add("E021", w.to_loc, "block '" + w.to.block + "' has no input '" + w.to.port + "'",
+                   (list.empty() ? n.info->type + " has no inputs"
+                                 : "inputs of " + n.info->type + " are: " + list) +
+                       (best.empty() ? "" : " (did you mean '" + best + "'?)"),
+                   n.path);
+      } else {
+        to_node = it->second.node;
+        to_port = k;
+      }
+    } else {
+      diags_.add("E020", w.to_loc, "wire " + wire_text(w) + " ends at a comment", {},
+                 prefix + w.to.block);
+    }
+    if (from_node >= 0 && to_node >= 0) {
+      connect(from_node, from_port, to_node, to_port, w.to_loc, &w);
+      continue;
+    }
+    // The wire's error is reported: do not also warn that the input it feeds is unwired.
+    if (to_node < 0) {
+      auto it = local.find(w.to.block);
+      if (it != local.end() && it->second.node >= 0) to_node = it->second.node;
+    }
+    if (to_node >= 0) nodes_[to_node].broken_wire = true;
+  }
+
+  for (size_t i = 0; i < spec.params.size(); ++i) {
+    if (!used[i]) {
+      diags_.add(
+          "W036", spec.params[i].loc,
+          "parameter '" + spec.params[i].name + "' of diagram '" +
+              (spec.name.empty() ? spec.file : spec.name) + "' is never used",
+          "reference it as \"$" + spec.params[i].name + "\" in a block's params, or remove it");
+    }
+  }
+}
+
+// ------------------------------------------------------------------------------------------
+// Ordering and typing
+
+bool Compiler::sort(std::vector<int>& order) {
+  // Kahn's algorithm over same-wave dependencies; ready blocks leave in path order, so the
+  // schedule does not depend on the order of blocks in the file.
+  std::vector<int> pending(nodes_.size(), 0);
+  std::vector<std::vector<int>> consumers(nodes_.size());
+  for (size_t i = 0; i < nodes_.size(); ++i) {
+    for (size_t k = 0; k < nodes_[i].inputs.size(); ++k) {
+      const auto& src = nodes_[i].in_from[k];
+      if (src.node < 0 || nodes_[i].inputs[k].deferred) continue;
+      ++pending[i];
+      consumers[src.node].push_back(static_cast<int>(i));
+    }
+  }
+  // Rank every node by path once; the ready set then orders plain integers. Paths are
+  // unique; sorting them beside their nodes spares each comparison two lookups.
+  std::vector<std::pair<std::string_view, int>> by_path(nodes_.size());
+  for (size_t i = 0; i < nodes_.size(); ++i) by_path[i] = {nodes_[i].path, static_cast<int>(i)};
+  std::sort(by_path.begin(), by_path.end());
+  std::vector<int> rank(nodes_.size());
+  for (size_t r = 0; r < by_path.size(); ++r) rank[by_path[r].second] = static_cast<int>(r);
+  // The ready ranks as a min-heap: the same order as a sorted set, without a node per block.
+  std::vector<int> ready;
+  ready.reserve(nodes_.size());
+  const auto later = std::greater<int>();
+  for (size_t i = 0; i < nodes_.size(); ++i) {
+    if (pending[i] == 0) ready.push_back(rank[i]);
+  }
+  std::make_heap(ready.begin(), ready.end(), later);
+  order.reserve(nodes_.size());
+  while (!ready.empty()) {
+    std::pop_heap(ready.begin(), ready.end(), later);
+    int n = by_path[ready.back()].second;
+    ready.pop_back();
+    order.push_back(n);
+    for (int c : consumers[n]) {
+      if (--pending[c] == 0) {
+        ready.push_back(rank[c]);
+        std::push_heap(ready.begin(), ready.end(), later);
+      }
+    }
+  }
+  if (order.size() == nodes_.size()) return true;
+  std::vector<int> remaining;
+  for (size_t i = 0; i < nodes_.size(); ++i) {
+    if (pending[i] > 0) remaining.push_back(static_cast<int>(i));
+  }
+  report_cycle(remaining);
+  return false;
+}
+
+void Compiler::report_cycle(const std::vector<int>& remaining) {
+  // Walk backwards along unsorted producers until a block repeats: that is a cycle.
+  std::set<int> left(remaining.begin(), remaining.end());
+  std::set<int> reported;
+  for (int start : remaining) {
+    if (reported.count(start)) continue;
+    std::vector<int> walk;
+    std::map<int, size_t> seen;
+    int n = start;
+    while (!seen.count(n)) {
+      seen[n] = walk.size();
+      walk.push_back(n);
+      int next = -1;
+      for (size_t k = 0; k < nodes_[n].inputs.size(); ++k) {
+        const auto& src = nodes_[n].in_from[k];
+        if (src.node >= 0 && !nodes_[n].inputs[k].deferred && left.count(src.node)) {
+          next = src.node;
+          break;
+        }
+      }
+      if (next < 0) break;
+      n = next;
+    }
+    if (!seen.count(n)) continue;
+    std::vector<int> cycle(walk.begin() + static_cast<long>(seen[n]), walk.end());
+    std::reverse(cycle.begin(), cycle.end());
+    bool already = false;
+    for (int c : cycle) already |= reported.count(c) > 0;
+    for (int c : cycle) reported.insert(c);
+    if (already) continue;
+    std::string text;
+    for (int c : cycle) text += nodes_[c].path + " -> ";
+    text += nodes_[cycle.front()].path;
+    diags_.add(
+        "E042", nodes_[cycle.front()].loc, "cycle within one wave: " + text,
+        "break it with a state-holding block (flow.variable, control.unit_delay) or a flow.wait",
+        nodes_[cycle.front()].path);
+  }
+}
+
+void Compiler::report_mismatch(const CompileNode& n, size_t k, const Type& arriving,
+                               bool suggest_cast) {
+  const auto& src = n.in_from[k];
+  bool narrowing = arriving.kind() == Kind::Number && n.inputs[k].type.kind() == Kind::Int;
+  diags_.add("E040", src.loc,
+             "type mismatch on wire " + src.wire_text() + ": " + arriving.short_str() +
+                 " does not fit input '" + n.inputs[k].name + "' (" + n.inputs[k].type.short_str() +
+                 ")",
+             suggest_cast && narrowing
+                 ? "number does not narrow to int silently; convert with a flow.calculate "
+                   "\"(int)value\""
+                 : "int widens to number; nothing else converts silently",
+             n.path);
+}
+
+void Compiler::setup_all(const std::vector<int>& order) {
+  for (int i : order) {
+    CompileNode& n = nodes_[i];
+    n.in_types.resize(n.inputs.size());
+    bool inputs_ok = true;
+    for (size_t k = 0; k < n.inputs.size(); ++k) {
+      const auto& src = n.in_from[k];
+      if (src.node < 0) continue;
+      const CompileNode& p = nodes_[src.node];
+      if (p.setup_failed && !n.inputs[k].deferred) inputs_ok = false;
+      n.in_types[k] = p.outputs[src.port].type;
+    }
+    if (!inputs_ok || n.setup_failed) {
+      n.setup_failed = true;  // its errors are reported where they arose
+      continue;
+    }
+    n.setup_done = true;
+    if (n.role == CompileNode::Role::Alias) {
+      // A boundary takes its declared type; `any` takes what arrives.
+      if (n.in_from[0].node >= 0 && n.outputs.size() == 1 && n.outputs[0].type.is_any()) {
+        n.outputs[0].type = n.in_types[0];
+      }
+    } else if (n.info->setup) {
+      SetupContext sc(*this, n);
+      if (!n.info->setup(sc)) {
+        n.setup_failed = true;
+        continue;
+      }
+    }
+    for (size_t k = 0; k < n.inputs.size(); ++k) {
+      const auto& src = n.in_from[k];
+      if (src.node < 0 || n.inputs[k].deferred) continue;
+      if (!assignable(n.in_types[k], n.inputs[k].type)) {
+        report_mismatch(n, k, n.in_types[k], /*suggest_cast=*/true);
+      }
+    }
+  }
+  // Deferred inputs: their producers may come later in the order.
+  for (int i : order) {
+    CompileNode& n = nodes_[i];
+    for (size_t k = 0; k < n.inputs.size(); ++k) {
+      const auto& src = n.in_from[k];
+      if (src.node < 0 || !n.inputs[k].deferred || n.setup_failed) continue;
+      const CompileNode& p = nodes_[src.node];
+      if (p.setup_failed) continue;
+      const Type& t = p.outputs[src.port].type;
+      if (!assignable(t, n.inputs[k].type)) report_mismatch(n, k, t, /*suggest_cast=*/false);
+    }
+  }
+  // A required input left unwired: under the all-inputs rule the block never fires.
+  for (int i : order) {
+    CompileNode& n = nodes_[i];
+    if (n.role != CompileNode::Role::Block || n.info->rule != FireRule::All || n.broken_wire) {
+      continue;
+    }
+    for (size_t k = 0; k < n.inputs.size(); ++k) {
+      if (n.in_from[k].node >= 0 || n.inputs[k].optional || n.inputs[k].deferred) continue;
+      diags_.add("W026", n.loc,
+                 "input '" + n.inputs[k].name + "' of block '" + n.path + "' is not wired",
+                 "the block fires only when all its inputs are present, so it never fires", n.path);
+      n.dead = true;
+    }
+  }
+  // A declared output of a sub-diagram or root that nothing drives.
+  for (int i : order) {
+    CompileNode& n = nodes_[i];
+    bool is_output = (n.role == CompileNode::Role::RootOutput ||
+                      (n.role == CompileNode::Role::Alias &&
+                       n.path.find(std::string(kOutputsId) + ".") != std::string::npos &&
+                       n.path.rfind(std::string(kInputsId) + ".") == std::string::npos));
+    if (is_output && n.in_from[0].node < 0 && !n.broken_wire) {
+      size_t dot = n.path.rfind('.');
+      diags_.add("E062", n.loc,
+                 "output '" + n.path.substr(dot + 1) + "' (" + n.path + ") is never driven",
+                 "wire something into it, or remove the declaration", n.path);
+    }
+  }
+}
+
+void Compiler::eliminate_aliases(const std::vector<int>& order) {
+  for (int i : order) {
+    CompileNode& n = nodes_[i];
+    if (n.role != CompileNode::Role::Alias) continue;
+    const auto& src = n.in_from[0];
+    const Type& declared = n.outputs[0].type;
+    if (src.node >= 0 && !(n.in_types[0] == declared) && !declared.is_any()) {
+      // The value changes type on the way: keep a widening step.
+      n.role = CompileNode::Role::Block;
+      n.config = std::make_shared<const Type>(declared);
+      continue;
+    }
+    n.removed = true;
+  }
+  // Point every consumer at the first producer that is not a removed alias.
+  for (auto& n : nodes_) {
+    if (n.removed) continue;
+    for (auto& src : n.in_from) {
+      while (src.node >= 0 && nodes_[src.node].removed) {
+        const auto& up = nodes_[src.node].in_from[0];
+        src.node = up.node;
+        src.port = up.port;
+      }
+    }
+  }
+}
+
+std::shared_ptr<Schedule> Compiler::build(const std::vector<int>& sorted, const std::string& name) {
+  auto s = std::make_shared<Schedule>();
+  s->name = name;
+  std::vector<int> order;
+  for (int i : sorted) {
+    if (!nodes_[i].removed) order.push_back(i);
+  }
+  std::vector<uint32_t> index_of(nodes_.size(), kNoSlot);
+  for (size_t k = 0; k < order.size(); ++k) index_of[order[k]] = static_cast<uint32_t>(k);
+
+  uint32_t slot = 0;
+  size_t state = 0;
+  std::vector<uint32_t> out_begin(nodes_.size(), 0);
+  for (int i : order) {
+    out_begin[i] = slot;
+    slot += static_cast<uint32_t>(nodes_[i].outputs.size());
+  }
+  s->slot_count = slot;
+  s->slot_block.resize(slot);
+  for (int i : order) {
+    CompileNode& n = nodes_[i];
+    CompiledBlock b;
+    b.info = n.info;
+    b.fire = n.dead ? nullptr : n.info->fire;
+    b.rule = n.info->rule;
+    b.in_count = static_cast<uint16_t>(n.inputs.size());
+    b.out_count = static_cast<uint16_t>(n.outputs.size());
+    b.in_begin = static_cast<uint32_t>(s->input_slots.size());
+    b.out_begin = out_begin[i];
+    for (uint32_t o = 0; o < b.out_count; ++o) s->slot_block[b.out_begin + o] = index_of[i];
+    for (size_t k = 0; k < n.inputs.size(); ++k) {
+      const auto& src = n.in_from[k];
+      s->input_slots.push_back(src.node >= 0 && !nodes_[src.node].removed
+                                   ? out_begin[src.node] + static_cast<uint32_t>(src.port)
+                                   : kNoSlot);
+      s->input_deferred.push_back(n.inputs[k].deferred ? 1 : 0);
+      b.has_deferred |= n.inputs[k].deferred && src.node >= 0;
+    }
+    b.ready_begin = static_cast<uint32_t>(s->ready_slots.size());
+    for (uint32_t k = b.in_begin; k < b.in_begin + b.in_count; ++k) {
+      if (s->input_slots[k] != kNoSlot && !s->input_deferred[k])
+        s->ready_slots.push_back(s->input_slots[k]);
+    }
+    b.ready_count = static_cast<uint16_t>(s->ready_slots.size() - b.ready_begin);
+    b.param_begin = static_cast<uint32_t>(s->params.size());
+    for (const auto& p : n.params) s->params.push_back(p);
+    if (n.info->state_ops.size > 0) {
+      size_t align = n.info->state_ops.align;
+      state = (state + align - 1) / align * align;
+      b.state_offset = static_cast<uint32_t>(state);
+      state += n.info->state_ops.size;
+    }
+    b.var_base = levels_[n.level].var_base;
+    if (n.config) {
+      s->configs.push_back(n.config);
+      b.config = n.config.get();
+    }
+    s->blocks.push_back(b);
+    // The node is done with: its ports move rather than copy.
+    BlockMeta meta{n.path, std::move(n.inputs), std::move(n.outputs),
+                   std::vector<bool>(b.out_count, false)};
+    s->meta.push_back(std::move(meta));
+  }
+  s->state_size = state;
+  s->variables = variables_;
+  for (size_t b = 0; b < s->blocks.size(); ++b) {
+    const auto& cb = s->blocks[b];
+    for (uint32_t k = 0; k < cb.in_count; ++k) {
+      uint32_t src = s->input_slots[cb.in_begin + k];
+      if (src == kNoSlot) continue;
+      uint32_t producer = s->slot_block[src];
+      s->meta[producer].output_used[src - s->blocks[producer].out_begin] = true;
+    }
+  }
+  for (const auto& [input, node] : root_inputs_) s->inputs.emplace_back(input, index_of[node]);
+  for (const auto& [output, node] : root_outputs_) s->outputs.emplace_back(output, index_of[node]);
+  analyse_waves(*s, order);
+  return s;
+}
+
+// A block the wave may run as a bare kernel: its arithmetic is all it does, and every input
+// arrives by a same-wave wire.
+static bool fusable(const Schedule& s, const CompiledBlock& cb) {
+  if (!cb.info->kernel || cb.fire != cb.info->fire || cb.rule != FireRule::All) return false;
+  if (cb.info->update || cb.info->event || cb.info->state_ops.size > 0) return false;
+  if (cb.in_count < 1 || cb.in_count > 2 || cb.out_count < 1) return false;
+  for (uint32_t k = cb.in_begin; k < cb.in_begin + cb.in_count; ++k) {
+    if (s.input_slots[k] == kNoSlot || s.input_deferred[k]) return false;
+  }
+  return true;
+}
+
+void Compiler::fuse_runs(Schedule& s, std::vector<WaveStep>& steps, RunStamps& stamps) {
+  auto& member_of = stamps.member_of;
+  auto& taken_by = stamps.taken_by;
+  size_t i = 0;
+  while (i < steps.size()) {
+    if (!fusable(s, s.blocks[steps[i].block])) {
+      ++i;
+      continue;
+    }
+    const auto id = static_cast<uint32_t>(s.runs.size());
+    KernelRun run;
+    run.first_kernel = static_cast<uint32_t>(s.kernel_steps.size());
+    run.inputs_begin = static_cast<uint32_t>(s.run_inputs.size());
+    size_t first = i;
+    for (; i < steps.size() && fusable(s, s.blocks[steps[i].block]); ++i) {
+      const CompiledBlock& cb = s.blocks[steps[i].block];
+      const uint32_t* in = s.input_slots.data() + cb.in_begin;
+      for (uint32_t k = 0; k < cb.in_count; ++k) {
+        if (member_of[s.slot_block[in[k]]] == id || taken_by[in[k]] == id) continue;
+        taken_by[in[k]] = id;
+        s.run_inputs.push_back(in[k]);
+      }
+      s.kernel_steps.push_back({cb.info->kernel, in[0], in[cb.in_count - 1], cb.out_begin});
+      member_of[steps[i].block] = id;
+    }
+    run.length = static_cast<uint32_t>(i - first);
+    run.inputs_count = static_cast<uint32_t>(s.run_inputs.size() - run.inputs_begin);
+    steps[first].run = id;
+    s.runs.push_back(run);
+  }
+}
+
+void Compiler::analyse_waves(Schedule& s, const std::vector<int>& order) {
+  size_t n = s.blocks.size();
+  // Consumers of each block: (block, deferred?).
+  std::vector<std::vector<std::pair<uint32_t, bool>>> consumers(n);
+  for (uint32_t b = 0; b < n; ++b) {
+    const auto& cb = s.blocks[b];
+    for (uint32_t k = 0; k < cb.in_count; ++k) {
+      uint32_t src = s.input_slots[cb.in_begin + k];
+      if (src == kNoSlot) continue;
+      consumers[s.slot_block[src]].emplace_back(b, s.meta[b].inputs[k].deferred);
+    }
+  }
+  s.waves.assign(n, {});
+  s.updates.assign(n, {});
+  std::vector<std::vector<uint32_t>> sources_of(n);  // sources whose waves fire each block
+  std::vector<uint32_t> mark(n, kNoSlot);
+  std::vector<bool> reached_any(n, false);
+  RunStamps stamps{std::vector<uint32_t>(n, kNoSlot), std::vector<uint32_t>(s.slot_count, kNoSlot)};
+  // The root's inputs count as one source for the Join check: a diagram checked on its own
+  // is usually a part, whose inputs the enclosing diagram feeds from one wave.
+  uint32_t first_input = kNoSlot;
+  for (uint32_t b = 0; b < n && first_input == kNoSlot; ++b) {
+    if (s.blocks[b].info == &root_input_info()) first_input = b;
+  }
+  for (uint32_t src = 0; src < n; ++src) {
+    if (!s.blocks[src].info->event) continue;
+    uint32_t group = s.blocks[src].info == &root_input_info() ? first_input : src;
+    // Blocks reached along same-wave wires fire; a deferred wire only brings its target's
+    // update into the wave.
+    std::vector<uint32_t> stack = {src};
+    std::vector<uint32_t> wave;
+    mark[src] = src;
+    std::vector<bool> immediate(n, false);
+    immediate[src] = true;
+    while (!stack.empty()) {
+      uint32_t b = stack.back();
+      stack.pop_back();
+      for (auto [c, deferred] : consumers[b]) {
+        if (!deferred && !immediate[c]) {
+          immediate[c] = true;
+          stack.push_back(c);
+        }
+        if (mark[c] != src) {
+          mark[c] = src;
+          wave.push_back(c);
+        }
+      }
+    }
+    std::sort(wave.begin(), wave.end());
+    wave.erase(std::remove(wave.begin(), wave.end(), src), wave.end());
+    for (uint32_t b : wave) {
+      reached_any[b] = true;
+      if (immediate[b]) sources_of[b].push_back(group);
+    }
+    sources_of[src].push_back(group);
+    reached_any[src] = true;
+    std::vector<uint32_t> updates;
+    if (s.blocks[src].info->update) updates.push_back(src);
+    for (uint32_t b : wave) {
+      if (s.blocks[b].info->update) updates.push_back(b);
+    }
+    // Only blocks reached along same-wave wires can fire; a block reached by deferred wires
+    // alone takes part in the second phase only. A block that needs all its inputs cannot
+    // fire either when one of them comes from outside this wave (a Join of independent
+    // sources, W043): it has no step.
+    for (uint32_t b : wave) {
+      const CompiledBlock& cb = s.blocks[b];
+      if (!cb.fire || !immediate[b]) continue;
+      const uint32_t* ready = s.ready_slots.data() + cb.ready_begin;
+      bool reachable = cb.rule == FireRule::Any ||
+                       std::all_of(ready, ready + cb.ready_count,
+                                   [&](uint32_t slot) { return immediate[s.slot_block[slot]]; });
+      if (reachable) s.waves[src].push_back({cb.fire, b, cb.ready_begin, cb.ready_count, cb.rule});
+    }
+    fuse_runs(s, s.waves[src], stamps);
+    s.updates[src] = std::move(updates);
+  }
+  for (auto& list : sources_of) {
+    std::sort(list.begin(), list.end());
+    list.erase(std::unique(list.begin(), list.end()), list.end());
+  }
+  for (uint32_t b = 0; b < n; ++b) {
+    const auto& cb = s.blocks[b];
+    const auto& meta = s.meta[b];
+    if (!cb.fire && !cb.info->update) continue;
+    bool has_inputs = false;
+    std::vector<uint32_t> common;
+    bool first = true;
+    int immediate_inputs = 0;
+    for (uint32_t k = 0; k < cb.in_count; ++k) {
+      uint32_t src = s.input_slots[cb.in_begin + k];
+      if (src == kNoSlot) continue;
+      has_inputs = true;
+      if (meta.inputs[k].deferred) continue;
+      ++immediate_inputs;
+      const auto& from = sources_of[s.slot_block[src]];
+      if (first) {
+        common = from;
+        first = false;
+      } else {
+        std::vector<uint32_t> both;
+        std::set_intersection(common.begin(), common.end(), from.begin(), from.end(),
+                              std::back_inserter(both));
+        common = std::move(both);
+      }
+    }
+    bool is_internal = cb.info->type.rfind("formica.", 0) == 0;
+    if (cb.fire && cb.rule == FireRule::All && immediate_inputs >= 2 && common.empty() &&
+        !is_internal) {
+      bool all_reached = true;
+      for (uint32_t k = 0; k < cb.in_count; ++k) {
+        uint32_t src = s.input_slots[cb.in_begin + k];
+        if (src != kNoSlot && !meta.inputs[k].deferred) {
+          all_reached &= !sources_of[s.slot_block[src]].empty();
+        }
+      }
+      if (all_reached) {
+        diags_.add("W043", nodes_[order[b]].loc,
+                   "block '" + meta.path + "' (" + cb.info->type +
+                       ") is fed from independent sources: it will never complete",
+                   "it fires only when all inputs arrive in one wave; combine independent "
+                   "streams through flow.variable and read them with flow.calculate",
+                   meta.path);
+      }
+    }
+    if (has_inputs && !reached_any[b] && !is_internal && cb.fire) {
+      diags_.add(
+          "W044", nodes_[order[b]].loc, "block '" + meta.path + "' is never reached by any source",
+          "nothing upstream of it ever starts a wave (a clock, a sensor, an input)", meta.path);
+    }
+  }
+}
+
+std::shared_ptr<const Schedule> Compiler::run(const DiagramSpec& root,
+                                              const CompileOptions& options) {
+  std::vector<Value> values;
+  for (const auto& d : root.params) values.push_back(d.value);
+  const SourceRef params_loc = SourceRef::fixed(options.params_loc);
+  for (const auto& [name, value] : options.params) {
+    bool found = false;
+    for (size_t i = 0; i < root.params.size(); ++i) {
+      if (root.params[i].name != name) continue;
+      found = true;
+      Value v = value;
+      if (check_param_value(v, root.params[i].type, nullptr, name, root.name, root.name,
+                            params_loc)) {
+        values[i] = v;
+      }
+    }
+    if (!found) {
+      std::vector<std::string> declared;
+      for (const auto& d : root.params) declared.push_back(d.name);
+      diags_.add("E030", options.params_loc,
+                 "diagram '" + root.name + "' has no parameter '" + name + "'",
+                 did_you_mean(name, declared, "one of its parameters"));
+    }
+  }
+  std::vector<std::string> stack;
+  if (!root.file.empty()) stack.push_back(canonical_key(root.file));
+  flatten(root, "", values, true, stack);
+  std::vector<int> order;
+  if (!sort(order)) return nullptr;
+  setup_all(order);
+  if (diags_.has_errors()) return nullptr;
+  eliminate_aliases(order);
+  auto schedule = build(order, root.name);
+  if (diags_.has_errors()) return nullptr;
+  return schedule;
+}
+
+// The nodes' locations are file positions; warnings raised after building the schedule
+// report the block path instead.
+
+std::shared_ptr<const Schedule> compile(const DiagramSpec& root, const BlockRegistry& registry,
+                                        Diagnostics& diags, const CompileOptions& options) {
+  Compiler compiler(registry, diags);
+  return compiler.run(root, options);
+}
+
+std::shared_ptr<const Schedule> compile_file(const std::string& path, const BlockRegistry& registry,
+                                             Diagnostics& diags, const CompileOptions& options) {
+  auto spec = load_diagram_file(path, diags);
+  if (!spec) return nullptr;
+  auto schedule = compile(*spec, registry, diags, options);
+  return diags.has_errors() ? nullptr : schedule;
+}
+
+std::string schedule_to_dot(const Schedule& s) {
+  std::string out =
+      "digraph \"" + s.name + "\" {\n  rankdir=LR;\n  node [shape=box, fontname=\"Helvetica\"];\n";
+  for (size_t b = 0; b < s.blocks.size(); ++b) {
+    out += "  b" + std::to_string(b) + " [label=\"" + s.meta[b].path + "\\n" +
+           s.blocks[b].info->type + "\"];\n";
+  }
+  for (size_t b = 0; b < s.blocks.size(); ++b) {
+    const auto& cb = s.blocks[b];
+    for (uint32_t k = 0; k < cb.in_count; ++k) {
+      uint32_t src = s.input_slots[cb.in_begin + k];
+      if (src == kNoSlot) continue;
+      uint32_t p = s.slot_block[src];
+      out += "  b" + std::to_string(p) + " -> b" + std::to_string(b) + " [label=\"" +
+             s.meta[p].outputs[src - s.blocks[p].out_begin].name + " → " +
+             s.meta[b].inputs[k].name + "\"" +
+             (s.meta[b].inputs[k].deferred ? ", style=dashed" : "") + "];\n";
+    }
+  }
+  return out + "}\n";
+}
+
+}  // namespace formica

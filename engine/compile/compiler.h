@@ -1,0 +1,36 @@
+// The compiler: DiagramSpec -> Schedule. It flattens sub-diagrams, checks and resolves
+// parameters, resolves every port to a slot, types every wire, and fixes one topological
+// order (ties broken by block path) with a precomputed wave order per source.
+#pragma once
+
+#include <map>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "engine/block/block_info.h"
+#include "engine/core/diagnostics.h"
+#include "engine/load/diagram_spec.h"
+#include "engine/compile/schedule.h"
+
+namespace formica {
+
+struct CompileOptions {
+  /// Values for the root diagram's declared parameters (a scenario's per-robot params).
+  std::map<std::string, Value> params;
+  /// Where the parameter overrides come from, for diagnostics.
+  SourceLoc params_loc;
+};
+
+/// Compiles a parsed diagram. Returns null if there were errors (all are in diags).
+std::shared_ptr<const Schedule> compile(const DiagramSpec& root, const BlockRegistry& registry,
+                                        Diagnostics& diags, const CompileOptions& options = {});
+/// Loads, checks and compiles a diagram file.
+std::shared_ptr<const Schedule> compile_file(const std::string& path, const BlockRegistry& registry,
+                                             Diagnostics& diags,
+                                             const CompileOptions& options = {});
+
+/// The schedule as GraphViz DOT (one node per block, one edge per wire).
+std::string schedule_to_dot(const Schedule& schedule);
+
+}  // namespace formica

@@ -1,0 +1,82 @@
+// The table of every diagnostic code. Codes are stable: never renumber, only add.
+// docs/diagnostics.md is generated from this table (`formica diagnostics --markdown`), and
+// DiagnosticCodes.EveryCodeHasATest (tests/engine/diagnostics_test.cpp) fails if any code here
+// has no test producing it: a file in tests/data/bad/ named after it, or a generated case.
+#include "engine/core/diagnostics.h"
+
+namespace formica {
+
+const std::vector<DiagnosticCode>& diagnostic_codes() {
+  static const std::vector<DiagnosticCode> codes = {
+      // Files
+      {"E001", Severity::Error, "malformed JSON", "The file is not valid JSON. The position is where the parser stopped."},
+      {"E002", Severity::Error, "empty file", "The file holds nothing but whitespace."},
+      {"E003", Severity::Error, "missing or wrong format version", "Every file starts with \"format\": \"formica-diagram/1\" (or formica-scenario/1)."},
+      {"E004", Severity::Error, "not a text file", "The file holds NUL bytes or is not valid UTF-8: probably a binary file."},
+      {"E005", Severity::Error, "nesting too deep", "JSON nested deeper than the loader accepts (256 levels)."},
+      {"E006", Severity::Error, "file too large", "The file is larger than the loader accepts (64 MiB)."},
+      {"E007", Severity::Error, "cannot read file", "The file does not exist or cannot be opened."},
+      {"E008", Severity::Error, "wrong shape", "A section has the wrong JSON type (an object where a list is expected, a number where a string is)."},
+      {"E009", Severity::Error, "unknown key", "A key that the format does not define; probably a typo."},
+      // Blocks
+      {"E010", Severity::Error, "unknown block type", "The block's type is not in the library and names no diagram file."},
+      {"E011", Severity::Error, "missing block id", "Every block needs an \"id\"."},
+      {"E012", Severity::Error, "duplicate block id", "Two blocks in one diagram have the same id."},
+      {"E013", Severity::Error, "invalid id", "Ids are letters, digits and underscores, starting with a letter or underscore; 'inputs' and 'outputs' are reserved."},
+      {"E014", Severity::Error, "missing block type", "Every block needs a \"type\"."},
+      // Wires
+      {"E020", Severity::Error, "wire to an unknown block", "A wire names a block id that the diagram does not have."},
+      {"E021", Severity::Error, "unknown input port", "A wire ends at an input the block does not have."},
+      {"E022", Severity::Error, "unknown output port", "A wire starts at an output the block does not have."},
+      {"E023", Severity::Error, "malformed wire end", "Wire ends are written \"block.port\"."},
+      {"E024", Severity::Error, "input wired twice", "An input takes one wire. Combine streams with a flow.merge or flow.join first."},
+      {"E025", Severity::Error, "duplicate port", "A block's parameters define the same port name twice."},
+      {"W026", Severity::Warning, "input never connected", "A block with an unconnected input can never fire under the all-inputs rule."},
+      // Parameters
+      {"E030", Severity::Error, "unknown parameter", "The block type has no parameter of that name."},
+      {"E031", Severity::Error, "wrong parameter type", "The parameter's value does not have the declared type."},
+      {"E032", Severity::Error, "parameter out of range", "A numeric parameter is outside the range its block declares."},
+      {"E033", Severity::Error, "missing required parameter", "The block type has a parameter without default that was not given."},
+      {"E034", Severity::Error, "undeclared diagram parameter", "A \"$name\" reference names no parameter declared in the diagram's \"params\"."},
+      {"E035", Severity::Error, "invalid parameter declaration", "A diagram parameter needs a known \"type\" and a default of that type."},
+      {"W036", Severity::Warning, "unused diagram parameter", "A declared diagram parameter is never referenced: a leftover, or a typo in a reference."},
+      {"E037", Severity::Error, "unknown type", "A type name that is not bool, int, number, string, list<T>, a record or a known record name."},
+      // Types and schedule
+      {"E040", Severity::Error, "type mismatch", "A wire connects an output to an input of an incompatible type. int widens to number; nothing else converts."},
+      {"E041", Severity::Error, "inputs of differing types", "A Merge's inputs must all carry the same type."},
+      {"E042", Severity::Error, "cycle without state", "A cycle of wires within one wave. Break it with a state-holding block (flow.variable, flow.delay) or a flow.wait."},
+      {"W043", Severity::Warning, "Join fed from independent sources", "A Join completes only with messages of one wave; inputs reached from different sources will never meet. Combine independent streams through variables."},
+      {"W044", Severity::Warning, "block never fires", "No source reaches this block, so it can never fire."},
+      // Expressions
+      {"E050", Severity::Error, "expression syntax error", "The expression could not be parsed."},
+      {"E051", Severity::Error, "unknown name in expression", "A name that is neither value, a field of the incoming message, state.X nor a function."},
+      {"E052", Severity::Error, "expression type error", "An operator or function applied to operands of the wrong type."},
+      {"E053", Severity::Error, "unknown function", "The expression calls a function that does not exist."},
+      {"E054", Severity::Error, "wrong number of arguments", "A function was called with the wrong number of arguments."},
+      {"E055", Severity::Error, "unknown field", "Member access to a field the record does not have."},
+      {"E056", Severity::Error, "expression too complex", "The expression nests deeper than the parser accepts."},
+      // Sub-diagrams
+      {"E060", Severity::Error, "recursive diagram", "A diagram uses itself, directly or through others."},
+      {"E061", Severity::Error, "invalid diagram interface", "A diagram's inputs or outputs declaration is malformed, or a wire uses one it does not declare."},
+      {"E062", Severity::Error, "output never driven", "A declared diagram output has no wire feeding it."},
+      // Variables
+      {"E070", Severity::Error, "unknown variable", "A flow.variable block or a state.X reference names no declared variable."},
+      {"E071", Severity::Error, "invalid variable declaration", "A variable needs a known type and an initial value of that type."},
+      // Scenarios (formica-scenario/1)
+      {"E100", Severity::Error, "unknown robot model", "The robot's \"model\" is not one the world provides (pioneer3dx)."},
+      {"E101", Severity::Error, "robot inside an obstacle", "A robot's start pose overlaps an obstacle's footprint."},
+      {"E102", Severity::Error, "overlapping robots", "Two robots start with overlapping footprints."},
+      {"E103", Severity::Error, "robot diagram not found", "The file named by a robot's \"diagram\" does not exist."},
+      {"E104", Severity::Error, "invalid world setting", "A physics step, duration or rate that is not positive, or a setting outside its range."},
+      {"E105", Severity::Error, "unknown scenario event", "A timeline event whose \"do\" is not one the world knows."},
+      {"E106", Severity::Error, "unknown robot or obstacle", "A timeline entry or expectation names a robot or obstacle the scenario does not have."},
+      {"E107", Severity::Error, "duplicate name", "Two robots, or two obstacles, share a name."},
+      {"E108", Severity::Error, "invalid obstacle", "An obstacle with an unknown shape or a non-positive size or mass."},
+      {"E109", Severity::Error, "robot diagram has errors", "The diagram of a robot does not compile; its own diagnostics follow."},
+      // Notes
+      {"N001", Severity::Note, "too many diagnostics", "Collection stopped after 500 diagnostics."},
+  };
+  return codes;
+}
+
+}  // namespace formica

@@ -1,0 +1,33 @@
+// Loading diagram files (format formica-diagram/1) into a DiagramSpec. Every problem is
+// reported with file:line:column, and loading goes on past errors to find the rest.
+#pragma once
+
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <string>
+
+#include "engine/core/diagnostics.h"
+#include "engine/load/diagram_spec.h"
+#include "engine/json/json_source.h"
+
+namespace formica {
+
+/// Reads and parses a diagram file. Returns nothing only when the file is not a readable
+/// JSON object; otherwise a spec is returned even with errors (check diags).
+std::optional<DiagramSpec> load_diagram_file(const std::string& path, Diagnostics& diags);
+std::optional<DiagramSpec> load_diagram_text(std::string_view text, const std::string& file,
+                                             Diagnostics& diags);
+/// Builds a spec from a parsed document (scenario files embed or reference diagrams).
+std::optional<DiagramSpec> diagram_from_json(const JsonDocument& doc, std::string_view base_pointer,
+                                             Diagnostics& diags);
+
+/// A JSON literal as a value: integers stay int, other numbers are number, arrays are lists
+/// (numbers widen when mixed), objects are anonymous records. Null has no value: nullopt.
+std::optional<Value> value_from_json(const nlohmann::ordered_json& j);
+nlohmann::ordered_json value_to_json(const Value& v);
+
+/// "a.b" -> {a, b}; false when malformed.
+bool parse_endpoint(std::string_view text, Endpoint& out);
+bool is_valid_id(std::string_view id);
+
+}  // namespace formica

@@ -1,0 +1,151 @@
+#include "engine/run/cases.h"
+
+#include <cmath>
+#include <filesystem>
+
+#include "engine/compile/compiler.h"
+#include "engine/json/json_source.h"
+#include "engine/load/loader.h"
+#include "engine/run/runtime.h"
+
+namespace formica {
+
+namespace {
+
+using json = nlohmann::ordered_json;
+
+bool values_match(const Value& got, const Value& want, double tolerance) {
+  if (got.is_numeric() && want.is_numeric()) {
+    double a = got.as_number();
+    double b = want.as_number();
+    if (a == b) return true;
+    return std::fabs(a - b) <= tolerance * std::max({1.0, std::fabs(a), std::fabs(b)});
+  }
+  if (got.is_list() && want.is_list()) {
+    const auto& a = got.as_list();
+    const auto& b = want.as_list();
+    if (a.size() != b.size()) return false;
+    for (size_t i = 0; i < a.size(); ++i) {
+      if (!values_match(a[i], b[i], tolerance)) return false;
+    }
+    return true;
+  }
+  if (got.is_record() && want.is_record()) {
+    // Expected records name their fields; compare by name so the order in the file is free.
+    const auto& g = got.as_record();
+    const auto& w = want.as_record();
+    if (g.fields.size() != w.fields.size()) return false;
+    for (size_t i = 0; i < w.fields.size(); ++i) {
+      int k = g.type.field_index(w.type.fields()[i].name);
+      if (k < 0 || !values_match(g.fields[static_cast<size_t>(k)], w.fields[i], tolerance)) {
+        return false;
+      }
+    }
+    return true;
+  }
+  return got == want;
+}
+
+}  // namespace
+
+std::vector<CaseResult> run_case_file(const std::string& path, const BlockRegistry& registry,
+                                      Diagnostics& diags) {
+  std::vector<CaseResult> results;
+  auto doc = read_json_file(path, diags);
+  if (!doc) return results;
+  const json& root = doc->root;
+  if (!root.is_object() || root.value("format", "") != "formica-cases/1") {
+    diags.add("E003", doc->loc(""), "not a case file", "start it with \"format\": \"formica-cases/1\"");
+    return results;
+  }
+  std::optional<DiagramSpec> spec;
+  if (root.contains("diagram") && root["diagram"].is_string()) {
+    auto file = std::filesystem::path(path).parent_path() / root["diagram"].get<std::string>();
+    spec = load_diagram_file(file.string(), diags);
+  } else if (root.contains("diagram") && root["diagram"].is_object()) {
+    spec = diagram_from_json(*doc, "/diagram", diags);
+  } else {
+    diags.add("E008", doc->loc(""), "a case file needs a \"diagram\": an object or a file name");
+  }
+  if (!spec || diags.has_errors()) return results;
+  CompileOptions options;
+  if (root.contains("params") && root["params"].is_object()) {
+    for (const auto& [name, v] : root["params"].items()) {
+      if (auto value = value_from_json(v)) options.params[name] = *value;
+    }
+    options.params_loc = doc->loc("/params");
+  }
+  auto schedule = compile(*spec, registry, diags, options);
+  if (!schedule) return results;
+
+  const json& cases = root.value("cases", json::array());
+  for (size_t ci = 0; ci < cases.size(); ++ci) {
+    const json& c = cases[ci];
+    CaseResult result;
+    result.file = path;
+    result.name = c.value("name", "case " + std::to_string(ci + 1));
+    Runtime runtime;
+    InstanceId id = runtime.add(schedule, "main");
+    std::map<std::string, std::vector<Value>> sent;
+    runtime.on_output([&](InstanceId, const std::string& output, Instant, const Value& v) {
+      sent[output].push_back(v);
+    });
+    runtime.start();
+    const json& steps = c.value("steps", json::array());
+    for (size_t si = 0; si < steps.size(); ++si) {
+      const json& step = steps[si];
+      double at = step.value("at", 0.0);
+      double tolerance = step.value("tolerance", 1e-9);
+      std::string where = "step " + std::to_string(si + 1) + " (t=" + Value(at).str() + " s)";
+      // Everything since the previous step belongs to this one: events due before `at`
+      // run first, then the messages sent at `at`.
+      sent.clear();
+      runtime.run_until(from_seconds(at) - 1);
+      if (step.contains("send")) {
+        for (const auto& [input, v] : step["send"].items()) {
+          auto value = value_from_json(v);
+          if (!value || !runtime.post_input(id, input, from_seconds(at), *value)) {
+            result.failures.push_back(where + ": the diagram has no input '" + input + "'");
+          }
+        }
+      }
+      runtime.run_until(from_seconds(at));
+      std::map<std::string, std::vector<Value>> expected;
+      for (const char* key : {"expect", "expect_all"}) {
+        if (!step.contains(key)) continue;
+        for (const auto& [output, v] : step[key].items()) {
+          if (std::string_view(key) == "expect") {
+            expected[output].push_back(value_from_json(v).value_or(Value()));
+          } else {
+            for (const auto& e : v) expected[output].push_back(value_from_json(e).value_or(Value()));
+          }
+        }
+      }
+      for (const auto& [output, want] : expected) {
+        const auto& got = sent[output];
+        bool ok = got.size() == want.size();
+        for (size_t k = 0; ok && k < got.size(); ++k) ok = values_match(got[k], want[k], tolerance);
+        if (!ok) {
+          std::string g;
+          for (const auto& v : got) g += (g.empty() ? "" : ", ") + v.str();
+          std::string w;
+          for (const auto& v : want) w += (w.empty() ? "" : ", ") + v.str();
+          result.failures.push_back(where + ": output '" + output + "' sent [" + g +
+                                    "], expected [" + w + "]");
+        }
+      }
+      for (const auto& [output, got] : sent) {
+        if (!expected.count(output) && !got.empty()) {
+          result.failures.push_back(where + ": output '" + output + "' sent " + got.front().str() +
+                                    (got.size() > 1 ? " (and more)" : "") +
+                                    ", expected nothing");
+        }
+      }
+    }
+    result.passed = result.failures.empty();
+    results.push_back(std::move(result));
+  }
+  return results;
+}
+
+}  // namespace formica

@@ -1,0 +1,41 @@
+// Table-driven diagram tests (format formica-cases/1): a diagram, and cases made of steps
+// (messages sent to its inputs at a time, and the outputs expected by then). A teacher adds
+// a case without writing C++; `formica test FILE` and tests/engine/firing_rules_test.cpp run
+// them.
+//
+//   {
+//     "format": "formica-cases/1",
+//     "diagram": { ... an inline diagram ... }   or   "diagram": "follower.diagram.json",
+//     "cases": [
+//       { "name": "join waits for both inputs",
+//         "steps": [ { "at": 0, "send": { "x": 1 }, "expect": { "out": { "a": 2, "b": 3 } } } ] }
+//     ]
+//   }
+//
+// A step runs every event since the previous step up to `at` (seconds), including the
+// messages it sends at `at`. `expect`
+// lists each output that must have sent exactly one message during the step, with its
+// value; `expect_all` lists several messages in order. Every other output must stay silent.
+// Numbers match within 1e-9 (relative), or within the step's `tolerance`.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "engine/block/block_info.h"
+#include "engine/core/diagnostics.h"
+
+namespace formica {
+
+struct CaseResult {
+  std::string file;
+  std::string name;
+  bool passed = false;
+  std::vector<std::string> failures;  // one line per mismatch, with the step and time
+};
+
+/// Runs every case of a case file. Load or compile problems are added to `diags`.
+std::vector<CaseResult> run_case_file(const std::string& path, const BlockRegistry& registry,
+                                      Diagnostics& diags);
+
+}  // namespace formica

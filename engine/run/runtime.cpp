@@ -1,0 +1,366 @@
+#include "engine/run/runtime.h"
+
+#include <algorithm>
+#include <cstdlib>
+#include <cstring>
+#include <stdexcept>
+
+namespace formica {
+
+// FireContext functions that need the runtime --------------------------------------------
+
+bool FireContext::output_used(int o) const {
+  return inst_->schedule->meta[index_].output_used[static_cast<size_t>(o)];
+}
+
+const std::string& FireContext::path() const {
+  return inst_->schedule->meta[index_].path;
+}
+
+void FireContext::trace_emit(int o) {
+  const auto& meta = inst_->schedule->meta[index_];
+  inst_->trace->record(TraceRecord{inst_->wave, inst_->now, inst_->name, meta.path,
+                                   meta.outputs[static_cast<size_t>(o)].name,
+                                   inst_->slots[block_->out_begin + static_cast<uint32_t>(o)]});
+}
+
+void FireContext::fault(std::string_view code, std::string message) {
+  int error = block_->out_count - 1;  // the registry puts `error` last
+  const auto& meta = inst_->schedule->meta[index_];
+  if (error >= 0 && meta.outputs[static_cast<size_t>(error)].name == "error" &&
+      output_used(error)) {
+    emit(error, Value::record(Type::fault(), {meta.path, std::string(code), message}));
+    return;
+  }
+  FaultRecord f{inst_->now, meta.path, std::string(code), std::move(message)};
+  if (inst_->trace) {
+    Value v = Value::record(Type::fault(), {f.block, f.code, f.message});
+    static const std::string port = "error";
+    inst_->trace->record(TraceRecord{inst_->wave, inst_->now, inst_->name, meta.path, port, v});
+  }
+  inst_->runtime->raise_fault(*inst_, f);
+}
+
+void FireContext::non_finite(int o, const Value& v) {
+  const auto& meta = inst_->schedule->meta[index_];
+  fault("value.non_finite", "output '" + meta.outputs[static_cast<size_t>(o)].name +
+                                "' would carry a non-finite number (" + v.str() + ")");
+}
+
+void FireContext::schedule(Time delay, Value payload, uint64_t tag) {
+  inst_->runtime->schedule_event(*inst_, index_, delay, std::move(payload), tag);
+}
+
+void FireContext::subscribe(std::string_view channel) {
+  inst_->runtime->subscribe(*inst_, index_, channel);
+}
+
+void FireContext::forward_output(const Value& v) {
+  inst_->runtime->forward_output(*inst_, index_, v);
+}
+
+void BlockInfo::fire_number_kernel(FireContext& c) {
+  const BlockInfo& info = c.info();
+  double a = c.num(0);
+  double b = c.input_count() > 1 ? c.num(1) : a;
+  double out = info.kernel(a, b);
+  if (std::isfinite(out)) {
+    c.emit_number(0, out);
+  } else {
+    info.explain(c, out);
+  }
+}
+
+// Runtime --------------------------------------------------------------------------------
+
+Runtime::Runtime() = default;
+
+Runtime::~Runtime() {
+  for (auto& inst : instances_) {
+    if (!inst->state) continue;
+    const Schedule& s = *inst->schedule;
+    for (const auto& b : s.blocks) {
+      if (b.info->state_ops.destroy) b.info->state_ops.destroy(inst->state + b.state_offset);
+    }
+    std::free(inst->state);
+  }
+}
+
+InstanceId Runtime::add(std::shared_ptr<const Schedule> schedule, std::string name,
+                        ServiceHub* services, uint64_t seed) {
+  if (started_) throw std::logic_error("Runtime::add after start");
+  if (find_instance(name) >= 0) throw std::logic_error("duplicate instance name " + name);
+  auto inst = std::make_unique<InstanceState>();
+  inst->schedule = schedule.get();
+  inst->runtime = this;
+  inst->index = static_cast<uint32_t>(instances_.size());
+  inst->name = std::move(name);
+  inst->seed = seed;
+  inst->services = services;
+  inst->trace = trace_;
+  schedules_.push_back(std::move(schedule));
+  instances_.push_back(std::move(inst));
+  return instances_.back()->index;
+}
+
+int Runtime::find_instance(std::string_view name) const {
+  for (const auto& inst : instances_) {
+    if (inst->name == name) return static_cast<int>(inst->index);
+  }
+  return -1;
+}
+
+bool Runtime::connect(InstanceId from, std::string_view output, InstanceId to,
+                      std::string_view input) {
+  if (from >= instances_.size() || to >= instances_.size()) return false;
+  int out = instances_[from]->schedule->find_output(output);
+  int in = instances_[to]->schedule->find_input(input);
+  if (out < 0 || in < 0) return false;
+  links_[{from, static_cast<uint32_t>(out)}].push_back({to, static_cast<uint32_t>(in)});
+  return true;
+}
+
+void Runtime::set_trace(TraceSink* trace) {
+  trace_ = trace;
+  for (auto& inst : instances_) inst->trace = trace;
+}
+
+void Runtime::reset(InstanceState& inst) {
+  const Schedule& s = *inst.schedule;
+  inst.slots.assign(s.slot_count, Value());
+  inst.present.assign(s.slot_count, 0);
+  inst.epoch = 0;
+  inst.variables.clear();
+  for (const auto& v : s.variables) inst.variables.push_back(v.initial);
+  if (s.state_size > 0 && !inst.state) {
+    size_t align = std::max<size_t>(s.state_align, alignof(std::max_align_t));
+    size_t size = (s.state_size + align - 1) / align * align;
+    inst.state = static_cast<unsigned char*>(std::aligned_alloc(align, size));
+    std::memset(inst.state, 0, size);
+    for (const auto& b : s.blocks) {
+      if (b.info->state_ops.construct) b.info->state_ops.construct(inst.state + b.state_offset);
+    }
+  }
+  fired_[inst.index].assign(s.blocks.size(), 0);
+}
+
+void Runtime::start() {
+  started_ = true;
+  fired_.resize(instances_.size());
+  subscriptions_.resize(instances_.size());
+  // Ranks by name: the tie-break between instances must not depend on creation order.
+  std::vector<InstanceState*> by_name;
+  for (auto& inst : instances_) by_name.push_back(inst.get());
+  std::sort(by_name.begin(), by_name.end(),
+            [](const InstanceState* a, const InstanceState* b) { return a->name < b->name; });
+  for (size_t r = 0; r < by_name.size(); ++r) by_name[r]->rank = static_cast<uint32_t>(r);
+  routes_.assign(instances_.size(), {});
+  for (const auto& inst : instances_) {
+    const Schedule& s = *inst->schedule;
+    auto& routes = routes_[inst->index];
+    routes.resize(s.blocks.size());
+    for (const auto& [name, block] : s.outputs) {
+      routes[block].output = &name;
+      auto it = links_.find({inst->index, block});
+      if (it != links_.end()) routes[block].links = it->second;
+    }
+  }
+  now_ = Instant{0, 0};
+  for (InstanceState* inst : by_name) {
+    reset(*inst);
+    inst->now = now_;
+    const Schedule& s = *inst->schedule;
+    for (uint32_t b = 0; b < s.blocks.size(); ++b) {
+      if (!s.blocks[b].info->start) continue;
+      FireContext c(*inst, b);
+      s.blocks[b].info->start(c);
+    }
+  }
+}
+
+void Runtime::push(InstanceState& inst, uint32_t block, Instant at, Value&& payload, uint64_t tag) {
+  uint32_t slot;
+  if (free_payloads_.empty()) {
+    slot = static_cast<uint32_t>(payloads_.size());
+    payloads_.push_back(std::move(payload));
+  } else {
+    slot = free_payloads_.back();
+    free_payloads_.pop_back();
+    payloads_[slot] = std::move(payload);
+  }
+  queue_.push(Event{at, inst.rank, block, seq_++, inst.index, slot, tag});
+}
+
+void Runtime::schedule_event(InstanceState& inst, uint32_t block, Time delay, Value payload,
+                             uint64_t tag) {
+  Instant at =
+      delay <= 0 ? Instant{inst.now.t, inst.now.microstep + 1} : Instant{inst.now.t + delay, 0};
+  push(inst, block, at, std::move(payload), tag);
+}
+
+int Runtime::channel(std::string_view name) {
+  auto it = channels_.find(name);
+  if (it != channels_.end()) return it->second;
+  int id = static_cast<int>(channels_.size());
+  channels_.emplace(std::string(name), id);
+  return id;
+}
+
+void Runtime::subscribe(InstanceState& inst, uint32_t block, std::string_view name) {
+  int id = channel(name);
+  auto& subs = subscriptions_[inst.index];
+  if (subs.size() <= static_cast<size_t>(id)) subs.resize(static_cast<size_t>(id) + 1);
+  auto& blocks = subs[static_cast<size_t>(id)];
+  blocks.insert(std::upper_bound(blocks.begin(), blocks.end(), block), block);
+}
+
+bool Runtime::subscribed(InstanceId id, int ch) const {
+  if (id >= subscriptions_.size()) return false;
+  const auto& subs = subscriptions_[id];
+  return static_cast<size_t>(ch) < subs.size() && !subs[static_cast<size_t>(ch)].empty();
+}
+
+void Runtime::notify(InstanceId id, int ch, Time at, const Value& payload) {
+  if (!subscribed(id, ch)) return;
+  InstanceState& inst = *instances_[id];
+  Instant when{std::max(at, now_.t), at > now_.t ? 0u : now_.microstep + 1};
+  for (uint32_t block : subscriptions_[id][static_cast<size_t>(ch)]) {
+    push(inst, block, when, Value(payload), 0);
+  }
+}
+
+void Runtime::post(InstanceId id, uint32_t block, Time at, Value payload, uint64_t tag) {
+  Instant when{std::max(at, now_.t), at > now_.t ? 0u : now_.microstep + 1};
+  push(*instances_.at(id), block, when, std::move(payload), tag);
+}
+
+bool Runtime::post_input(InstanceId id, std::string_view input, Time at, Value v) {
+  if (id >= instances_.size()) return false;
+  int block = instances_[id]->schedule->find_input(input);
+  if (block < 0) return false;
+  Instant when{std::max(at, now_.t), at > now_.t ? 0u : now_.microstep + 1};
+  push(*instances_[id], static_cast<uint32_t>(block), when, std::move(v), 0);
+  return true;
+}
+
+void Runtime::forward_output(InstanceState& inst, uint32_t block, const Value& v) {
+  // No instance sees another's output of the same microstep.
+  const Route& route = routes_[inst.index][block];
+  for (const Link& link : route.links) {
+    push(*instances_[link.to], link.block, Instant{inst.now.t, inst.now.microstep + 1}, Value(v),
+         0);
+  }
+  if (on_output_ && route.output) on_output_(inst.index, *route.output, inst.now, v);
+}
+
+void Runtime::raise_fault(InstanceState& inst, const FaultRecord& f) {
+  inst.faults.push_back(f);
+  if (on_fault_) on_fault_(inst.index, f);
+}
+
+std::optional<Instant> Runtime::next_event() const {
+  if (queue_.empty()) return std::nullopt;
+  return queue_.top().at;
+}
+
+bool Runtime::step() {
+  if (!started_) start();
+  if (queue_.empty()) return false;
+  Event e = queue_.top();
+  queue_.pop();
+  Value payload = std::move(payloads_[e.payload]);
+  free_payloads_.push_back(e.payload);
+  now_ = e.at;
+  InstanceState& inst = *instances_[e.instance];
+  inst.now = e.at;
+  wave(inst, e.block, payload, e.tag);
+  return true;
+}
+
+bool Runtime::run_until(Time end) {
+  if (!started_) start();
+  while (!queue_.empty() && queue_.top().at.t <= end) step();
+  if (now_.t < end) now_ = Instant{end, 0};
+  return !queue_.empty();
+}
+
+void Runtime::wave(InstanceState& inst, uint32_t source, const Value& payload, uint64_t tag) {
+  const Schedule& s = *inst.schedule;
+  if (++inst.epoch == 0) {
+    // 2^32 waves in one instance: start the presence marks again.
+    std::fill(inst.present.begin(), inst.present.end(), 0);
+    std::fill(fired_[inst.index].begin(), fired_[inst.index].end(), 0);
+    inst.epoch = 1;
+  }
+  const uint32_t epoch = inst.epoch;
+  inst.wave = ++waves_;
+  uint32_t* fired = fired_[inst.index].data();
+  FireContext c(inst, source);
+  s.blocks[source].info->event(c, payload, tag);
+  fired[source] = epoch;
+  const uint32_t* ready_slots = s.ready_slots.data();
+  uint32_t* present = inst.present.data();
+  Value* values = inst.slots.data();
+  // A trace records every emit, so a traced wave takes the ordinary path only.
+  const bool fuse = inst.trace == nullptr;
+  const WaveStep* step = s.waves[source].data();
+  const WaveStep* const last = step + s.waves[source].size();
+  while (step != last) {
+    if (step->run != kNoSlot && fuse) {
+      const KernelRun& run = s.runs[step->run];
+      const uint32_t* k = s.run_inputs.data() + run.inputs_begin;
+      const uint32_t* end = k + run.inputs_count;
+      while (k != end && present[*k] == epoch) ++k;
+      if (k == end) {
+        const KernelStep* op = s.kernel_steps.data() + run.first_kernel;
+        const WaveStep* run_end = step + run.length;
+        for (; step != run_end; ++step, ++op) {
+          double out = op->kernel(values[op->a].as_number(), values[op->b].as_number());
+          if (!std::isfinite(out)) [[unlikely]]
+            break;  // the ordinary path raises the fault
+          values[op->out].store_number(out);
+          present[op->out] = epoch;
+        }
+        if (step == run_end) continue;
+      }
+    }
+    // ready_slots lists the connected same-wave inputs only, so the firing rule is one
+    // tight loop.
+    const uint32_t* k = ready_slots + step->ready_begin;
+    const uint32_t* end = k + step->ready_count;
+    bool ready;
+    if (step->rule == FireRule::All) {
+      while (k != end && present[*k] == epoch) ++k;
+      ready = k == end;
+    } else {
+      while (k != end && present[*k] != epoch) ++k;
+      ready = k != end;
+    }
+    if (ready) {
+      c.rebind(step->block);
+      step->fire(c);
+      fired[step->block] = epoch;
+    }
+    ++step;
+  }
+  const uint32_t* slots = s.input_slots.data();
+  const unsigned char* deferred = s.input_deferred.data();
+  // Second phase: state written at the end of the wave, so order never leaks into results.
+  for (uint32_t b : s.updates[source]) {
+    const CompiledBlock& cb = s.blocks[b];
+    bool run = fired[b] == epoch;
+    if (!run && cb.has_deferred) {
+      for (uint32_t k = cb.in_begin; k < cb.in_begin + cb.in_count; ++k) {
+        if (deferred[k] && slots[k] != kNoSlot && present[slots[k]] == epoch) {
+          run = true;
+          break;
+        }
+      }
+    }
+    if (!run) continue;
+    c.rebind(b);
+    cb.info->update(c);
+  }
+}
+
+}  // namespace formica

@@ -1,0 +1,129 @@
+// The runtime: one event queue in superdense time for many diagram instances. Each event
+// starts one synchronous wave in one instance; blocks fire in the schedule's fixed order.
+#pragma once
+
+#include <functional>
+#include <map>
+#include <memory>
+#include <queue>
+#include <string>
+#include <vector>
+
+#include "engine/block/fire_context.h"
+#include "engine/compile/schedule.h"
+#include "engine/core/time.h"
+#include "engine/run/trace.h"
+
+namespace formica {
+
+using InstanceId = uint32_t;
+
+class Runtime {
+ public:
+  Runtime();
+  ~Runtime();
+  Runtime(const Runtime&) = delete;
+  Runtime& operator=(const Runtime&) = delete;
+
+  /// Adds an instance of a schedule. Names must be unique: events at the same instant are
+  /// ordered by name, so the creation order never changes a result.
+  InstanceId add(std::shared_ptr<const Schedule> schedule, std::string name,
+                 ServiceHub* services = nullptr, uint64_t seed = 0);
+  /// Messages from an output of one instance to an input of another, delivered in the next
+  /// microstep. Returns false if either port does not exist.
+  bool connect(InstanceId from, std::string_view output, InstanceId to, std::string_view input);
+  /// Called for every message leaving a root output.
+  using OutputFn =
+      std::function<void(InstanceId, const std::string& output, Instant, const Value&)>;
+  void on_output(OutputFn fn) { on_output_ = std::move(fn); }
+  using FaultFn = std::function<void(InstanceId, const FaultRecord&)>;
+  void on_fault(FaultFn fn) { on_fault_ = std::move(fn); }
+  void set_trace(TraceSink* trace);
+
+  /// Resets every instance and runs the blocks' start functions (clocks schedule ticks).
+  void start();
+  /// Runs every event at or before `end`. Returns false when the queue is empty.
+  bool run_until(Time end);
+  /// Runs one event (one wave). Returns false when the queue is empty.
+  bool step();
+  /// Time of the next event, or nothing.
+  std::optional<Instant> next_event() const;
+
+  /// Posts an event at a block of an instance (its `event` function starts the wave).
+  void post(InstanceId id, uint32_t block, Time at, Value payload, uint64_t tag = 0);
+  /// Posts a message to a root input of an instance at time `at` (not in the past).
+  bool post_input(InstanceId id, std::string_view input, Time at, Value v);
+  /// The id of a notification channel ("gps", "laser", ...).
+  int channel(std::string_view name);
+  /// Starts a wave at every block of the instance subscribed to the channel.
+  void notify(InstanceId id, int channel, Time at, const Value& payload);
+  bool subscribed(InstanceId id, int channel) const;
+
+  Instant now() const { return now_; }
+  uint64_t waves() const { return waves_; }
+  size_t instance_count() const { return instances_.size(); }
+  const InstanceState& instance(InstanceId id) const { return *instances_[id]; }
+  InstanceState& instance(InstanceId id) { return *instances_[id]; }
+  int find_instance(std::string_view name) const;
+
+  // Used by FireContext.
+  void schedule_event(InstanceState& inst, uint32_t block, Time delay, Value payload, uint64_t tag);
+  void subscribe(InstanceState& inst, uint32_t block, std::string_view channel);
+  void forward_output(InstanceState& inst, uint32_t block, const Value& v);
+  void raise_fault(InstanceState& inst, const FaultRecord& f);
+
+ private:
+  // Events are plain data, so the queue moves them with a copy; their payloads wait in a
+  // pool of their own.
+  struct Event {
+    Instant at;
+    uint32_t rank;
+    uint32_t block;
+    uint64_t seq;
+    uint32_t instance;
+    uint32_t payload;  // into payloads_
+    uint64_t tag;
+  };
+  struct Later {
+    bool operator()(const Event& a, const Event& b) const {
+      if (a.at != b.at) return a.at > b.at;
+      if (a.rank != b.rank) return a.rank > b.rank;
+      if (a.block != b.block) return a.block > b.block;
+      return a.seq > b.seq;
+    }
+  };
+  struct Link {
+    InstanceId to;
+    uint32_t block;
+  };
+  void push(InstanceState& inst, uint32_t block, Instant at, Value&& payload, uint64_t tag);
+  void wave(InstanceState& inst, uint32_t source, const Value& payload, uint64_t tag);
+  void reset(InstanceState& inst);
+
+  std::vector<std::unique_ptr<InstanceState>> instances_;
+  std::vector<std::vector<uint32_t>> fired_;  // per instance, per block: epoch it last fired
+  std::vector<std::shared_ptr<const Schedule>> schedules_;
+  std::priority_queue<Event, std::vector<Event>, Later> queue_;
+  std::vector<Value> payloads_;
+  std::vector<uint32_t> free_payloads_;
+  std::map<std::pair<InstanceId, uint32_t>, std::vector<Link>> links_;  // (instance, output block)
+  // Resolved at start(), so that a message leaving an output looks nothing up by name:
+  // per instance, per block, the name of the root output it is and the links it feeds.
+  struct Route {
+    const std::string* output = nullptr;  // the root output this block is, if any
+    std::vector<Link> links;
+  };
+  std::vector<std::vector<Route>> routes_;  // per instance, per block
+  std::map<std::string, int, std::less<>> channels_;
+  // Per instance, per channel: subscribed blocks in schedule order.
+  std::vector<std::vector<std::vector<uint32_t>>> subscriptions_;
+  OutputFn on_output_;
+  FaultFn on_fault_;
+  TraceSink* trace_ = nullptr;
+  Instant now_;
+  uint64_t seq_ = 0;
+  uint64_t waves_ = 0;
+  bool started_ = false;
+};
+
+}  // namespace formica
