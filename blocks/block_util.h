@@ -7,38 +7,24 @@
 #include <string>
 #include <string_view>
 
-#include "blocks/geometry.h"
+#include "engine/core/geometry.h"
 #include "engine/block/block.h"
 
 namespace formica::blocks {
 
-/// Every number inside a value (record fields and list items included) is finite.
-inline bool value_finite(const Value& v) {
-  return v.finite();
-}
-
 /// Checks every present input; on the first non-finite one raises `code` naming the port
 /// and returns false, so that the block emits nothing. The engine already refuses to send a
 /// non-finite value on a wire (value.non_finite at the producer), so this is an assertion of
-/// that invariant in debug builds only.
-inline bool inputs_finite(FireContext& c, std::string_view code) {
-#ifdef NDEBUG
-  // Release builds rely on the engine: FireContext::emit never lets a non-finite value
+/// that invariant, compiled in FORMICA_CHECKED builds only.
+inline bool inputs_finite([[maybe_unused]] FireContext& c, [[maybe_unused]] std::string_view code) {
+#if defined(FORMICA_CHECKED) && FORMICA_CHECKED
+  return c.inputs_finite(code);
+#else
+  // Elsewhere the engine's guarantee stands: FireContext::emit never lets a non-finite value
   // onto a wire (docs/semantics.md rule 10), so every input is finite by construction and
   // this check would cost a scan of the inputs on every firing of every block.
-  (void)c;
-  (void)code;
-#else
-  for (int i = 0; i < c.input_count(); ++i) {
-    if (c.has(i) && !value_finite(c.in(i))) {
-      const auto& ports = c.instance().schedule->meta[c.block_index()].inputs;
-      c.fault(code,
-              "input '" + ports[static_cast<size_t>(i)].name + "' is not finite: " + c.in(i).str());
-      return false;
-    }
-  }
-#endif
   return true;
+#endif
 }
 
 inline bool all_finite(std::initializer_list<double> values) {
@@ -54,12 +40,12 @@ inline bool all_finite(std::initializer_list<double> values) {
                                                            std::string_view code) {
   c.fault(code, "result is not finite (" + Value(v).str() + ")");
 }
-inline bool emit_finite(FireContext& c, int output, double v, std::string_view code) {
+inline bool emit_finite(FireContext& c, Out<double> output, double v, std::string_view code) {
   if (!std::isfinite(v)) [[unlikely]] {
     result_not_finite(c, v, code);
     return false;
   }
-  c.emit_number(output, v);
+  c.emit(output, v);
   return true;
 }
 
@@ -69,11 +55,15 @@ inline void fault_result(FireContext& c, std::string_view code) {
   c.fault(code, "result is not finite: the inputs are too large");
 }
 
+/// A vec2 or pose value that is not behind a handle (an item of a list, a record's field).
 inline geometry::Vec2 vec2_of(const Value& v) {
-  return {v.field(0).as_number(), v.field(1).as_number()};
+  return Slot<geometry::Vec2>::read(v);
+}
+inline geometry::Pose pose_of(const Value& v) {
+  return Slot<geometry::Pose>::read(v);
 }
 inline Value value_of(geometry::Vec2 v) {
-  return Value::vec2(v.x, v.z);
+  return Slot<geometry::Vec2>::write(v);
 }
 
 /// Elapsed seconds since `then`, in the block's current wave.
@@ -81,10 +71,11 @@ inline double seconds_since(const FireContext& c, Time then) {
   return to_seconds(c.now().t - then);
 }
 
-/// A load-time error about parameter i (E032 "parameter out of range" and friends).
-inline bool param_error(SetupContext& s, int i, std::string_view code, std::string message,
-                        std::string hint = {}) {
-  SourceLoc loc = s.param_loc(i);
+/// A load-time error about a parameter (E032 "parameter out of range" and friends).
+template <class T>
+bool param_error(SetupContext& s, Param<T> p, std::string_view code, std::string message,
+                 std::string hint = {}) {
+  SourceLoc loc = s.param_loc(p);
   s.error(code, std::move(message), std::move(hint), &loc);
   return false;
 }

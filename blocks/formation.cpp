@@ -12,7 +12,7 @@
 
 #include "blocks/block_util.h"
 #include "blocks/formation_math.h"
-#include "blocks/geometry.h"
+#include "engine/core/geometry.h"
 #include "blocks/library.h"
 
 namespace formica {

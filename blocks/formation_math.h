@@ -1,6 +1,6 @@
 // Formation geometry, the reference paper's equations 6-10, the arc controller that uses
 // eq. 10, and the formation tables (square, line and the opening step between them), as
-// pure functions. Conventions as in blocks/geometry.h: headings from +Z towards +X, and a
+// pure functions. Conventions as in engine/core/geometry.h: headings from +Z towards +X, and a
 // positive angle, rotation or curvature turns left.
 #pragma once
 
@@ -9,7 +9,7 @@
 #include <optional>
 #include <string_view>
 
-#include "blocks/geometry.h"
+#include "engine/core/geometry.h"
 
 namespace formica::formation {
 

@@ -1,6 +1,6 @@
 // Differential-drive kinematics, the reference paper's equations 1-5, as pure functions.
 //
-// Sign convention (see blocks/geometry.h): a positive rotation rate, curvature or turning
+// Sign convention (see engine/core/geometry.h): a positive rotation rate, curvature or turning
 // radius turns the robot towards a growing heading, which is to its left. That is the case
 // vR > vL, so equations 1 and 3 hold with their literal signs.
 #pragma once

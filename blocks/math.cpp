@@ -10,7 +10,7 @@
 #include <numbers>
 
 #include "blocks/block_util.h"
-#include "blocks/geometry.h"
+#include "engine/core/geometry.h"
 #include "blocks/library.h"
 
 namespace formica {

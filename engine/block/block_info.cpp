@@ -24,6 +24,15 @@ std::string bound_str(double v) {
 
 }  // namespace
 
+void descriptor_error(const std::string& block_type, const std::string& problem) {
+  throw std::logic_error("block " + block_type + ": " + problem);
+}
+
+void BlockInfo::handle_error(const char* what, const std::string& name,
+                             const std::string& problem) const {
+  descriptor_error(type, std::string(what) + " '" + name + "' " + problem);
+}
+
 std::string ParamInfo::range_str() const {
   return std::string(min_exclusive || std::isinf(min) ? "(" : "[") + bound_str(min) + ", " +
          bound_str(max) + (max_exclusive || std::isinf(max) ? ")" : "]");

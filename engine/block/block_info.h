@@ -7,8 +7,10 @@
 #include <limits>
 #include <new>
 #include <string>
+#include <typeinfo>
 #include <vector>
 
+#include "engine/block/handles.h"
 #include "engine/core/types.h"
 #include "engine/core/value.h"
 
@@ -68,6 +70,7 @@ using ExplainFn = void (*)(FireContext&, double result);
 using PortsFn = void (*)(PortsContext&);
 
 struct StateOps {
+  const std::type_info* type = nullptr;  // what FireContext::state<T>() must ask for
   size_t size = 0;
   size_t align = 1;
   void (*construct)(void*) = nullptr;
@@ -79,6 +82,62 @@ class BlockInfo {
   BlockInfo() = default;
   BlockInfo(std::string type, std::string doc) : type(std::move(type)), doc(std::move(doc)) {}
 
+  // Ports and parameters with handles ------------------------------------------------------
+  // Each handle's index must be the position it is declared at, and its C++ type must carry
+  // the declared type; otherwise registration throws a descriptor error naming the block.
+  // The overloads without a Type take it from the handle (double -> number, Vec2 -> vec2).
+  template <HandleType T>
+  BlockInfo& input(In<T> h, std::string name, Type t, std::string port_doc = {}) {
+    check_handle<T>("input", h.index, inputs.size(), name, t);
+    return input(std::move(name), std::move(t), std::move(port_doc));
+  }
+  template <HandleType T>
+  BlockInfo& input(In<T> h, std::string name, std::string port_doc) {
+    return input(h, std::move(name), Slot<T>::type(), std::move(port_doc));
+  }
+  template <HandleType T>
+  BlockInfo& optional_input(In<T> h, std::string name, Type t, std::string port_doc = {}) {
+    check_handle<T>("input", h.index, inputs.size(), name, t);
+    return optional_input(std::move(name), std::move(t), std::move(port_doc));
+  }
+  template <HandleType T>
+  BlockInfo& optional_input(In<T> h, std::string name, std::string port_doc) {
+    return optional_input(h, std::move(name), Slot<T>::type(), std::move(port_doc));
+  }
+  template <HandleType T>
+  BlockInfo& deferred_input(In<T> h, std::string name, Type t, std::string port_doc = {}) {
+    check_handle<T>("input", h.index, inputs.size(), name, t);
+    return deferred_input(std::move(name), std::move(t), std::move(port_doc));
+  }
+  template <HandleType T>
+  BlockInfo& deferred_input(In<T> h, std::string name, std::string port_doc) {
+    return deferred_input(h, std::move(name), Slot<T>::type(), std::move(port_doc));
+  }
+  template <HandleType T>
+  BlockInfo& output(Out<T> h, std::string name, Type t, std::string port_doc = {}) {
+    check_handle<T>("output", h.index, outputs.size(), name, t);
+    return output(std::move(name), std::move(t), std::move(port_doc));
+  }
+  template <HandleType T>
+  BlockInfo& output(Out<T> h, std::string name, std::string port_doc) {
+    return output(h, std::move(name), Slot<T>::type(), std::move(port_doc));
+  }
+  template <HandleType T>
+  BlockInfo& param(Param<T> h, std::string name, Type t, Value def, std::string unit,
+                   std::string param_doc) {
+    check_handle<T>("parameter", h.index, params.size(), name, t);
+    return param(std::move(name), std::move(t), std::move(def), std::move(unit),
+                 std::move(param_doc));
+  }
+  template <HandleType T>
+  BlockInfo& param(Param<T> h, std::string name, Value def, std::string unit,
+                   std::string param_doc) {
+    return param(h, std::move(name), Slot<T>::type(), std::move(def), std::move(unit),
+                 std::move(param_doc));
+  }
+
+  // Ports and parameters by name only: for descriptors no fire code reads by handle (a
+  // block that only forwards, tests that build a descriptor by hand).
   BlockInfo& input(std::string name, Type t, std::string port_doc = {}) {
     inputs.push_back({std::move(name), std::move(t), std::move(port_doc), false});
     return *this;
@@ -124,10 +183,18 @@ class BlockInfo {
   /// Keeps state across waves; the block may then break a cycle through a deferred input.
   template <class State>
   BlockInfo& state() {
+    state_ops.type = &typeid(State);
     state_ops.size = sizeof(State);
     state_ops.align = alignof(State);
     state_ops.construct = [](void* p) { new (p) State(); };
     state_ops.destroy = [](void* p) { static_cast<State*>(p)->~State(); };
+    return *this;
+  }
+  /// The type of the immutable configuration that setup builds (SetupContext::set_config)
+  /// and fire code reads (FireContext::config): both check it.
+  template <class Config>
+  BlockInfo& config() {
+    config_type = &typeid(Config);
     return *this;
   }
   BlockInfo& on_fire(FireFn f) {
@@ -182,6 +249,7 @@ class BlockInfo {
   std::vector<ParamInfo> params;
   FireRule rule = FireRule::All;
   StateOps state_ops;
+  const std::type_info* config_type = nullptr;
   FireFn fire = nullptr;
   FireFn update = nullptr;
   FireFn start = nullptr;
@@ -194,7 +262,25 @@ class BlockInfo {
 
   /// The fire function of every on_number block.
   static void fire_number_kernel(FireContext& c);
+
+ private:
+  template <class T>
+  void check_handle(const char* what, uint16_t index, size_t position, const std::string& name,
+                    const Type& t) const {
+    if (index != position) handle_error(what, name, "has the handle index " + std::to_string(index) +
+                                                        " but is declared at position " +
+                                                        std::to_string(position));
+    if (!Slot<T>::carries(t))
+      handle_error(what, name, std::string("is declared ") + t.str() + " but its handle reads " +
+                                   handle_type_name<T>());
+  }
+  [[noreturn]] void handle_error(const char* what, const std::string& name,
+                                 const std::string& problem) const;
 };
+
+/// A descriptor's own mistake (a handle out of place, a state or config read as the wrong
+/// type): a programmer error, reported with the block type, never undefined behaviour.
+[[noreturn]] void descriptor_error(const std::string& block_type, const std::string& problem);
 
 /// Every block type known to a program. Registration is explicit: one line per block, in
 /// one function per family (see blocks/library.h).

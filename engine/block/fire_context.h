@@ -7,9 +7,13 @@
 #include <cstdint>
 #include <string>
 #include <string_view>
+#include <type_traits>
+#include <typeinfo>
 #include <vector>
 
+#include "engine/block/handles.h"
 #include "engine/compile/schedule.h"
+#include "engine/core/check.h"
 #include "engine/core/time.h"
 #include "engine/core/value.h"
 
@@ -63,21 +67,121 @@ class FireContext {
     rebind(block);
   }
 
-  // Inputs -------------------------------------------------------------------------------
+  // Inputs, by handle ------------------------------------------------------------------
+  template <class T>
+  bool connected(In<T> h) const {
+    return connected(h.index);
+  }
+  /// Present in this wave (a connected input whose producer emitted).
+  template <class T>
+  bool has(In<T> h) const {
+    return has(h.index);
+  }
+  /// The input's value, as the handle's type. Only for an input that is present: a block
+  /// that fires on all its inputs has them all; one that fires on any checks has() first.
+  template <class T>
+  decltype(auto) operator[](In<T> h) const {
+    FORMICA_ASSERT(has(h.index), "an input read in a wave where it is absent");
+    return Slot<T>::read(in(h.index));
+  }
+  /// The inputs made in on_ports: how many, which are present, and item i.
+  int size(InputArray) const { return block_->in_count - block_->dynamic_in; }
+  bool has(InputArray, int i) const { return has(block_->dynamic_in + i); }
+  const Value& at([[maybe_unused]] InputArray a, int i) const {
+    FORMICA_ASSERT(i >= 0 && i < size(a), "an input array read past its end");
+    return in(block_->dynamic_in + i);
+  }
+
+  // Outputs, by handle -----------------------------------------------------------------
+  /// Sends a value. The engine guarantees that no NaN or infinity travels on a wire: a
+  /// non-finite number (or a record or list holding one) is not sent, and the block raises
+  /// the fault "value.non_finite" instead.
+  void emit(Out<double> h, double d) { emit_number(h.index, d); }
+  void emit(Out<Value> h, Value&& v) { emit(h.index, std::move(v)); }
+  void emit(Out<Value> h, const Value& v) { emit(h.index, v); }
+  template <class T>
+  void emit(Out<T> h, const std::type_identity_t<T>& v) {
+    if constexpr (requires { Slot<T>::write(v); }) {
+      emit(h.index, Slot<T>::write(v));
+    } else {
+      emit(h.index, Value(v));
+    }
+  }
+  /// The outputs made in on_ports; item i.
+  int size(OutputArray) const { return block_->dynamic_out_count; }
+  void emit([[maybe_unused]] OutputArray a, int i, const Value& v) {
+    FORMICA_ASSERT(i >= 0 && i < size(a), "an output array written past its end");
+    emit(block_->dynamic_out + i, v);
+  }
+  template <class T>
+  bool output_used(Out<T> h) const {
+    return output_used(h.index);
+  }
+  /// Raises a fault: emitted on the block's `error` output if that is wired, otherwise
+  /// recorded on the instance (and shown by `formica run`).
+  void fault(std::string_view code, std::string message);
+  /// Every present input is finite; otherwise raises `code` naming the first that is not
+  /// and returns false. The engine never sends a non-finite value, so blocks call this only
+  /// as an assertion in checked builds (blocks/block_util.h).
+  bool inputs_finite(std::string_view code);
+
+  // Parameters, configuration, state ---------------------------------------------------
+  template <class T>
+  decltype(auto) operator[](Param<T> h) const {
+    return Slot<T>::read(param(h.index));
+  }
+  /// The configuration setup built; T must be the type the descriptor declares (config<T>).
+  template <class T>
+  const T& config() const {
+    const std::type_info* declared = block_->info->config_type;
+    if (declared != &typeid(T) && (!declared || *declared != typeid(T))) [[unlikely]]
+      type_mismatch("config", declared, typeid(T));
+    return *static_cast<const T*>(block_->config);
+  }
+  /// The block's state in this instance; T must be the type the descriptor declares.
+  template <class T>
+  T& state() {
+    const std::type_info* declared = block_->info->state_ops.type;
+    if (declared != &typeid(T) && (!declared || *declared != typeid(T))) [[unlikely]]
+      type_mismatch("state", declared, typeid(T));
+    return *reinterpret_cast<T*>(inst_->state + block_->state_offset);
+  }
+  /// Variables of the diagram the block belongs to, as of the start of the wave.
+  const Value* variables() const { return inst_->variables.data() + block_->var_base; }
+  Value& variable_for_update(uint32_t global_index) { return inst_->variables[global_index]; }
+
+  // Time and events --------------------------------------------------------------------
+  Instant now() const { return inst_->now; }
+  /// A future event at this block (its `event` function runs and starts a wave). A zero
+  /// delay means the next microstep of the same instant.
+  void schedule(Time delay, Value payload = {}, uint64_t tag = 0);
+  /// Starts waves at this block whenever the host posts on `channel` (only in `start`).
+  void subscribe(std::string_view channel);
+  /// Sends a value out of the root diagram's output (flow.output boundary blocks).
+  void forward_output(const Value& v);
+
+  ServiceHub* services() const { return inst_->services; }
+  uint64_t seed() const { return inst_->seed; }
+  const std::string& path() const;
+  const std::string& instance_name() const { return inst_->name; }
+  uint32_t block_index() const { return index_; }
+  const BlockInfo& info() const { return *block_->info; }
+  InstanceState& instance() { return *inst_; }
+
+ private:
+  friend class Runtime;
+  friend class BlockInfo;  // fire_number_kernel reads its two inputs by position
+  friend struct BlockProbe;  // tests/engine: a descriptor's fire code run by hand
+
+  // Positions: the engine's own view, which blocks reach only through handles.
   int input_count() const { return block_->in_count; }
   bool connected(int i) const { return slot(i) != kNoSlot; }
-  /// Present in this wave (a connected input whose producer emitted).
   bool has(int i) const {
     uint32_t s = slot(i);
     return s != kNoSlot && present_[s] == epoch_;
   }
   const Value& in(int i) const { return slots_[slot(i)]; }
   double num(int i) const { return in(i).as_number(); }
-
-  // Outputs ------------------------------------------------------------------------------
-  /// Sends a value on output o. The engine guarantees that no NaN or infinity travels on a
-  /// wire: a non-finite number (or a record or list holding one) is not sent, and the block
-  /// raises the fault "value.non_finite" instead.
   void emit(int o, Value&& v) {
     if (!v.finite()) [[unlikely]] {
       non_finite(o, v);
@@ -113,45 +217,10 @@ class FireContext {
       trace_emit(o);
   }
   bool output_used(int o) const;
-  /// Raises a fault: emitted on the block's `error` output if that is wired, otherwise
-  /// recorded on the instance (and shown by `formica run`).
-  void fault(std::string_view code, std::string message);
-
-  // Parameters, configuration, state ---------------------------------------------------
   const Value& param(int i) const { return inst_->schedule->params[block_->param_begin + i]; }
-  double num_param(int i) const { return param(i).as_number(); }
-  template <class T>
-  const T& config() const {
-    return *static_cast<const T*>(block_->config);
-  }
-  template <class T>
-  T& state() {
-    return *reinterpret_cast<T*>(inst_->state + block_->state_offset);
-  }
-  /// Variables of the diagram the block belongs to, as of the start of the wave.
-  const Value* variables() const { return inst_->variables.data() + block_->var_base; }
-  Value& variable_for_update(uint32_t global_index) { return inst_->variables[global_index]; }
+  [[noreturn, gnu::cold]] void type_mismatch(const char* what, const std::type_info* declared,
+                                              const std::type_info& asked) const;
 
-  // Time and events --------------------------------------------------------------------
-  Instant now() const { return inst_->now; }
-  /// A future event at this block (its `event` function runs and starts a wave). A zero
-  /// delay means the next microstep of the same instant.
-  void schedule(Time delay, Value payload = {}, uint64_t tag = 0);
-  /// Starts waves at this block whenever the host posts on `channel` (only in `start`).
-  void subscribe(std::string_view channel);
-  /// Sends a value out of the root diagram's output (flow.output boundary blocks).
-  void forward_output(const Value& v);
-
-  ServiceHub* services() const { return inst_->services; }
-  uint64_t seed() const { return inst_->seed; }
-  const std::string& path() const;
-  const std::string& instance_name() const { return inst_->name; }
-  uint32_t block_index() const { return index_; }
-  const BlockInfo& info() const { return *block_->info; }
-  InstanceState& instance() { return *inst_; }
-
- private:
-  friend class Runtime;
   // The wave loop makes one context per wave and moves it from block to block: everything
   // but the block is the same for the whole wave.
   void rebind(uint32_t block) {

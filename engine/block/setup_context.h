@@ -7,9 +7,11 @@
 #include <memory>
 #include <string>
 #include <string_view>
+#include <typeinfo>
 #include <vector>
 
 #include "engine/block/block_info.h"
+#include "engine/block/handles.h"
 #include "engine/core/diagnostics.h"
 
 namespace formica {
@@ -20,16 +22,22 @@ class Compiler;
 class PortsContext {
  public:
   PortsContext(Compiler& compiler, CompileNode& node) : compiler_(compiler), node_(node) {}
-  int param_index(std::string_view name) const;
-  const Value& param(int i) const;
-  const Value& param(std::string_view name) const { return param(param_index(name)); }
-  SourceLoc param_loc(int i) const;
+  template <class T>
+  decltype(auto) operator[](Param<T> h) const {
+    return Slot<T>::read(param(h.index));
+  }
+  template <class T>
+  SourceLoc param_loc(Param<T> h) const {
+    return param_loc(h.index);
+  }
   void add_input(std::string name, Type t, std::string doc = {}, bool deferred = false);
   void add_output(std::string name, Type t, std::string doc = {});
   void error(std::string_view code, std::string message, std::string hint = {},
              const SourceLoc* at = nullptr);
 
  private:
+  const Value& param(int i) const;
+  SourceLoc param_loc(int i) const;
   Compiler& compiler_;
   CompileNode& node_;
 };
@@ -41,23 +49,41 @@ class SetupContext {
   const std::string& path() const;
   SourceLoc loc() const;
 
-  int param_index(std::string_view name) const;
-  const Value& param(int i) const;
-  const Value& param(std::string_view name) const { return param(param_index(name)); }
+  // Parameters and ports, by handle ------------------------------------------------------
+  template <class T>
+  decltype(auto) operator[](Param<T> h) const {
+    return Slot<T>::read(param(h.index));
+  }
   /// Given in the file (or through a "$ref"), rather than the default.
-  bool param_given(int i) const;
-  SourceLoc param_loc(int i) const;
-
-  int input_count() const;
-  const PortInfo& input(int i) const;
-  bool connected(int i) const;
-  /// The type arriving at input i: the producer's output type when connected (immediate
+  template <class T>
+  bool given(Param<T> h) const {
+    return param_given(h.index);
+  }
+  template <class T>
+  SourceLoc param_loc(Param<T> h) const {
+    return param_loc(h.index);
+  }
+  template <class T>
+  bool connected(In<T> h) const {
+    return connected(h.index);
+  }
+  /// The type arriving at an input: the producer's output type when connected (immediate
   /// inputs only; deferred ones are checked after setup), else the declared type.
-  const Type& input_type(int i) const;
-  void set_input_type(int i, Type t);
-  int output_count() const;
-  const PortInfo& output(int o) const;
-  void set_output_type(int o, Type t);
+  template <class T>
+  const Type& input_type(In<T> h) const {
+    return input_type(h.index);
+  }
+  /// Generic ports (Value handles) take their type at setup; typed handles have theirs.
+  void set_input_type(In<Value> h, Type t) { set_input_type(h.index, std::move(t)); }
+  void set_output_type(Out<Value> h, Type t) { set_output_type(h.index, std::move(t)); }
+
+  /// The ports made in on_ports: how many, and item i's port, connection and types.
+  int size(InputArray) const;
+  const PortInfo& port(InputArray, int i) const;
+  bool connected(InputArray, int i) const;
+  const Type& input_type(InputArray, int i) const;
+  int size(OutputArray) const;
+  void set_output_type(OutputArray, int i, Type t);
 
   /// Variables of the diagram the block belongs to.
   int variable_index(std::string_view name) const;  // local index, or -1
@@ -67,9 +93,10 @@ class SetupContext {
   /// Global index of a local variable (what update functions write).
   uint32_t variable_global(int local) const;
 
+  /// The block's immutable configuration; T must be the type the descriptor declares.
   template <class T>
   void set_config(T config) {
-    set_config_ptr(std::make_shared<const T>(std::move(config)));
+    set_config_ptr(std::make_shared<const T>(std::move(config)), typeid(T));
   }
 
   void error(std::string_view code, std::string message, std::string hint = {},
@@ -77,7 +104,19 @@ class SetupContext {
   Diagnostics& diagnostics();
 
  private:
-  void set_config_ptr(std::shared_ptr<const void> p);
+  // Positions: the compiler's own view, which blocks reach only through handles.
+  const Value& param(int i) const;
+  bool param_given(int i) const;
+  SourceLoc param_loc(int i) const;
+  int input_count() const;
+  const PortInfo& input(int i) const;
+  bool connected(int i) const;
+  const Type& input_type(int i) const;
+  void set_input_type(int i, Type t);
+  int output_count() const;
+  const PortInfo& output(int o) const;
+  void set_output_type(int o, Type t);
+  void set_config_ptr(std::shared_ptr<const void> p, const std::type_info& type);
   Compiler& compiler_;
   CompileNode& node_;
 };

@@ -15,38 +15,55 @@ namespace formica {
 
 namespace {
 
+// Outputs made in on_ports go before the implicit `error`, which stays last.
+int first_dynamic_output(const BlockInfo& info) {
+  int n = static_cast<int>(info.outputs.size());
+  return n > 0 && info.outputs.back().name == "error" ? n - 1 : n;
+}
+
 // Boundary blocks of a diagram's interface. They are not in any library: the compiler
 // makes them for a diagram's declared inputs and outputs.
+struct RootInput {
+  static constexpr Out<Value> out{0};
+  static BlockInfo info() {
+    return BlockInfo("formica.input", "A message arriving at an input of the root diagram")
+        .output(out, "out", Type::any())
+        .on_event([](FireContext& c, const Value& payload, uint64_t) { c.emit(out, payload); });
+  }
+};
 const BlockInfo& root_input_info() {
-  static const BlockInfo info = [] {
-    BlockInfo b("formica.input", "A message arriving at an input of the root diagram");
-    b.output("out", Type::any());
-    b.on_event([](FireContext& c, const Value& payload, uint64_t) { c.emit(0, payload); });
-    return b;
-  }();
+  static const BlockInfo info = RootInput::info();
   return info;
 }
 
+struct RootOutput {
+  static constexpr In<Value> in{0};
+  static BlockInfo info() {
+    return BlockInfo("formica.output", "A message leaving through an output of the root diagram")
+        .input(in, "in", Type::any())
+        .on_fire([](FireContext& c) { c.forward_output(c[in]); });
+  }
+};
 const BlockInfo& root_output_info() {
-  static const BlockInfo info = [] {
-    BlockInfo b("formica.output", "A message leaving through an output of the root diagram");
-    b.input("in", Type::any());
-    b.on_fire([](FireContext& c) { c.forward_output(c.in(0)); });
-    return b;
-  }();
+  static const BlockInfo info = RootOutput::info();
   return info;
 }
 
 // A sub-diagram's input or output. It disappears at compile time unless the value must be
 // widened on the way (int arriving at a number port).
+struct Alias {
+  static constexpr In<Value> in{0};
+  static constexpr Out<Value> out{0};
+  static BlockInfo info() {
+    return BlockInfo("formica.alias", "A sub-diagram boundary that widens int to number")
+        .input(in, "in", Type::any())
+        .output(out, "out", Type::any())
+        .config<Type>()
+        .on_fire([](FireContext& c) { c.emit(out, widen(c[in], c.config<Type>())); });
+  }
+};
 const BlockInfo& alias_info() {
-  static const BlockInfo info = [] {
-    BlockInfo b("formica.alias", "A sub-diagram boundary that widens int to number");
-    b.input("in", Type::any());
-    b.output("out", Type::any());
-    b.on_fire([](FireContext& c) { c.emit(0, widen(c.in(0), c.config<Type>())); });
-    return b;
-  }();
+  static const BlockInfo info = Alias::info();
   return info;
 }
 
@@ -176,9 +193,6 @@ class Compiler {
 // ------------------------------------------------------------------------------------------
 // Contexts
 
-int PortsContext::param_index(std::string_view name) const {
-  return node_.info->param_index(name);
-}
 const Value& PortsContext::param(int i) const {
   return node_.params.at(i);
 }
@@ -218,9 +232,6 @@ const std::string& SetupContext::path() const {
 SourceLoc SetupContext::loc() const {
   return node_.loc;
 }
-int SetupContext::param_index(std::string_view name) const {
-  return node_.info->param_index(name);
-}
 const Value& SetupContext::param(int i) const {
   return node_.params.at(i);
 }
@@ -259,6 +270,25 @@ const PortInfo& SetupContext::output(int o) const {
 void SetupContext::set_output_type(int o, Type t) {
   node_.outputs.at(o).type = std::move(t);
 }
+int SetupContext::size(InputArray) const {
+  return input_count() - static_cast<int>(node_.info->inputs.size());
+}
+const PortInfo& SetupContext::port(InputArray, int i) const {
+  return input(static_cast<int>(node_.info->inputs.size()) + i);
+}
+bool SetupContext::connected(InputArray, int i) const {
+  return connected(static_cast<int>(node_.info->inputs.size()) + i);
+}
+const Type& SetupContext::input_type(InputArray, int i) const {
+  return input_type(static_cast<int>(node_.info->inputs.size()) + i);
+}
+int SetupContext::size(OutputArray) const {
+  return output_count() - static_cast<int>(node_.info->outputs.size());
+}
+void SetupContext::set_output_type(OutputArray a, int i, Type t) {
+  if (i < 0 || i >= size(a)) descriptor_error(node_.info->type, "setup types an output array item past its end");
+  set_output_type(first_dynamic_output(*node_.info) + i, std::move(t));
+}
 int SetupContext::variable_index(std::string_view name) const {
   const auto& vars = compiler_.level(node_).vars;
   for (size_t i = 0; i < vars.size(); ++i) {
@@ -288,7 +318,14 @@ void SetupContext::error(std::string_view code, std::string message, std::string
 Diagnostics& SetupContext::diagnostics() {
   return compiler_.diags();
 }
-void SetupContext::set_config_ptr(std::shared_ptr<const void> p) {
+void SetupContext::set_config_ptr(std::shared_ptr<const void> p, const std::type_info& type) {
+  const std::type_info* declared = node_.info->config_type;
+  if (!declared || *declared != type) {
+    descriptor_error(node_.info->type, std::string("setup builds a config of type ") + type.name() +
+                                           (declared ? std::string(" but the descriptor declares ") +
+                                                           declared->name()
+                                                     : std::string(" but declares none (config<T>())")));
+  }
   node_.config = std::move(p);
 }
 
@@ -1014,6 +1051,9 @@ std::shared_ptr<Schedule> Compiler::build(const std::vector<int>& sorted, const 
     b.rule = n.info->rule;
     b.in_count = static_cast<uint16_t>(n.inputs.size());
     b.out_count = static_cast<uint16_t>(n.outputs.size());
+    b.dynamic_in = static_cast<uint16_t>(n.info->inputs.size());
+    b.dynamic_out = static_cast<uint16_t>(first_dynamic_output(*n.info));
+    b.dynamic_out_count = static_cast<uint16_t>(n.outputs.size() - n.info->outputs.size());
     b.in_begin = static_cast<uint32_t>(s->input_slots.size());
     b.out_begin = out_begin[i];
     for (uint32_t o = 0; o < b.out_count; ++o) s->slot_block[b.out_begin + o] = index_of[i];

@@ -23,6 +23,9 @@ struct CompiledBlock {
   uint16_t in_count = 0;
   uint16_t out_count = 0;
   uint16_t ready_count = 0;  // connected same-wave inputs
+  uint16_t dynamic_in = 0;   // first input made by on_ports (InputArray item 0)
+  uint16_t dynamic_out = 0;  // first output made by on_ports (OutputArray item 0)
+  uint16_t dynamic_out_count = 0;  // outputs made by on_ports; `error` stays last, after them
   uint32_t ready_begin = 0;  // into Schedule::ready_slots
   uint32_t in_begin = 0;     // into Schedule::input_slots
   uint32_t out_begin = 0;    // first slot of its outputs; outputs are contiguous

@@ -9,13 +9,20 @@ namespace formica {
 
 namespace {
 
-BlockInfo harness_source_info() {
+struct HarnessSource {
+  static constexpr Param<ValueList> ports{0};
+  static constexpr Param<ValueList> types{1};
+  static constexpr OutputArray outs{};
+  static BlockInfo info();
+};
+
+BlockInfo HarnessSource::info() {
   return BlockInfo("harness.source", "Test source: emits the inputs of one wave")
-      .param("ports", Type::list(Type::string()), Value(), "", "output names")
-      .param("types", Type::list(Type::string()), Value(), "", "output types")
+      .param(ports, "ports", Type::list(Type::string()), Value(), "", "output names")
+      .param(types, "types", Type::list(Type::string()), Value(), "", "output types")
       .on_ports([](PortsContext& p) {
-        const auto& names = p.param(0).as_list();
-        const auto& types = p.param(1).as_list();
+        const auto& names = p[ports];
+        const auto& types = p[HarnessSource::types];
         for (size_t i = 0; i < names.size(); ++i) {
           auto t = Type::parse(types[i].as_string());
           p.add_output(names[i].as_string(), t ? *t : Type::any());
@@ -24,7 +31,7 @@ BlockInfo harness_source_info() {
       .on_event([](FireContext& c, const Value& payload, uint64_t) {
         const auto& values = payload.as_list();
         for (size_t i = 0; i < values.size(); ++i) {
-          if (!values[i].is_nothing()) c.emit(static_cast<int>(i), values[i]);
+          if (!values[i].is_nothing()) c.emit(outs, static_cast<int>(i), values[i]);
         }
       });
 }
@@ -47,7 +54,7 @@ BlockHarness::BlockHarness(std::string type, nlohmann::ordered_json params,
                            std::map<std::string, std::string> input_types,
                            nlohmann::ordered_json variables)
     : registry_(registry), recorder_(std::make_unique<Recorder>()) {
-  registry_.add(harness_source_info());
+  registry_.add(HarnessSource::info());
   const BlockInfo* info = registry_.find(type);
   if (!info) {
     diags_.add("E010", {}, "unknown block type '" + type + "'");

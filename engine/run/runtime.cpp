@@ -13,6 +13,26 @@ bool FireContext::output_used(int o) const {
   return inst_->schedule->meta[index_].output_used[static_cast<size_t>(o)];
 }
 
+void FireContext::type_mismatch(const char* what, const std::type_info* declared,
+                                const std::type_info& asked) const {
+  descriptor_error(block_->info->type,
+                   std::string("fire code reads its ") + what + " as " + asked.name() +
+                       (declared ? std::string(" but the descriptor declares ") + declared->name()
+                                 : std::string(" but the descriptor declares none")) +
+                       " (block '" + path() + "')");
+}
+
+bool FireContext::inputs_finite(std::string_view code) {
+  for (int i = 0; i < input_count(); ++i) {
+    if (has(i) && !in(i).finite()) {
+      const auto& ports = inst_->schedule->meta[index_].inputs;
+      fault(code, "input '" + ports[static_cast<size_t>(i)].name + "' is not finite: " + in(i).str());
+      return false;
+    }
+  }
+  return true;
+}
+
 const std::string& FireContext::path() const {
   return inst_->schedule->meta[index_].path;
 }

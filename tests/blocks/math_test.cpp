@@ -7,7 +7,7 @@
 
 #include "block_test_util.h"
 #include "blocks/block_util.h"
-#include "blocks/geometry.h"
+#include "engine/core/geometry.h"
 
 namespace formica {
 namespace {

@@ -3,7 +3,8 @@
 // (sin h, cos h). Since the world is right-handed, +X is on the left of a robot facing +Z:
 // a growing heading is a turn to the left (counter-clockwise seen from above).
 //
-// Pure functions, shared by the math, drive and formation blocks and their tests.
+// The one home of these conventions: expressions (wrap_angle), the blocks and the world all
+// use this file. Pure functions.
 #pragma once
 
 #include <cmath>
@@ -17,7 +18,21 @@ inline constexpr double kTwoPi = 2.0 * std::numbers::pi;
 struct Vec2 {
   double x = 0;
   double z = 0;
+  friend bool operator==(Vec2, Vec2) = default;
 };
+
+/// A position in the ground plane and a heading (rad, from +Z towards +X).
+struct Pose {
+  double x = 0;
+  double z = 0;
+  double heading = 0;
+  Vec2 position() const { return {x, z}; }
+  friend bool operator==(const Pose&, const Pose&) = default;
+};
+
+inline constexpr double deg(double degrees) {
+  return degrees * kPi / 180.0;
+}
 
 /// An angle wrapped to (-pi, pi]. std::remainder is exact, so multiples of 2 pi do not
 /// accumulate rounding error; it returns [-pi, pi], and -pi is moved to +pi.
@@ -46,8 +61,18 @@ inline Vec2 rotate(Vec2 v, double angle) {
   return {v.x * c + v.z * s, v.z * c - v.x * s};
 }
 
+/// Length of a vector without overflow (std::hypot): for values that come from users.
 inline double norm(Vec2 v) {
   return std::hypot(v.x, v.z);
+}
+/// Length by sqrt(x^2 + z^2): several times faster than glibc's hypot, for the world's own
+/// geometry, where no length comes near overflow.
+inline double length(Vec2 v) {
+  return std::sqrt(v.x * v.x + v.z * v.z);
+}
+/// Left-hand normal of a direction; for heading 0 (+Z) it is +X.
+inline Vec2 left_of(Vec2 dir) {
+  return {dir.z, -dir.x};
 }
 inline double dot(Vec2 a, Vec2 b) {
   return a.x * b.x + a.z * b.z;
