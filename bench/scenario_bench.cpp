@@ -148,7 +148,7 @@ void BM_ScenarioRealTimeFactor(benchmark::State& state) {
   const auto& rows = runner.trajectory();
   double travelled = 0;
   for (size_t k = rows0; k < rows.size(); ++k) {
-    const Pose2 a = rows[k - static_cast<size_t>(robots)].pose, b = rows[k].pose;
+    const Pose a = rows[k - static_cast<size_t>(robots)].pose, b = rows[k].pose;
     travelled += std::hypot(b.x - a.x, b.z - a.z);
   }
   state.counters["speed"] = travelled / robots / simulated;

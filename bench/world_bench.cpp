@@ -73,8 +73,8 @@ std::unique_ptr<World> make_world(int n, bool profile) {
     w->add_obstacle(o);
   }
   const double c = side / 2;
-  for (const Pose2 p :
-       {Pose2{c, -0.5, 0}, Pose2{c, side + 0.5, 0}, Pose2{-0.5, c, 0}, Pose2{side + 0.5, c, 0}}) {
+  for (const Pose p :
+       {Pose{c, -0.5, 0}, Pose{c, side + 0.5, 0}, Pose{-0.5, c, 0}, Pose{side + 0.5, c, 0}}) {
     ObstacleDef o;
     const bool along_x = p.z < 0 || p.z > side;
     o.length = along_x ? 1.0 : side + 2;

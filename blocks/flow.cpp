@@ -15,21 +15,27 @@ namespace {
 // ---------------------------------------------------------------------------------------
 // Data: a typed constant, emitted when a message arrives, or once at start when nothing is
 // wired to it.
-BlockInfo data_info() {
-  return BlockInfo("flow.data", "A constant value, sent when `trigger` arrives, or once at start")
-      .optional_input("trigger", Type::any(), "sends the value; unwired: sent once at start")
-      .output("out", Type::any(), "the value")
-      .param("value", Type::any(), Value(), "", "the constant (any JSON value)")
-      .on_setup([](SetupContext& s) {
-        s.set_output_type(0, s.param(0).type());
-        return true;
-      })
-      .on_start([](FireContext& c) {
-        if (!c.connected(0)) c.schedule(0);
-      })
-      .on_event([](FireContext& c, const Value&, uint64_t) { c.emit(0, c.param(0)); })
-      .on_fire([](FireContext& c) { c.emit(0, c.param(0)); });
-}
+struct Data {
+  static constexpr In<Value> trigger{0};
+  static constexpr Out<Value> out{0};
+  static constexpr Param<Value> value{0};
+  static BlockInfo info() {
+    return BlockInfo("flow.data", "A constant value, sent when `trigger` arrives, or once at start")
+        .optional_input(trigger, "trigger", Type::any(),
+                        "sends the value; unwired: sent once at start")
+        .output(out, "out", Type::any(), "the value")
+        .param(value, "value", Type::any(), Value(), "", "the constant (any JSON value)")
+        .on_setup([](SetupContext& s) {
+          s.set_output_type(out, s[value].type());
+          return true;
+        })
+        .on_start([](FireContext& c) {
+          if (!c.connected(trigger)) c.schedule(0);
+        })
+        .on_event([](FireContext& c, const Value&, uint64_t) { c.emit(out, c[value]); })
+        .on_fire([](FireContext& c) { c.emit(out, c[value]); });
+  }
+};
 
 // ---------------------------------------------------------------------------------------
 // Calculate: an expression over the incoming message (`value`, or its fields by bare name)
@@ -45,36 +51,43 @@ expr::Scope scope_for(SetupContext& s, const Type& value_type) {
   return scope;
 }
 
-BlockInfo calculate_info() {
-  return BlockInfo("flow.calculate",
-                   "Evaluates an expression over the message (value, its fields) and state.X")
-      .input("in", Type::any(), "the message; `value` in the expression")
-      .output("out", Type::any(), "the result, typed when the diagram loads")
-      .param("expression", Type::string(), Value(), "", "e.g. \"value.x * 2 + state.offset\"")
-      .on_setup([](SetupContext& s) {
-        // Unwired, it never fires (W026) and `value` has no type: check only the syntax, not
-        // types that would fail for want of a wire.
-        if (!s.connected(0)) {
-          return expr::check_syntax(s.param(0).as_string(), s.diagnostics(), s.param_loc(0),
-                                    s.path());
-        }
-        auto program = expr::compile(s.param(0).as_string(), scope_for(s, s.input_type(0)),
-                                     s.diagnostics(), s.param_loc(0), s.path());
-        if (!program) return false;
-        s.set_output_type(0, program->type());
-        s.set_config(CalculateConfig{std::move(*program)});
-        return true;
-      })
-      .on_fire([](FireContext& c) {
-        Value out;
-        expr::Fault fault;
-        if (c.config<CalculateConfig>().program.eval(c.in(0), c.variables(), out, fault)) {
-          c.emit(0, std::move(out));
-        } else {
-          c.fault(fault.code, fault.message);
-        }
-      });
-}
+struct Calculate {
+  static constexpr In<Value> in{0};
+  static constexpr Out<Value> out{0};
+  static constexpr Param<std::string> expression{0};
+  static BlockInfo info() {
+    return BlockInfo("flow.calculate",
+                     "Evaluates an expression over the message (value, its fields) and state.X")
+        .input(in, "in", Type::any(), "the message; `value` in the expression")
+        .output(out, "out", Type::any(), "the result, typed when the diagram loads")
+        .param(expression, "expression", Type::string(), Value(), "",
+               "e.g. \"value.x * 2 + state.offset\"")
+        .config<CalculateConfig>()
+        .on_setup([](SetupContext& s) {
+          // Unwired, it never fires (W026) and `value` has no type: check only the syntax, not
+          // types that would fail for want of a wire.
+          if (!s.connected(in)) {
+            return expr::check_syntax(s[expression], s.diagnostics(), s.param_loc(expression),
+                                      s.path());
+          }
+          auto program = expr::compile(s[expression], scope_for(s, s.input_type(in)),
+                                       s.diagnostics(), s.param_loc(expression), s.path());
+          if (!program) return false;
+          s.set_output_type(out, program->type());
+          s.set_config(CalculateConfig{std::move(*program)});
+          return true;
+        })
+        .on_fire([](FireContext& c) {
+          Value result;
+          expr::Fault fault;
+          if (c.config<CalculateConfig>().program.eval(c[in], c.variables(), result, fault)) {
+            c.emit(out, std::move(result));
+          } else {
+            c.fault(fault.code, fault.message);
+          }
+        });
+  }
+};
 
 // ---------------------------------------------------------------------------------------
 // If: conditions tested in order; the first true one passes the message on, else `else`.
@@ -91,80 +104,88 @@ std::vector<std::string> condition_texts(const Value& v) {
   return out;
 }
 
-BlockInfo if_info() {
-  return BlockInfo("flow.if",
-                   "Passes the message to the first output whose condition holds, else to `else`")
-      .input("in", Type::any(), "the message; `value` in the conditions")
-      .param("condition", Type::any(), Value(), "",
-             "a bool expression (outputs `then`, `else`), or a list of them (outputs "
-             "`case1`..`caseN`, `else`), tested in order")
-      .on_ports([](PortsContext& p) {
-        const Value& v = p.param(0);
-        bool ok = v.is_string() || (v.is_list() && !v.as_list().empty());
-        if (ok && v.is_list()) {
-          for (const auto& e : v.as_list()) ok = ok && e.is_string();
-        }
-        if (!ok) {
-          SourceLoc at = p.param_loc(0);
-          p.error("E031", "the condition of flow.if must be a string or a list of strings",
-                  "e.g. \"condition\": \"value > 0.5\"", &at);
-          return;
-        }
-        if (v.is_string()) {
-          p.add_output("then", Type::any(), "the message, when the condition holds");
-        } else {
-          for (size_t i = 0; i < v.as_list().size(); ++i) {
-            p.add_output("case" + std::to_string(i + 1), Type::any(),
-                         "the message, when condition " + std::to_string(i + 1) +
-                             " is the first that holds");
+struct If {
+  static constexpr In<Value> in{0};
+  static constexpr Param<Value> condition{0};
+  static constexpr OutputArray outs{};  // case1..caseN (or then), else
+  static BlockInfo info() {
+    return BlockInfo("flow.if",
+                     "Passes the message to the first output whose condition holds, else to `else`")
+        .input(in, "in", Type::any(), "the message; `value` in the conditions")
+        .param(condition, "condition", Type::any(), Value(), "",
+               "a bool expression (outputs `then`, `else`), or a list of them (outputs "
+               "`case1`..`caseN`, `else`), tested in order")
+        .config<IfConfig>()
+        .on_ports([](PortsContext& p) {
+          const Value& v = p[condition];
+          bool ok = v.is_string() || (v.is_list() && !v.as_list().empty());
+          if (ok && v.is_list()) {
+            for (const auto& e : v.as_list()) ok = ok && e.is_string();
           }
-        }
-        p.add_output("else", Type::any(), "the message, when no condition holds");
-      })
-      .on_setup([](SetupContext& s) {
-        IfConfig config;
-        bool ok = true;
-        for (const auto& text : condition_texts(s.param(0))) {
-          if (!s.connected(0)) {  // as in flow.calculate: it never fires, so check the syntax
-            ok &= expr::check_syntax(text, s.diagnostics(), s.param_loc(0), s.path());
-            continue;
-          }
-          auto program = expr::compile(text, scope_for(s, s.input_type(0)), s.diagnostics(),
-                                       s.param_loc(0), s.path());
-          if (!program) {
-            ok = false;
-            continue;
-          }
-          if (program->type().kind() != Kind::Bool) {
-            SourceLoc at = s.param_loc(0);
-            s.error("E052", "condition \"" + text + "\" is " + program->type().short_str() + ", not bool",
-                    "compare it, e.g. \"value > 0\"", &at);
-            ok = false;
-            continue;
-          }
-          config.conditions.push_back(std::move(*program));
-        }
-        for (int o = 0; o + 1 < s.output_count(); ++o) s.set_output_type(o, s.input_type(0));
-        if (ok) s.set_config(std::move(config));
-        return ok;
-      })
-      .on_fire([](FireContext& c) {
-        const auto& config = c.config<IfConfig>();
-        for (size_t i = 0; i < config.conditions.size(); ++i) {
-          Value result;
-          expr::Fault fault;
-          if (!config.conditions[i].eval(c.in(0), c.variables(), result, fault)) {
-            c.fault(fault.code, fault.message);
+          if (!ok) {
+            SourceLoc at = p.param_loc(condition);
+            p.error("E031", "the condition of flow.if must be a string or a list of strings",
+                    "e.g. \"condition\": \"value > 0.5\"", &at);
             return;
           }
-          if (result.as_bool()) {
-            c.emit(static_cast<int>(i), c.in(0));
-            return;
+          if (v.is_string()) {
+            p.add_output("then", Type::any(), "the message, when the condition holds");
+          } else {
+            for (size_t i = 0; i < v.as_list().size(); ++i) {
+              p.add_output("case" + std::to_string(i + 1), Type::any(),
+                           "the message, when condition " + std::to_string(i + 1) +
+                               " is the first that holds");
+            }
           }
-        }
-        c.emit(static_cast<int>(config.conditions.size()), c.in(0));
-      });
-}
+          p.add_output("else", Type::any(), "the message, when no condition holds");
+        })
+        .on_setup([](SetupContext& s) {
+          IfConfig config;
+          bool ok = true;
+          for (const auto& text : condition_texts(s[condition])) {
+            if (!s.connected(in)) {  // as in flow.calculate: it never fires, so check the syntax
+              ok &= expr::check_syntax(text, s.diagnostics(), s.param_loc(condition), s.path());
+              continue;
+            }
+            auto program = expr::compile(text, scope_for(s, s.input_type(in)), s.diagnostics(),
+                                         s.param_loc(condition), s.path());
+            if (!program) {
+              ok = false;
+              continue;
+            }
+            if (program->type().kind() != Kind::Bool) {
+              SourceLoc at = s.param_loc(condition);
+              s.error("E052",
+                      "condition \"" + text + "\" is " + program->type().short_str() + ", not bool",
+                      "compare it, e.g. \"value > 0\"", &at);
+              ok = false;
+              continue;
+            }
+            config.conditions.push_back(std::move(*program));
+          }
+          for (int i = 0; i < s.size(outs); ++i) s.set_output_type(outs, i, s.input_type(in));
+          if (ok) s.set_config(std::move(config));
+          return ok;
+        })
+        .on_fire([](FireContext& c) {
+          const auto& config = c.config<IfConfig>();
+          for (size_t i = 0; i < config.conditions.size(); ++i) {
+            Value result;
+            expr::Fault fault;
+            if (!config.conditions[i].eval(c[in], c.variables(), result, fault)) {
+              c.fault(fault.code, fault.message);
+              return;
+            }
+            if (result.as_bool()) {
+              c.emit(outs, static_cast<int>(i), c[in]);
+              return;
+            }
+          }
+          // The last output is `else`.
+          c.emit(outs, static_cast<int>(config.conditions.size()), c[in]);
+        });
+  }
+};
 
 // ---------------------------------------------------------------------------------------
 // Switch: an If whose cases are `value == case`.
@@ -178,55 +199,62 @@ bool case_names_are_ports(const ValueList& cases) {
   return true;
 }
 
-BlockInfo switch_info() {
-  return BlockInfo("flow.switch",
-                   "Passes the message to the output of the first case equal to it, else `else`")
-      .input("in", Type::any(), "a string, int or bool")
-      .param("cases", Type::list(Type::any()), Value(), "",
-             "values to compare with; outputs are named after the cases when they are all "
-             "identifiers (\"Forward\" -> output Forward), else case1..caseN")
-      .on_ports([](PortsContext& p) {
-        const auto& cases = p.param(0).as_list();
-        if (cases.empty()) {
-          SourceLoc at = p.param_loc(0);
-          p.error("E031", "flow.switch needs at least one case", {}, &at);
-          return;
-        }
-        bool named = case_names_are_ports(cases);
-        for (size_t i = 0; i < cases.size(); ++i) {
-          p.add_output(named ? cases[i].as_string() : "case" + std::to_string(i + 1), Type::any(),
-                       "the message, when it equals " + cases[i].str());
-        }
-        p.add_output("else", Type::any(), "the message, when it equals no case");
-      })
-      .on_setup([](SetupContext& s) {
-        const Type& in = s.input_type(0);
-        const auto& cases = s.param(0).as_list();
-        if (!in.is_any()) {
-          for (const auto& c : cases) {
-            if (!c.type().is_any() && !assignable(c.type(), in) && !assignable(in, c.type())) {
-              SourceLoc at = s.param_loc(0);
-              s.error("E040", "case " + c.str() + " is " + c.type().short_str() +
-                                  " but the switch receives " + in.short_str(),
-                      {}, &at);
-              return false;
-            }
-          }
-        }
-        for (int o = 0; o + 1 < s.output_count(); ++o) s.set_output_type(o, in);
-        return true;
-      })
-      .on_fire([](FireContext& c) {
-        const auto& cases = c.param(0).as_list();
-        for (size_t i = 0; i < cases.size(); ++i) {
-          if (cases[i] == c.in(0)) {
-            c.emit(static_cast<int>(i), c.in(0));
+struct Switch {
+  static constexpr In<Value> in{0};
+  static constexpr Param<ValueList> cases{0};
+  static constexpr OutputArray outs{};  // one per case, then else
+  static BlockInfo info() {
+    return BlockInfo("flow.switch",
+                     "Passes the message to the output of the first case equal to it, else `else`")
+        .input(in, "in", Type::any(), "a string, int or bool")
+        .param(cases, "cases", Type::list(Type::any()), Value(), "",
+               "values to compare with; outputs are named after the cases when they are all "
+               "identifiers (\"Forward\" -> output Forward), else case1..caseN")
+        .on_ports([](PortsContext& p) {
+          const auto& cases = p[Switch::cases];
+          if (cases.empty()) {
+            SourceLoc at = p.param_loc(Switch::cases);
+            p.error("E031", "flow.switch needs at least one case", {}, &at);
             return;
           }
-        }
-        c.emit(static_cast<int>(cases.size()), c.in(0));
-      });
-}
+          bool named = case_names_are_ports(cases);
+          for (size_t i = 0; i < cases.size(); ++i) {
+            p.add_output(named ? cases[i].as_string() : "case" + std::to_string(i + 1), Type::any(),
+                         "the message, when it equals " + cases[i].str());
+          }
+          p.add_output("else", Type::any(), "the message, when it equals no case");
+        })
+        .on_setup([](SetupContext& s) {
+          const Type& received = s.input_type(in);
+          const auto& cases = s[Switch::cases];
+          if (!received.is_any()) {
+            for (const auto& c : cases) {
+              if (!c.type().is_any() && !assignable(c.type(), received) &&
+                  !assignable(received, c.type())) {
+                SourceLoc at = s.param_loc(Switch::cases);
+                s.error("E040",
+                        "case " + c.str() + " is " + c.type().short_str() +
+                            " but the switch receives " + received.short_str(),
+                        {}, &at);
+                return false;
+              }
+            }
+          }
+          for (int i = 0; i < s.size(outs); ++i) s.set_output_type(outs, i, received);
+          return true;
+        })
+        .on_fire([](FireContext& c) {
+          const auto& cases = c[Switch::cases];
+          for (size_t i = 0; i < cases.size(); ++i) {
+            if (cases[i] == c[in]) {
+              c.emit(outs, static_cast<int>(i), c[in]);
+              return;
+            }
+          }
+          c.emit(outs, static_cast<int>(cases.size()), c[in]);
+        });
+  }
+};
 
 // ---------------------------------------------------------------------------------------
 // Join: waits for one message on each input within a wave and emits a record whose fields
@@ -235,85 +263,100 @@ struct JoinConfig {
   Type type;
 };
 
-BlockInfo join_info() {
-  return BlockInfo("flow.join",
-                   "Waits for every input in one wave; emits a record with a field per input")
-      .param("inputs", Type::list(Type::string()), Value::list({Value("a"), Value("b")}), "",
-             "names of the inputs, which become the record's fields")
-      .output("out", Type::any(), "{input1: value, input2: value, ...}")
-      .on_ports([](PortsContext& p) {
-        for (const auto& name : p.param(0).as_list()) {
-          if (!is_valid_id(name.as_string()) || name.as_string() == "error") {
-            SourceLoc at = p.param_loc(0);
-            p.error("E013", "join input name '" + name.as_string() + "' is not an identifier", {},
-                    &at);
-            continue;
+struct Join {
+  static constexpr Out<Value> out{0};
+  static constexpr Param<ValueList> inputs{0};
+  static constexpr InputArray ins{};  // one per name in `inputs`
+  static BlockInfo info() {
+    return BlockInfo("flow.join",
+                     "Waits for every input in one wave; emits a record with a field per input")
+        .param(inputs, "inputs", Type::list(Type::string()), Value::list({Value("a"), Value("b")}),
+               "", "names of the inputs, which become the record's fields")
+        .output(out, "out", Type::any(), "{input1: value, input2: value, ...}")
+        .config<JoinConfig>()
+        .on_ports([](PortsContext& p) {
+          for (const auto& name : p[inputs]) {
+            if (!is_valid_id(name.as_string()) || name.as_string() == "error") {
+              SourceLoc at = p.param_loc(inputs);
+              p.error("E013", "join input name '" + name.as_string() + "' is not an identifier", {},
+                      &at);
+              continue;
+            }
+            p.add_input(name.as_string(), Type::any(), "a field of the record");
           }
-          p.add_input(name.as_string(), Type::any(), "a field of the record");
-        }
-      })
-      .on_setup([](SetupContext& s) {
-        std::vector<std::pair<std::string, Type>> fields;
-        for (int i = 0; i < s.input_count(); ++i) fields.emplace_back(s.input(i).name, s.input_type(i));
-        Type t = Type::record("", fields);
-        s.set_output_type(0, t);
-        s.set_config(JoinConfig{t});
-        return true;
-      })
-      .on_fire([](FireContext& c) {
-        const Type& t = c.config<JoinConfig>().type;
-        std::vector<Value> fields;
-        fields.reserve(t.fields().size());
-        for (size_t i = 0; i < t.fields().size(); ++i) fields.push_back(c.in(static_cast<int>(i)));
-        c.emit(0, Value::record(t, std::move(fields)));
-      });
-}
+        })
+        .on_setup([](SetupContext& s) {
+          std::vector<std::pair<std::string, Type>> fields;
+          for (int i = 0; i < s.size(ins); ++i) {
+            fields.emplace_back(s.port(ins, i).name, s.input_type(ins, i));
+          }
+          Type t = Type::record("", fields);
+          s.set_output_type(out, t);
+          s.set_config(JoinConfig{t});
+          return true;
+        })
+        .on_fire([](FireContext& c) {
+          const Type& t = c.config<JoinConfig>().type;
+          std::vector<Value> fields;
+          fields.reserve(t.fields().size());
+          for (size_t i = 0; i < t.fields().size(); ++i) {
+            fields.push_back(c.at(ins, static_cast<int>(i)));
+          }
+          c.emit(out, Value::record(t, std::move(fields)));
+        });
+  }
+};
 
 // ---------------------------------------------------------------------------------------
 // Merge: passes on the first present input, by port order.
-BlockInfo merge_info() {
-  return BlockInfo("flow.merge", "Passes on whichever input arrives (the first by port order)")
-      .param("inputs", Type::integer(), Value(2), "", "number of inputs (in1..inN)")
-      .range(2, 64)
-      .output("out", Type::any(), "the message")
-      .fires_on_any()
-      .on_ports([](PortsContext& p) {
-        int64_t n = p.param(0).as_int();
-        for (int64_t i = 1; i <= n && i <= 64; ++i) {
-          p.add_input("in" + std::to_string(i), Type::any(), "a message");
-        }
-      })
-      .on_setup([](SetupContext& s) {
-        std::optional<Type> common;
-        for (int i = 0; i < s.input_count(); ++i) {
-          if (!s.connected(i)) continue;
-          const Type& t = s.input_type(i);
-          if (!common) {
-            common = t;
-            continue;
+struct Merge {
+  static constexpr Out<Value> out{0};
+  static constexpr Param<int64_t> inputs{0};
+  static constexpr InputArray ins{};  // in1..inN
+  static BlockInfo info() {
+    return BlockInfo("flow.merge", "Passes on whichever input arrives (the first by port order)")
+        .param(inputs, "inputs", Type::integer(), Value(2), "", "number of inputs (in1..inN)")
+        .range(2, 64)
+        .output(out, "out", Type::any(), "the message")
+        .fires_on_any()
+        .on_ports([](PortsContext& p) {
+          int64_t n = p[inputs];
+          for (int64_t i = 1; i <= n && i <= 64; ++i) {
+            p.add_input("in" + std::to_string(i), Type::any(), "a message");
           }
-          auto both = common_type(*common, t);
-          if (!both) {
-            s.error("E041",
-                    "inputs of merge '" + s.path() + "' carry " + common->short_str() + " and " +
-                        t.short_str(),
-                    "every input of a merge must carry the same type");
-            return false;
+        })
+        .on_setup([](SetupContext& s) {
+          std::optional<Type> common;
+          for (int i = 0; i < s.size(ins); ++i) {
+            if (!s.connected(ins, i)) continue;
+            const Type& t = s.input_type(ins, i);
+            if (!common) {
+              common = t;
+              continue;
+            }
+            auto both = common_type(*common, t);
+            if (!both) {
+              s.error("E041",
+                      "inputs of merge '" + s.path() + "' carry " + common->short_str() + " and " +
+                          t.short_str(),
+                      "every input of a merge must carry the same type");
+              return false;
+            }
+            common = both;
           }
-          common = both;
-        }
-        if (common) s.set_output_type(0, *common);
-        return true;
-      })
-      .on_fire([](FireContext& c) {
-        for (int i = 0; i < c.input_count(); ++i) {
-          if (c.has(i)) {
-            c.emit(0, c.in(i));
-            return;
+          if (common) s.set_output_type(out, *common);
+          return true;
+        })
+        .on_fire([](FireContext& c) {
+          for (int i = 0; i < c.size(ins); ++i) {
+            if (c.has(ins, i)) {
+              c.emit(out, c.at(ins, i));
+              return;
+            }
           }
-        }
-      });
-}
+        });
+  }
+};
 
 // ---------------------------------------------------------------------------------------
 // Variable: get and set a variable of the diagram. A set takes effect at the end of the
@@ -324,189 +367,235 @@ struct VariableConfig {
   Type type;
 };
 
-BlockInfo variable_info() {
-  return BlockInfo("flow.variable",
-                   "Reads (get) and writes (set) a diagram variable; a set lands at the end of "
-                   "the wave")
-      .optional_input("get", Type::any(), "emits the value as of the start of the wave")
-      .deferred_input("set", Type::any(), "the new value, stored at the end of the wave")
-      .output("value", Type::any(), "the value, on get")
-      .param("name", Type::string(), Value(), "", "a variable declared in the diagram's \"variables\"")
-      .fires_on_any()
-      .on_setup([](SetupContext& s) {
-        const std::string& name = s.param(0).as_string();
-        int local = s.variable_index(name);
-        if (local < 0) {
-          SourceLoc at = s.param_loc(0);
-          auto names = s.variable_names();
-          s.error("E070", "no variable '" + name + "' in this diagram",
-                  names.empty() ? "declare it in the diagram's \"variables\""
-                                : did_you_mean(name, names, "a declared variable"),
-                  &at);
-          return false;
-        }
-        const Type& t = s.variable_type(local);
-        s.set_input_type(1, t);
-        s.set_output_type(0, t);
-        s.set_config(VariableConfig{local, s.variable_global(local), t});
-        return true;
-      })
-      .on_fire([](FireContext& c) {
-        c.emit(0, c.variables()[c.config<VariableConfig>().local]);
-      })
-      .on_update([](FireContext& c) {
-        if (!c.has(1)) return;
-        const auto& config = c.config<VariableConfig>();
-        c.variable_for_update(config.global) = widen(c.in(1), config.type);
-      });
-}
+struct Variable {
+  static constexpr In<Value> get{0};
+  static constexpr In<Value> set{1};
+  static constexpr Out<Value> value{0};
+  static constexpr Param<std::string> name{0};
+  static BlockInfo info() {
+    return BlockInfo("flow.variable",
+                     "Reads (get) and writes (set) a diagram variable; a set lands at the end of "
+                     "the wave")
+        .optional_input(get, "get", Type::any(), "emits the value as of the start of the wave")
+        .deferred_input(set, "set", Type::any(), "the new value, stored at the end of the wave")
+        .output(value, "value", Type::any(), "the value, on get")
+        .param(name, "name", Type::string(), Value(), "",
+               "a variable declared in the diagram's \"variables\"")
+        .fires_on_any()
+        .config<VariableConfig>()
+        .on_setup([](SetupContext& s) {
+          const std::string& name = s[Variable::name];
+          int local = s.variable_index(name);
+          if (local < 0) {
+            SourceLoc at = s.param_loc(Variable::name);
+            auto names = s.variable_names();
+            s.error("E070", "no variable '" + name + "' in this diagram",
+                    names.empty() ? "declare it in the diagram's \"variables\""
+                                  : did_you_mean(name, names, "a declared variable"),
+                    &at);
+            return false;
+          }
+          const Type& t = s.variable_type(local);
+          s.set_input_type(set, t);
+          s.set_output_type(value, t);
+          s.set_config(VariableConfig{local, s.variable_global(local), t});
+          return true;
+        })
+        .on_fire(
+            [](FireContext& c) { c.emit(value, c.variables()[c.config<VariableConfig>().local]); })
+        .on_update([](FireContext& c) {
+          if (!c.has(set)) return;
+          const auto& config = c.config<VariableConfig>();
+          c.variable_for_update(config.global) = widen(c[set], config.type);
+        });
+  }
+};
 
 // ---------------------------------------------------------------------------------------
-BlockInfo noop_info() {
-  return BlockInfo("flow.noop", "Passes the message on unchanged (a junction for layout)")
-      .input("in", Type::any(), "the message")
-      .output("out", Type::any(), "the same message")
-      .on_setup([](SetupContext& s) {
-        s.set_output_type(0, s.input_type(0));
-        return true;
-      })
-      .on_fire([](FireContext& c) { c.emit(0, c.in(0)); });
-}
+struct NoOp {
+  static constexpr In<Value> in{0};
+  static constexpr Out<Value> out{0};
+  static BlockInfo info() {
+    return BlockInfo("flow.noop", "Passes the message on unchanged (a junction for layout)")
+        .input(in, "in", Type::any(), "the message")
+        .output(out, "out", Type::any(), "the same message")
+        .on_setup([](SetupContext& s) {
+          s.set_output_type(out, s.input_type(in));
+          return true;
+        })
+        .on_fire([](FireContext& c) { c.emit(out, c[in]); });
+  }
+};
 
-BlockInfo comment_info() {
-  return BlockInfo("flow.comment", "A note on the canvas; it never runs")
-      .param("text", Type::string(), Value(""), "", "the note")
-      .layout_only();
-}
+struct Comment {
+  static constexpr Param<std::string> text{0};
+  static BlockInfo info() {
+    return BlockInfo("flow.comment", "A note on the canvas; it never runs")
+        .param(text, "text", Type::string(), Value(""), "", "the note")
+        .layout_only();
+  }
+};
 
 // ---------------------------------------------------------------------------------------
 // Sources and time.
-BlockInfo start_info() {
-  return BlockInfo("flow.start", "Sends one message when the diagram starts")
-      .output("out", Type::number(), "the start time, s")
-      .on_start([](FireContext& c) { c.schedule(0); })
-      .on_event([](FireContext& c, const Value&, uint64_t) { c.emit(0, to_seconds(c.now().t)); });
-}
+struct Start {
+  static constexpr Out<double> out{0};
+  static BlockInfo info() {
+    return BlockInfo("flow.start", "Sends one message when the diagram starts")
+        .output(out, "out", Type::number(), "the start time, s")
+        .on_start([](FireContext& c) { c.schedule(0); })
+        .on_event(
+            [](FireContext& c, const Value&, uint64_t) { c.emit(out, to_seconds(c.now().t)); });
+  }
+};
 
 struct ClockState {
   uint64_t ticks = 0;
 };
 
-Time clock_due(FireContext& c, uint64_t tick) {
-  // Absolute times, so a period such as 0.1 s never drifts by accumulation.
-  return from_seconds(c.num_param(1)) + static_cast<Time>(tick) * from_seconds(c.num_param(0));
-}
+struct Clock {
+  static constexpr Out<double> tick{0};
+  static constexpr Param<double> period{0};
+  static constexpr Param<double> phase{1};
+  static constexpr Param<int64_t> count{2};
 
-BlockInfo clock_info() {
-  return BlockInfo("flow.clock", "A periodic source: ticks every `period` seconds from `phase`")
-      .output("tick", Type::number(), "the tick's time, s")
-      .param("period", Type::number(), Value(0.1), "s", "time between ticks")
-      .positive()
-      .param("phase", Type::number(), Value(0.0), "s", "time of the first tick")
-      .non_negative()
-      .param("count", Type::integer(), Value(0), "", "ticks to send; 0 = forever")
-      .non_negative()
-      .state<ClockState>()
-      .on_start([](FireContext& c) {
-        c.state<ClockState>().ticks = 0;
-        c.schedule(clock_due(c, 0) - c.now().t);
-      })
-      .on_event([](FireContext& c, const Value&, uint64_t) {
-        auto& s = c.state<ClockState>();
-        c.emit(0, to_seconds(c.now().t));
-        ++s.ticks;
-        int64_t count = c.param(2).as_int();
-        if (count == 0 || static_cast<int64_t>(s.ticks) < count) {
-          c.schedule(clock_due(c, s.ticks) - c.now().t);
-        }
-      });
-}
+  // When tick number `ticks` is due (the first is 0).
+  static Time due(FireContext& c, uint64_t ticks) {
+    // Absolute times, so a period such as 0.1 s never drifts by accumulation.
+    return from_seconds(c[phase]) + static_cast<Time>(ticks) * from_seconds(c[period]);
+  }
 
-BlockInfo wait_info() {
-  return BlockInfo("flow.wait",
-                   "Passes each message on after `duration` seconds (each message waits on its own)")
-      .deferred_input("in", Type::any(), "the message to delay")
-      .output("out", Type::any(), "the message, `duration` later")
-      .param("duration", Type::number(), Value(1.0), "s", "how long to wait")
-      .non_negative()
-      .on_setup([](SetupContext& s) {
-        s.set_output_type(0, s.input_type(0));
-        return true;
-      })
-      .on_update([](FireContext& c) {
-        if (c.has(0)) c.schedule(from_seconds(c.num_param(0)), c.in(0));
-      })
-      .on_event([](FireContext& c, const Value& payload, uint64_t) { c.emit(0, payload); });
-}
+  static BlockInfo info() {
+    return BlockInfo("flow.clock", "A periodic source: ticks every `period` seconds from `phase`")
+        .output(tick, "tick", Type::number(), "the tick's time, s")
+        .param(period, "period", Type::number(), Value(0.1), "s", "time between ticks")
+        .positive()
+        .param(phase, "phase", Type::number(), Value(0.0), "s", "time of the first tick")
+        .non_negative()
+        .param(count, "count", Type::integer(), Value(0), "", "ticks to send; 0 = forever")
+        .non_negative()
+        .state<ClockState>()
+        .on_start([](FireContext& c) {
+          c.state<ClockState>().ticks = 0;
+          c.schedule(due(c, 0) - c.now().t);
+        })
+        .on_event([](FireContext& c, const Value&, uint64_t) {
+          auto& s = c.state<ClockState>();
+          c.emit(tick, to_seconds(c.now().t));
+          ++s.ticks;
+          int64_t count = c[Clock::count];
+          if (count == 0 || static_cast<int64_t>(s.ticks) < count) {
+            c.schedule(due(c, s.ticks) - c.now().t);
+          }
+        });
+  }
+};
+
+struct Wait {
+  static constexpr In<Value> in{0};
+  static constexpr Out<Value> out{0};
+  static constexpr Param<double> duration{0};
+  static BlockInfo info() {
+    return BlockInfo(
+               "flow.wait",
+               "Passes each message on after `duration` seconds (each message waits on its own)")
+        .deferred_input(in, "in", Type::any(), "the message to delay")
+        .output(out, "out", Type::any(), "the message, `duration` later")
+        .param(duration, "duration", Type::number(), Value(1.0), "s", "how long to wait")
+        .non_negative()
+        .on_setup([](SetupContext& s) {
+          s.set_output_type(out, s.input_type(in));
+          return true;
+        })
+        .on_update([](FireContext& c) {
+          if (c.has(in)) c.schedule(from_seconds(c[duration]), c[in]);
+        })
+        .on_event([](FireContext& c, const Value& payload, uint64_t) { c.emit(out, payload); });
+  }
+};
 
 struct TimerState {
   uint64_t generation = 0;
 };
 
-BlockInfo timer_info() {
-  return BlockInfo("flow.timer",
-                   "One-shot timer: `set` starts it (replacing a pending one), `cancel` stops it")
-      .deferred_input("set", Type::any(), "starts the timer; the message comes out when it fires")
-      .deferred_input("cancel", Type::any(), "cancels a pending timer")
-      .output("out", Type::any(), "the message that set the timer, `interval` later")
-      .param("interval", Type::number(), Value(1.0), "s", "time from set to firing")
-      .non_negative()
-      .state<TimerState>()
-      .on_setup([](SetupContext& s) {
-        s.set_output_type(0, s.input_type(0));
-        return true;
-      })
-      .on_update([](FireContext& c) {
-        auto& s = c.state<TimerState>();
-        if (c.has(1)) ++s.generation;
-        if (c.has(0)) c.schedule(from_seconds(c.num_param(0)), c.in(0), ++s.generation);
-      })
-      .on_event([](FireContext& c, const Value& payload, uint64_t generation) {
-        // A timer set again or cancelled leaves its old event in the queue: ignore it.
-        if (generation == c.state<TimerState>().generation) c.emit(0, payload);
-      });
-}
+struct Timer {
+  static constexpr In<Value> set{0};
+  static constexpr In<Value> cancel{1};
+  static constexpr Out<Value> out{0};
+  static constexpr Param<double> interval{0};
+  static BlockInfo info() {
+    return BlockInfo("flow.timer",
+                     "One-shot timer: `set` starts it (replacing a pending one), `cancel` stops it")
+        .deferred_input(set, "set", Type::any(),
+                        "starts the timer; the message comes out when it fires")
+        .deferred_input(cancel, "cancel", Type::any(), "cancels a pending timer")
+        .output(out, "out", Type::any(), "the message that set the timer, `interval` later")
+        .param(interval, "interval", Type::number(), Value(1.0), "s", "time from set to firing")
+        .non_negative()
+        .state<TimerState>()
+        .on_setup([](SetupContext& s) {
+          s.set_output_type(out, s.input_type(set));
+          return true;
+        })
+        .on_update([](FireContext& c) {
+          auto& s = c.state<TimerState>();
+          if (c.has(cancel)) ++s.generation;
+          if (c.has(set)) c.schedule(from_seconds(c[interval]), c[set], ++s.generation);
+        })
+        .on_event([](FireContext& c, const Value& payload, uint64_t generation) {
+          // A timer set again or cancelled leaves its old event in the queue: ignore it.
+          if (generation == c.state<TimerState>().generation) c.emit(out, payload);
+        });
+  }
+};
 
 // ---------------------------------------------------------------------------------------
 // Notify and Reply: send to an output of the diagram (a sub-diagram's answer).
-BlockInfo notify_info() {
-  return BlockInfo("flow.notify",
-                   "Sends the message out through one of the diagram's outputs (a notification)")
-      .input("in", Type::any(), "the message")
-      .output("out", Type::any(), "wired to the diagram output automatically")
-      .param("output", Type::string(), Value(), "", "the diagram output to send to")
-      .on_setup([](SetupContext& s) {
-        s.set_output_type(0, s.input_type(0));
-        return true;
-      })
-      .on_fire([](FireContext& c) { c.emit(0, c.in(0)); });
-}
+struct Notify {
+  static constexpr In<Value> in{0};
+  static constexpr Out<Value> out{0};
+  static constexpr Param<std::string> output{0};
+  static BlockInfo info() {
+    return BlockInfo("flow.notify",
+                     "Sends the message out through one of the diagram's outputs (a notification)")
+        .input(in, "in", Type::any(), "the message")
+        .output(out, "out", Type::any(), "wired to the diagram output automatically")
+        .param(output, "output", Type::string(), Value(), "", "the diagram output to send to")
+        .on_setup([](SetupContext& s) {
+          s.set_output_type(out, s.input_type(in));
+          return true;
+        })
+        .on_fire([](FireContext& c) { c.emit(out, c[in]); });
+  }
+};
 
-BlockInfo reply_info() {
-  BlockInfo b = notify_info();
-  b.type = "flow.reply";
-  b.doc = "Answers the request that started this wave through one of the diagram's outputs";
-  return b;
-}
+struct Reply {
+  static BlockInfo info() {
+    BlockInfo b = Notify::info();
+    b.type = "flow.reply";
+    b.doc = "Answers the request that started this wave through one of the diagram's outputs";
+    return b;
+  }
+};
 
 }  // namespace
 
 void register_flow_blocks(BlockRegistry& r) {
-  r.add(data_info());
-  r.add(calculate_info());
-  r.add(if_info());
-  r.add(switch_info());
-  r.add(join_info());
-  r.add(merge_info());
-  r.add(variable_info());
-  r.add(noop_info());
-  r.add(comment_info());
-  r.add(start_info());
-  r.add(clock_info());
-  r.add(wait_info());
-  r.add(timer_info());
-  r.add(notify_info());
-  r.add(reply_info());
+  r.add(Data::info());
+  r.add(Calculate::info());
+  r.add(If::info());
+  r.add(Switch::info());
+  r.add(Join::info());
+  r.add(Merge::info());
+  r.add(Variable::info());
+  r.add(NoOp::info());
+  r.add(Comment::info());
+  r.add(Start::info());
+  r.add(Clock::info());
+  r.add(Wait::info());
+  r.add(Timer::info());
+  r.add(Notify::info());
+  r.add(Reply::info());
 }
 
 }  // namespace formica

@@ -9,10 +9,12 @@
 #include <cmath>
 #include <optional>
 
+#include "blocks/pioneer.h"
+
 namespace formica::kinematics {
 
-/// Pioneer 3-DX wheel separation, from the paper (333.6 mm).
-inline constexpr double kPioneerWheelSeparation = 0.3336;
+/// Pioneer 3-DX wheel separation (blocks/pioneer.h).
+inline constexpr double kPioneerWheelSeparation = pioneer3dx::kWheelSeparation;
 
 struct Wheels {
   double left = 0;

@@ -13,7 +13,7 @@ namespace formica::sim {
 
 struct DriveDef {
   // Surface speed at power 1. The Pioneer 3-DX datasheet gives 1.2 m/s; MRDS's simulated
-  // Pioneer reaches about 1.6 m/s at full power (VPL-NOTES), set 1.6 to mimic it.
+  // Pioneer reaches about 1.6 m/s at full power (docs/world.md), set 1.6 to mimic it.
   double max_wheel_speed = 1.2;   // m/s
   double max_wheel_accel = 3.0;   // m/s^2 per wheel: full speed in 0.4 s
   double max_wheel_torque = 4.0;  // N m per wheel motor

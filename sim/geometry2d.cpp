@@ -36,7 +36,7 @@ Footprint Footprint::box(Vec2 center, double heading, double length, double widt
   Footprint f;
   f.shape = Shape::Box;
   f.center = center;
-  f.axis = heading_dir(heading);
+  f.axis = direction(heading);
   f.half_length = length / 2;
   f.half_width = width / 2;
   return f;

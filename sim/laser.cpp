@@ -34,7 +34,7 @@ double Laser::min_range() const {
   return *std::min_element(scan_.ranges.begin(), scan_.ranges.end());
 }
 
-void Laser::sample(Pose2 pose, const SpatialGrid& grid, std::span<const Footprint> footprints) {
+void Laser::sample(Pose pose, const SpatialGrid& grid, std::span<const Footprint> footprints) {
   const Time now = context_->now;
   clock_.advance(now);
   scan_.stamp = now;

@@ -59,7 +59,7 @@ class Laser final : public RangefinderService {
   bool due() const { return clock_.due(context_->now); }
   /// World side: takes the scan from `pose` (the robot's reference pose), against the
   /// footprints indexed by `grid`.
-  void sample(Pose2 pose, const SpatialGrid& grid, std::span<const Footprint> footprints);
+  void sample(Pose pose, const SpatialGrid& grid, std::span<const Footprint> footprints);
 
  private:
   LaserDef def_;

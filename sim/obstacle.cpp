@@ -62,7 +62,7 @@ Obstacle::~Obstacle() {
   if (body_) dBodyDestroy(body_);
 }
 
-void Obstacle::place(Pose2 pose) {
+void Obstacle::place(Pose pose) {
   dMatrix3 r;
   if (def_.shape == ObstacleShape::Box) {
     ode::heading_rotation(r, pose.heading);
@@ -83,11 +83,11 @@ void Obstacle::place(Pose2 pose) {
   }
 }
 
-void Obstacle::move_to(Pose2 pose) {
+void Obstacle::move_to(Pose pose) {
   place(pose);
 }
 
-Pose2 Obstacle::pose() const {
+Pose Obstacle::pose() const {
   const dReal* p = dGeomGetPosition(geom_);
   const double heading =
       def_.shape == ObstacleShape::Box ? ode::heading_of(dGeomGetRotation(geom_)) : 0.0;
@@ -95,7 +95,7 @@ Pose2 Obstacle::pose() const {
 }
 
 Footprint Obstacle::footprint() const {
-  const Pose2 p = pose();
+  const Pose p = pose();
   Footprint f = def_.shape == ObstacleShape::Box
                     ? Footprint::box({p.x, p.z}, p.heading, def_.length, def_.width)
                     : Footprint::circle({p.x, p.z}, def_.radius);

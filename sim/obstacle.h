@@ -25,7 +25,7 @@ struct ObstacleDef {
   double width = 1;
   double height = 1;
   double radius = 0.5;   // cylinder
-  Pose2 pose;            // centre of the base; heading turns a box
+  Pose pose;            // centre of the base; heading turns a box
   double elevation = 0;  // base above the ground (m); a floating static beam, say
   bool movable = false;
   double mass = 20;       // kg, movable only
@@ -47,15 +47,15 @@ class Obstacle {
   ObstacleId id() const { return {slot_, generation_}; }
   const ObstacleDef& def() const { return def_; }
   /// Current pose of the base centre (a pushed obstacle has moved).
-  Pose2 pose() const;
+  Pose pose() const;
   Footprint footprint() const;
   /// Teleports to `pose` and stops it moving.
-  void move_to(Pose2 pose);
+  void move_to(Pose pose);
   dxBody* body() const { return body_; }
   dxGeom* geom() const { return geom_; }
 
  private:
-  void place(Pose2 pose);
+  void place(Pose pose);
 
   ObstacleDef def_;
   uint32_t slot_;

@@ -4,7 +4,7 @@
 
 namespace formica::sim {
 
-Odometry::Odometry(const OdometryDef& def, int robot, Pose2 start, double wheel_separation,
+Odometry::Odometry(const OdometryDef& def, int robot, Pose start, double wheel_separation,
                    WorldContext* context)
     : robot_(robot),
       separation_(wheel_separation),

@@ -14,11 +14,11 @@ struct OdometryDef {
 
 class Odometry {
  public:
-  Odometry(const OdometryDef& def, int robot, Pose2 start, double wheel_separation,
+  Odometry(const OdometryDef& def, int robot, Pose start, double wheel_separation,
            WorldContext* context);
 
   /// Dead-reckoned pose as of the latest reading; starts at the robot's start pose.
-  Pose2 pose() const { return published_; }
+  Pose pose() const { return published_; }
   /// Path length of the reference point as of the latest reading (m).
   double distance() const { return published_distance_; }
   Time last_reading() const { return stamp_; }
@@ -33,8 +33,8 @@ class Odometry {
   double separation_;
   WorldContext* context_;
   Periodic clock_;
-  Pose2 pose_;
-  Pose2 published_;
+  Pose pose_;
+  Pose published_;
   double distance_ = 0;
   double published_distance_ = 0;
   Time stamp_ = -1;

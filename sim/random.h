@@ -1,6 +1,6 @@
 // Deterministic random sources for sensor noise. Each sensor owns one, seeded from
 // (world seed, robot index, service id), so adding a robot or a sensor never shifts the
-// noise another sensor sees (DESIGN.md "Execution semantics" point 9).
+// noise another sensor sees (docs/world.md, "Sensors"; docs/semantics.md, rule 9).
 #pragma once
 
 #include <cstdint>

@@ -17,7 +17,7 @@ bool positive(double v) {
 }
 
 // Robot-frame point to world, for a robot standing at `pose`.
-void to_world(const dMatrix3 r, Pose2 pose, double x, double y, double z, dVector3 out) {
+void to_world(const dMatrix3 r, Pose pose, double x, double y, double z, dVector3 out) {
   const dVector3 local{x, y, z, 0};
   dMultiply0_331(out, r, local);
   out[0] += pose.x;
@@ -88,7 +88,7 @@ Robot::Robot(const RobotDef& def, int index, WorldContext* context, dxWorld* wor
       laser_(def.laser, index, context),
       bumpers_(def.bumpers, index, context) {
   const ChassisDef& c = def.chassis;
-  const Pose2 start = def.start;
+  const Pose start = def.start;
   dMatrix3 r;
   ode::heading_rotation(r, start.heading);
 
@@ -143,7 +143,7 @@ Robot::Robot(const RobotDef& def, int index, WorldContext* context, dxWorld* wor
   }
 }
 
-Pose2 Robot::pose() const {
+Pose Robot::pose() const {
   const ChassisDef& c = def_.chassis;
   dVector3 p;
   dBodyGetRelPointPos(chassis_, 0, -c.com_height, -c.com_forward, p);
@@ -275,7 +275,7 @@ void Robot::sample_sensors() {
   const bool gps = def_.gps.fitted && gps_.due();
   const bool compass = def_.compass.fitted && compass_.due();
   if (gps || compass) {
-    const Pose2 p = pose();
+    const Pose p = pose();
     if (gps) gps_.sample({p.x, p.z});
     if (compass) compass_.sample(p.heading);
   }

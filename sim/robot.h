@@ -17,6 +17,7 @@
 #include <array>
 #include <string>
 
+#include "blocks/pioneer.h"
 #include "blocks/services.h"
 #include "sim/bumpers.h"
 #include "sim/compass.h"
@@ -48,7 +49,7 @@ struct ChassisDef {
   double com_forward = -0.05;  // m, behind the axle so the caster carries some weight
   double friction = 0.3;       // chassis against obstacles and other robots
   double wheel_radius = 0.0975;
-  double wheel_separation = 0.3336;  // the paper
+  double wheel_separation = pioneer3dx::kWheelSeparation;  // the paper
   double wheel_width = 0.047;        // inertia only: the wheel touches the ground as a sphere
   double wheel_mass = 0.5;           // kg each
   double wheel_friction = 1.0;       // rubber on the ground
@@ -58,7 +59,7 @@ struct ChassisDef {
 
 struct RobotDef {
   std::string name;
-  Pose2 start;  // of the axle middle
+  Pose start;  // of the axle middle
   std::string colour = "grey";
   ChassisDef chassis;
   DriveDef drive;
@@ -83,7 +84,7 @@ class Robot {
   const RobotDef& def() const { return def_; }
 
   /// True pose of the axle middle, heading wrapped to (-pi, pi].
-  Pose2 pose() const;
+  Pose pose() const;
   /// Velocity of the axle middle in the ground plane (m/s).
   Vec2 velocity() const;
   /// Turn rate about +Y (rad/s); positive turns left (heading grows).

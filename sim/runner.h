@@ -29,7 +29,7 @@ namespace formica::sim {
 struct TrajectoryRow {
   Time t = 0;
   int robot = 0;
-  Pose2 pose;
+  Pose pose;
   WheelPair powers;
   std::string formation;
   double target_x = NAN;

@@ -76,8 +76,8 @@ struct Reader {
     return it->get<bool>();
   }
   // {"x": .., "z": .., "heading": rad} or {"heading_deg": deg}.
-  Pose2 pose(const json& obj, const std::string& p) {
-    Pose2 out;
+  Pose pose(const json& obj, const std::string& p) {
+    Pose out;
     if (!object(obj, p, "a pose")) return out;
     keys(obj, p, {"x", "z", "heading", "heading_deg"}, "a pose");
     out.x = number(obj, p, "x").value_or(0);

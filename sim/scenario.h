@@ -55,12 +55,12 @@ struct ScenarioEvent {
   Time at = 0;
   EventKind kind = EventKind::RemoveObstacle;
   std::string target;  // robot or obstacle name
-  Pose2 pose;          // move_obstacle
+  Pose pose;          // move_obstacle
   SourceLoc loc;
 };
 
-/// Declared expectations, checked against summary.json by tests/sim/scenario_test.cpp
-/// and printed by `formica run`.
+/// Declared expectations, checked against the run's summary (summary.json; `formica run`
+/// prints it) by PaperScenarioExpect.MeetsItsExpectations, tests/sim/paper_scenarios_test.cpp.
 struct Expectations {
   std::optional<int> max_collisions;
   std::optional<double> min_clearance;        // m, robot to anything

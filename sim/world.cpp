@@ -154,7 +154,7 @@ bool World::remove_obstacle(ObstacleId id) {
   return true;
 }
 
-bool World::move_obstacle(ObstacleId id, Pose2 pose) {
+bool World::move_obstacle(ObstacleId id, Pose pose) {
   if (!obstacle(id)) return false;
   obstacles_[id.index]->move_to(pose);
   grid_dirty_ = true;
@@ -165,7 +165,7 @@ void World::kill_robot(int index) {
   Robot& r = robot(index);
   if (r.killed()) return;
   r.kill();
-  const Pose2 p = r.pose();
+  const Pose p = r.pose();
   WorldEvent e{.t = context_.now, .kind = WorldEventKind::RobotKilled, .robot = index};
   e.position = {p.x, p.z};
   context_.events.push_back(e);

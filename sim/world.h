@@ -136,7 +136,7 @@ class World {
   /// Removes an obstacle; false if the handle is stale.
   bool remove_obstacle(ObstacleId id);
   /// Teleports an obstacle and stops it; false if the handle is stale.
-  bool move_obstacle(ObstacleId id, Pose2 pose);
+  bool move_obstacle(ObstacleId id, Pose pose);
   /// Stops a robot dead: drive disabled for good, every body's velocity zeroed. The robot
   /// stays in the world as a body the others must avoid; its sensors keep working.
   void kill_robot(int index);

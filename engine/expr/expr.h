@@ -71,7 +71,8 @@ class Program {
   /// Indices of the state variables it reads, ascending (for dependency analysis).
   const std::vector<int>& state_reads() const { return state_reads_; }
 
-  /// The bytecode, one instruction per line (for tests and `formica explain`).
+  /// The bytecode, one instruction per line, for tests (no command prints it; `formica dot`
+  /// prints the compiled graph, `formica diagnostics` the diagnostic codes).
   std::string dump() const;
 
  private:

@@ -9,6 +9,7 @@
 #include <numbers>
 #include <type_traits>
 
+#include "engine/core/geometry.h"
 #include "engine/expr/expr.h"
 #include "engine/expr/expr_internal.h"
 
@@ -118,12 +119,7 @@ int64_t utf8_length(const std::string& s) {
   return n;
 }
 
-// To (-pi, pi]. std::remainder is exact and lands in [-pi, pi]; only -pi needs moving.
-double wrap_angle(double x) {
-  constexpr double kTwoPi = 2 * std::numbers::pi;
-  double r = std::remainder(x, kTwoPi);
-  return r <= -std::numbers::pi ? r + kTwoPi : r;
-}
+using geometry::wrap_angle;
 
 }  // namespace
 

@@ -199,12 +199,13 @@ TEST(MathNonFinite, InfinityIsRejectedToo) {
 }
 
 TEST(MathNonFinite, BlockSideCheckSeesInsideRecordsAndLists) {
-  // The check every block runs on its inputs (behind the engine's own at the producer).
-  EXPECT_TRUE(blocks::value_finite(Value(1.0)));
-  EXPECT_FALSE(blocks::value_finite(Value(kNaN)));
-  EXPECT_FALSE(blocks::value_finite(pose(0, 0, -kInf)));
-  EXPECT_FALSE(blocks::value_finite(Value::list({Value(1.0), Value(kNaN)})));
-  EXPECT_TRUE(blocks::value_finite(Value::list({Value("text"), Value(3), Value(true)})));
+  // The check every block runs on its inputs in checked builds (behind the engine's own at
+  // the producer).
+  EXPECT_TRUE(Value(1.0).finite());
+  EXPECT_FALSE(Value(kNaN).finite());
+  EXPECT_FALSE(pose(0, 0, -kInf).finite());
+  EXPECT_FALSE(Value::list({Value(1.0), Value(kNaN)}).finite());
+  EXPECT_TRUE(Value::list({Value("text"), Value(3), Value(true)}).finite());
 }
 
 TEST(MathGeometryHeader, WrapAngleMatchesBlock) {

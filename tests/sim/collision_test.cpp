@@ -59,7 +59,7 @@ TEST(Obstacles, AStaticObstacleDoesNotMove) {
   const int r = w.add_robot(pioneer("a", {0, 0, 0}));
   ObstacleDef d = wall({0, 1.2, 0}, 0.5, 0.5, 0.5);
   const ObstacleId o = w.add_obstacle(d);
-  const Pose2 before = w.obstacle(o)->pose();
+  const Pose before = w.obstacle(o)->pose();
   w.robot(r).drive().set_power(0.8, 0.8);
   w.step_until(4 * kSecond);
   EXPECT_EQ(w.obstacle(o)->pose(), before);
@@ -77,7 +77,7 @@ TEST(Obstacles, AMovableObstacleIsPushed) {
   const ObstacleId o = w.add_obstacle(d);
   w.robot(r).drive().set_power(0.5, 0.5);
   w.step_until(4 * kSecond);
-  const Pose2 after = w.obstacle(o)->pose();
+  const Pose after = w.obstacle(o)->pose();
   EXPECT_GT(after.z, 2.0);
   EXPECT_NEAR(after.x, 0, 0.3);
   EXPECT_GE(events_of(w, WorldEventKind::CollisionBegan).size(), 1u);

@@ -1,5 +1,5 @@
 // Same definitions and seed give bit-identical runs, on any thread, with worlds stepped in
-// parallel (DESIGN.md "Execution semantics" point 9).
+// parallel (docs/world.md, "Determinism and threads"; docs/semantics.md, rule 9).
 #include <gtest/gtest.h>
 
 #include <cmath>

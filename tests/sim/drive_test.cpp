@@ -19,9 +19,9 @@ TEST(Drive, FullPowerDrivesStraightAtMaxWheelSpeed) {
   const int r = w.add_robot(pioneer("a", {0, 0, 0}));
   ASSERT_EQ(w.robot(r).drive().set_power(1, 1), DriveResult::Ok);
   w.step_until(1 * kSecond);  // 0.4 s of ramp, then settle
-  const Pose2 p1 = w.robot(r).pose();
+  const Pose p1 = w.robot(r).pose();
   w.step_until(3 * kSecond);
-  const Pose2 p2 = w.robot(r).pose();
+  const Pose p2 = w.robot(r).pose();
   const double expected = w.robot(r).def().drive.max_wheel_speed;
   EXPECT_NEAR(distance(p1, p2) / 2.0, expected, 0.05 * expected);
   // Straight along +Z, the heading-0 direction.
@@ -35,7 +35,7 @@ TEST(Drive, HeadingNinetyDegreesDrivesAlongPlusX) {
   const int r = w.add_robot(pioneer("a", {0, 0, std::numbers::pi / 2}));
   w.robot(r).drive().set_power(0.5, 0.5);
   w.step_until(2 * kSecond);
-  const Pose2 p = w.robot(r).pose();
+  const Pose p = w.robot(r).pose();
   EXPECT_GT(p.x, 0.8);
   EXPECT_NEAR(p.z, 0, 0.02);
 }
@@ -45,7 +45,7 @@ TEST(Drive, EqualAndOppositePowersTurnOnTheSpot) {
     SCOPED_TRACE(power);
     World w;
     const int r = w.add_robot(pioneer("a", {1, 2, 0}));
-    const Pose2 start = w.robot(r).pose();
+    const Pose start = w.robot(r).pose();
     // Right wheel forward: a left turn, the heading grows.
     w.robot(r).drive().set_power(-power, power);
     w.step_until(1 * kSecond);
@@ -79,7 +79,7 @@ TEST(Drive, AccelerationIsLimited) {
 TEST(Drive, PowerOutOfRangeIsRefusedAndTheRobotStaysStill) {
   World w;
   const int r = w.add_robot(pioneer("a", {0, 0, 0}));
-  const Pose2 start = w.robot(r).pose();
+  const Pose start = w.robot(r).pose();
   EXPECT_EQ(w.robot(r).drive().set_power(1.5, 1.5), DriveResult::OutOfRange);
   EXPECT_EQ(w.robot(r).drive().set_power(0.5, -1.01), DriveResult::OutOfRange);
   EXPECT_EQ(w.robot(r).wheel_powers(), (WheelPair{0, 0}));
@@ -96,7 +96,7 @@ TEST(Drive, PowerOutOfRangeIsRefusedAndTheRobotStaysStill) {
 TEST(Drive, NonFinitePowerIsRefusedAndTheRobotStaysStill) {
   World w;
   const int r = w.add_robot(pioneer("a", {0, 0, 0}));
-  const Pose2 start = w.robot(r).pose();
+  const Pose start = w.robot(r).pose();
   EXPECT_EQ(w.robot(r).drive().set_power(std::nan(""), 0.5), DriveResult::NotFinite);
   EXPECT_EQ(w.robot(r).drive().set_power(0.5, INFINITY), DriveResult::NotFinite);
   w.step_until(2 * kSecond);
@@ -113,7 +113,7 @@ TEST(Drive, RefusedCommandStopsAMovingRobot) {
   w.step_until(1 * kSecond);
   EXPECT_EQ(w.robot(r).drive().set_power(2, 2), DriveResult::OutOfRange);
   w.step_until(2 * kSecond);
-  const Pose2 p = w.robot(r).pose();
+  const Pose p = w.robot(r).pose();
   w.step_until(3 * kSecond);
   EXPECT_LT(distance(w.robot(r).pose(), p), 1e-3);
 }
@@ -143,7 +143,7 @@ TEST(Drive, KillStopsTheRobotDeadForGood) {
   w.step_until(1 * kSecond);
   w.kill_robot(r);
   EXPECT_EQ(length(w.robot(r).velocity()), 0.0);
-  const Pose2 p = w.robot(r).pose();
+  const Pose p = w.robot(r).pose();
   w.robot(r).drive().set_enabled(true);
   EXPECT_FALSE(w.robot(r).drive().enabled());
   EXPECT_EQ(w.robot(r).drive().set_power(1, 1), DriveResult::Disabled);
@@ -158,8 +158,8 @@ TEST(Drive, OdometryFollowsTheTruePose) {
   const int r = w.add_robot(pioneer("a", {0.5, -1, 0.3}));
   w.robot(r).drive().set_power(0.6, 0.4);
   w.step_until(3 * kSecond);
-  const Pose2 truth = w.robot(r).pose();
-  const Pose2 odo = w.robot(r).odometry().pose();
+  const Pose truth = w.robot(r).pose();
+  const Pose odo = w.robot(r).odometry().pose();
   EXPECT_EQ(w.robot(r).odometry().last_reading(), 3 * kSecond);
   EXPECT_LT(distance(truth, odo), 0.03);
   EXPECT_NEAR(wrap_angle(truth.heading - odo.heading), 0, 0.02);

@@ -92,8 +92,8 @@ TEST(Angles, WrapToTheHalfOpenInterval) {
   EXPECT_DOUBLE_EQ(wrap_angle(std::numbers::pi), std::numbers::pi);
   EXPECT_DOUBLE_EQ(wrap_angle(-std::numbers::pi), std::numbers::pi);
   EXPECT_NEAR(wrap_angle(3 * std::numbers::pi / 2), -std::numbers::pi / 2, 1e-12);
-  EXPECT_NEAR(heading_of(heading_dir(0.7)), 0.7, 1e-12);
-  EXPECT_NEAR(left_of(heading_dir(0)).x, 1, 1e-12);
+  EXPECT_NEAR(heading_of(direction(0.7)), 0.7, 1e-12);
+  EXPECT_NEAR(left_of(direction(0)).x, 1, 1e-12);
 }
 
 }  // namespace

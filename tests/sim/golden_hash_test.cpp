@@ -1,5 +1,5 @@
-// Golden hashes of whole multi-robot runs (issue 4; DESIGN.md "Determinism is tested, not
-// hoped for"): the exact bits of every trajectory row (time, pose, wheel powers) and of the
+// Golden hashes of whole multi-robot runs (issue 4; docs/world.md, "Determinism and
+// threads"): the exact bits of every trajectory row (time, pose, wheel powers) and of the
 // final world state, against constants kept in this file, for runs on the main thread, on
 // another thread and on two threads at once. The run-to-run and thread-to-thread tests
 // (Determinism.*, ScenarioRunner.RunIsDeterministic...) say a run repeats; these say it

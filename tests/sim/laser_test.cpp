@@ -35,14 +35,14 @@ double expected_range(Vec2 o, Vec2 dir, const std::array<Vec2, 4>& corner, doubl
 }
 
 std::array<Vec2, 4> box_corners(Vec2 c, double heading, double length, double width) {
-  const Vec2 u = (length / 2) * heading_dir(heading);
-  const Vec2 v = (width / 2) * left_of(heading_dir(heading));
+  const Vec2 u = (length / 2) * direction(heading);
+  const Vec2 v = (width / 2) * left_of(direction(heading));
   return {c + u + v, c + u - v, c - u - v, c - u + v};
 }
 
 Vec2 laser_origin(const World& w, int r) {
-  const Pose2 p = w.robot(r).pose();
-  return Vec2{p.x, p.z} + w.robot(r).laser().def().forward * heading_dir(p.heading);
+  const Pose p = w.robot(r).pose();
+  return Vec2{p.x, p.z} + w.robot(r).laser().def().forward * direction(p.heading);
 }
 
 TEST(Laser, ScanLayoutIsThatOfTheSickLms200) {
@@ -72,7 +72,7 @@ TEST(Laser, RangesToABoxMatchTheGeometry) {
     World w;
     const int r = w.add_robot(pioneer("a", {0.3, -0.2, heading}));
     // A 2 m x 0.5 m box, 3 m ahead of the robot and turned 20 degrees.
-    const Vec2 c = Vec2{0.3, -0.2} + 3.0 * heading_dir(heading + 0.1);
+    const Vec2 c = Vec2{0.3, -0.2} + 3.0 * direction(heading + 0.1);
     const double box_heading = heading + deg(20);
     w.add_obstacle(wall({c.x, c.z, box_heading}, 0.5, 2.0));
     w.start();
@@ -83,7 +83,7 @@ TEST(Laser, RangesToABoxMatchTheGeometry) {
     int hits = 0, misses = 0;
     for (int i = 0; i < 361; ++i) {
       const double a = w.robot(r).pose().heading + s.first_angle + i * s.angle_step;
-      const double want = expected_range(o, heading_dir(a), corners, 8.0);
+      const double want = expected_range(o, direction(a), corners, 8.0);
       if (want < 8.0) {
         ++hits;
         EXPECT_NEAR(s.ranges[i], want, 0.01) << "ray " << i;
@@ -103,7 +103,7 @@ TEST(Laser, RangesToALongWallMatchTheGeometry) {
   World w;
   const int r = w.add_robot(pioneer("a", {0, 0, 0.3}));
   const double wall_heading = 1.2;
-  const Vec2 c = Vec2{1.0, 0.8} + 8.0 * heading_dir(wall_heading);
+  const Vec2 c = Vec2{1.0, 0.8} + 8.0 * direction(wall_heading);
   w.add_obstacle(wall({c.x, c.z, wall_heading}, 30, 0.3));
   w.start();
   const LaserScan& s = w.robot(r).laser().scan();
@@ -112,7 +112,7 @@ TEST(Laser, RangesToALongWallMatchTheGeometry) {
   int hits = 0;
   for (int i = 0; i < 361; ++i) {
     const double a = w.robot(r).pose().heading + s.first_angle + i * s.angle_step;
-    const double want = expected_range(o, heading_dir(a), corners, 8.0);
+    const double want = expected_range(o, direction(a), corners, 8.0);
     hits += want < 8.0;
     if (want < 8.0) {
       EXPECT_NEAR(s.ranges[i], want, 0.01) << "ray " << i;

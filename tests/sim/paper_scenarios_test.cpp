@@ -179,9 +179,9 @@ ErrorStats true_square_error(const Run& run) {
       formation::Layout layout{run.param(robot, "L", 1.2), run.param(robot, "L_line", 1.2),
                                run.param(robot, "gap", 1.2)};
       auto rel = formation::slot_relation(formation::Shape::Square, slot, layout);
-      const Pose2& m = rows.at(robot_of_slot.at(rel.master))->pose;
+      const Pose& m = rows.at(robot_of_slot.at(rel.master))->pose;
       auto target = formation::target_eq6({m.x, m.z}, alpha, rel.distance, rel.theta);
-      const Pose2& p = rows.at(robot)->pose;
+      const Pose& p = rows.at(robot)->pose;
       double e = std::hypot(p.x - target.x, p.z - target.z);
       sum += e * e;
       s.max = std::max(s.max, e);
@@ -288,7 +288,7 @@ TEST(PaperScenario, SwitchesToTheLineInThreeStepsBeforeThePassage) {
   double gap_before = 0, gap_after = 0;
   for (size_t i = 0; i < purple.size(); ++i) {
     double t = to_seconds(purple[i]->t);
-    const Pose2& lp = lrows[i]->pose;
+    const Pose& lp = lrows[i]->pose;
     double gap = std::hypot(lp.x - purple[i]->pose.x, lp.z - purple[i]->pose.z);
     if (std::abs(t - drop_back[0]) < 0.05) gap_before = gap;
     if (std::abs(t - line[0]) < 0.05) gap_after = gap;
@@ -333,7 +333,7 @@ TEST(PaperScenario, RestoresTheSquareBehindThePassage) {
     }
     return out->pose;
   };
-  Pose2 l = last("leader"), f1 = last("f1"), f2 = last("f2"), f3 = last("f3");
+  Pose l = last("leader"), f1 = last("f1"), f2 = last("f2"), f3 = last("f3");
   EXPECT_NEAR(f1.x - l.x, 1.2, 0.1);
   EXPECT_NEAR(f1.z - l.z, 0.0, 0.1);
   EXPECT_NEAR(f2.x - l.x, 0.0, 0.1);
@@ -419,7 +419,7 @@ TEST(PaperScenario, FailureReattachesToTheDeadRobotsMaster) {
     double t = to_seconds(f3[i]->t);
     if (t < killed + 6) continue;
     EXPECT_LT(f3[i]->error, 0.2) << "t = " << t;
-    const Pose2& l = lrows[i]->pose;
+    const Pose& l = lrows[i]->pose;
     EXPECT_NEAR(std::hypot(f3[i]->pose.x - l.x, f3[i]->pose.z - l.z), 1.2 * std::sqrt(2.0), 0.25) << "t = " << t;
     EXPECT_GT(std::hypot(f3[i]->pose.x - wreck.x, f3[i]->pose.z - wreck.z), 1.0);
   }
@@ -444,7 +444,7 @@ TEST(PaperScenario, BumperStopsWaitsAndGoesOnWhenTheCrateIsMoved) {
   EXPECT_GT(going[0], moved);
   // While it waits it stands still.
   auto f1 = run->rows_of(run->robot("f1"));
-  const Pose2* at_stop = nullptr;
+  const Pose* at_stop = nullptr;
   for (const auto* r : f1) {
     double t = to_seconds(r->t);
     if (t > stopped[0] + 0.5 && !at_stop) at_stop = &r->pose;

@@ -9,7 +9,7 @@
 namespace formica::sim::testing {
 
 /// A robot with default (Pioneer 3-DX) settings at `start`.
-inline RobotDef pioneer(const char* name, Pose2 start) {
+inline RobotDef pioneer(const char* name, Pose start) {
   RobotDef d;
   d.name = name;
   d.start = start;
@@ -17,7 +17,7 @@ inline RobotDef pioneer(const char* name, Pose2 start) {
 }
 
 /// A tall static box; `length` runs along `heading`.
-inline ObstacleDef wall(Pose2 pose, double length, double width, double height = 1.0) {
+inline ObstacleDef wall(Pose pose, double length, double width, double height = 1.0) {
   ObstacleDef d;
   d.shape = ObstacleShape::Box;
   d.pose = pose;
@@ -36,7 +36,7 @@ inline std::vector<WorldEvent> events_of(World& w, WorldEventKind kind) {
   return out;
 }
 
-inline double distance(Pose2 a, Pose2 b) {
+inline double distance(Pose a, Pose b) {
   return std::hypot(a.x - b.x, a.z - b.z);
 }
 

@@ -42,7 +42,7 @@ TEST(World, ARobotAtRestStaysPutOnItsWheels) {
   World w;
   const int r = w.add_robot(pioneer("a", {2, 3, 1}));
   w.step_until(2 * kSecond);
-  const Pose2 p = w.robot(r).pose();
+  const Pose p = w.robot(r).pose();
   EXPECT_NEAR(p.x, 2, 1e-3);
   EXPECT_NEAR(p.z, 3, 1e-3);
   EXPECT_NEAR(p.heading, 1, 1e-3);
