@@ -10,6 +10,7 @@
 #include "blocks/block_util.h"
 #include "blocks/kinematics.h"
 #include "blocks/library.h"
+#include "blocks/pioneer.h"
 
 namespace formica {
 namespace {
@@ -43,7 +44,7 @@ void emit_wheels(FireContext& c, WheelOutputs out, Wheels w) {
 // Every block with a wheel separation declares it first, as its parameter L.
 BlockInfo with_separation(BlockInfo b, Param<double> separation) {
   return b
-      .param(separation, "L", Type::number(), kinematics::kPioneerWheelSeparation, "m",
+      .param(separation, "L", Type::number(), pioneer3dx::kWheelSeparation, "m",
              "wheel separation (Pioneer 3-DX: 0.3336 m)")
       .positive();
 }

@@ -9,12 +9,7 @@
 #include <cmath>
 #include <optional>
 
-#include "blocks/pioneer.h"
-
 namespace formica::kinematics {
-
-/// Pioneer 3-DX wheel separation (blocks/pioneer.h).
-inline constexpr double kPioneerWheelSeparation = pioneer3dx::kWheelSeparation;
 
 struct Wheels {
   double left = 0;
