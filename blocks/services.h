@@ -1,4 +1,4 @@
-// The services through which blocks reach a robot (DESIGN.md "Services"). The world in
+// The services through which blocks reach a robot (see docs/world.md). The world in
 // sim/ implements them for each robot; tests implement them with fakes. Blocks see nothing
 // else of a robot.
 //

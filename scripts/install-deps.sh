@@ -5,6 +5,7 @@ packages=(
   build-essential cmake ninja-build pkg-config git
   nlohmann-json3-dev libgtest-dev libgmock-dev libbenchmark-dev
   libode-dev libeigen3-dev libcli11-dev libpugixml-dev zlib1g-dev
+  clang-format clang-tidy
 )
 missing=()
 for p in "${packages[@]}"; do

@@ -28,3 +28,5 @@ formica_tests(engine formica_blocks)
 formica_tests(blocks formica_blocks)
 formica_tests(sim formica_sim)
 formica_tests(cli formica_cli)
+# The docs and comments against the tree (reads files only, links no library).
+formica_tests(docs "")
