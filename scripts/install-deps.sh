@@ -2,7 +2,7 @@
 # Installs the Debian packages Formica needs, only those missing. Idempotent.
 set -euo pipefail
 packages=(
-  build-essential cmake ninja-build pkg-config git
+  build-essential cmake ninja-build pkg-config git universal-ctags
   nlohmann-json3-dev libgtest-dev libgmock-dev libbenchmark-dev
   libode-dev libeigen3-dev libcli11-dev libpugixml-dev zlib1g-dev
 )
