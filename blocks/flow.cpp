@@ -475,6 +475,7 @@ BlockInfo notify_info() {
       .input("in", Type::any(), "the message")
       .output("out", Type::any(), "wired to the diagram output automatically")
       .param("output", Type::string(), Value(), "", "the diagram output to send to")
+      .role(BlockRole::Notify)
       .on_setup([](SetupContext& s) {
         s.set_output_type(0, s.input_type(0));
         return true;
@@ -485,6 +486,7 @@ BlockInfo notify_info() {
 BlockInfo reply_info() {
   BlockInfo b = notify_info();
   b.type = "flow.reply";
+  b.role(BlockRole::Reply);
   b.doc = "Answers the request that started this wave through one of the diagram's outputs";
   return b;
 }

@@ -187,11 +187,11 @@ std::string blocks_markdown() {
     if (b.is_layout_only) s << "\nLayout only: never runs.\n";
     auto ports = [&](const char* title, const std::vector<PortInfo>& list) {
       bool any = false;
-      for (const auto& p : list) any = any || p.name != "error";
+      for (const auto& p : list) any = any || !p.is_fault;
       if (!any) return;
       s << "\n| " << title << " | type | |\n| --- | --- | --- |\n";
       for (const auto& p : list) {
-        if (p.name == "error") continue;
+        if (p.is_fault) continue;
         s << "| `" << p.name << "` | " << p.type.short_str() << " | " << p.doc
           << (p.deferred ? " *(read at the end of the wave)*" : p.optional ? " *(optional)*" : "")
           << " |\n";

@@ -35,7 +35,7 @@ list=$(ctags -R --languages=C++ --kinds-C++=f --fields=+ne --extras=-F -o - \
         else if ($i ~ /^end:/) end = substr($i, 5)
         else if ($i ~ /^(class|struct|union):/) { scope = $i; sub(/^[a-z]+:/, "", scope) }
       }
-      if (start == 0 || end == 0) next
+      if (start == 0 || end == 0 || $1 ~ /^__anon/) next  # a lambda counts in its function
       sub(/^formica::(sim::)?/, "", scope)
       name = (scope == "" || scope ~ /^formica(::sim)?$/) ? $1 : scope "::" $1
       print end - start + 1, $2, name

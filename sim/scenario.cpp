@@ -4,6 +4,7 @@
 #include <cmath>
 #include <filesystem>
 
+#include "engine/json/json_reader.h"
 #include "engine/json/json_source.h"
 #include "engine/load/loader.h"
 
@@ -13,139 +14,8 @@ namespace {
 
 using json = nlohmann::ordered_json;
 
-struct Reader {
-  const JsonDocument& doc;
-  Diagnostics& diags;
-
-  SourceLoc at(const std::string& p) const { return doc.loc(p); }
-
-  void keys(const json& obj, const std::string& p, const std::vector<std::string>& allowed,
-            const char* what) {
-    if (!obj.is_object()) return;
-    for (const auto& [k, v] : obj.items()) {
-      if (std::find(allowed.begin(), allowed.end(), k) != allowed.end()) continue;
-      diags.add("E009", doc.key_loc(p + "/" + json_pointer_escape(k)),
-                "unknown key '" + k + "' in " + what, did_you_mean(k, allowed));
-    }
-  }
-  bool object(const json& j, const std::string& p, const char* what) {
-    if (j.is_object()) return true;
-    diags.add("E008", at(p), std::string(what) + " must be an object");
-    return false;
-  }
-  bool array(const json& j, const std::string& p, const char* what) {
-    if (j.is_array()) return true;
-    diags.add("E008", at(p), std::string(what) + " must be a list");
-    return false;
-  }
-  // A number field; `positive` and `non_negative` give E104 when violated.
-  std::optional<double> number(const json& obj, const std::string& p, const char* key,
-                               bool positive = false, bool non_negative = false) {
-    auto it = obj.find(key);
-    if (it == obj.end()) return std::nullopt;
-    std::string kp = p + "/" + key;
-    if (!it->is_number()) {
-      diags.add("E008", at(kp), std::string("'") + key + "' must be a number");
-      return std::nullopt;
-    }
-    double v = it->get<double>();
-    if ((positive && !(v > 0)) || (non_negative && !(v >= 0)) || !std::isfinite(v)) {
-      diags.add("E104", at(kp),
-                std::string("'") + key + "' is " + Value(v).str() + "; it must be " +
-                    (positive ? "positive" : "zero or more"));
-      return std::nullopt;
-    }
-    return v;
-  }
-  std::string string(const json& obj, const std::string& p, const char* key) {
-    auto it = obj.find(key);
-    if (it == obj.end()) return {};
-    if (!it->is_string()) {
-      diags.add("E008", at(p + "/" + key), std::string("'") + key + "' must be a string");
-      return {};
-    }
-    return it->get<std::string>();
-  }
-  std::optional<bool> boolean(const json& obj, const std::string& p, const char* key) {
-    auto it = obj.find(key);
-    if (it == obj.end()) return std::nullopt;
-    if (!it->is_boolean()) {
-      diags.add("E008", at(p + "/" + key), std::string("'") + key + "' must be true or false");
-      return std::nullopt;
-    }
-    return it->get<bool>();
-  }
-  // {"x": .., "z": .., "heading": rad} or {"heading_deg": deg}.
-  Pose2 pose(const json& obj, const std::string& p) {
-    Pose2 out;
-    if (!object(obj, p, "a pose")) return out;
-    keys(obj, p, {"x", "z", "heading", "heading_deg"}, "a pose");
-    out.x = number(obj, p, "x").value_or(0);
-    out.z = number(obj, p, "z").value_or(0);
-    if (auto h = number(obj, p, "heading")) out.heading = *h;
-    if (auto h = number(obj, p, "heading_deg")) out.heading = *h * M_PI / 180.0;
-    return out;
-  }
-  Time seconds(const json& obj, const std::string& p, const char* key, Time fallback,
-               bool positive) {
-    auto v = number(obj, p, key, positive, !positive);
-    return v ? from_seconds(*v) : fallback;
-  }
-};
-
-void read_sensors(Reader& r, const json& s, const std::string& p, RobotDef& def) {
-  if (!r.object(s, p, "'sensors'")) return;
-  r.keys(s, p, {"gps", "compass", "laser", "bumpers", "drive"}, "'sensors'");
-  if (auto it = s.find("gps"); it != s.end() && r.object(*it, p + "/gps", "'gps'")) {
-    std::string q = p + "/gps";
-    r.keys(*it, q,
-           {"fitted", "period", "first", "noise_sigma", "drift_sigma", "drift_tau", "dropout"},
-           "'gps'");
-    def.gps.fitted = r.boolean(*it, q, "fitted").value_or(def.gps.fitted);
-    def.gps.period = r.seconds(*it, q, "period", def.gps.period, true);
-    def.gps.first = r.seconds(*it, q, "first", def.gps.first, false);
-    def.gps.noise_sigma =
-        r.number(*it, q, "noise_sigma", false, true).value_or(def.gps.noise_sigma);
-    def.gps.drift_sigma =
-        r.number(*it, q, "drift_sigma", false, true).value_or(def.gps.drift_sigma);
-    def.gps.drift_tau = r.number(*it, q, "drift_tau", true).value_or(def.gps.drift_tau);
-    def.gps.start_in_dropout = r.boolean(*it, q, "dropout").value_or(false);
-  }
-  if (auto it = s.find("compass"); it != s.end() && r.object(*it, p + "/compass", "'compass'")) {
-    std::string q = p + "/compass";
-    r.keys(*it, q, {"fitted", "period", "first", "noise_sigma"}, "'compass'");
-    def.compass.fitted = r.boolean(*it, q, "fitted").value_or(def.compass.fitted);
-    def.compass.period = r.seconds(*it, q, "period", def.compass.period, true);
-    def.compass.first = r.seconds(*it, q, "first", def.compass.first, false);
-    def.compass.noise_sigma =
-        r.number(*it, q, "noise_sigma", false, true).value_or(def.compass.noise_sigma);
-  }
-  if (auto it = s.find("laser"); it != s.end() && r.object(*it, p + "/laser", "'laser'")) {
-    std::string q = p + "/laser";
-    r.keys(*it, q, {"fitted", "period", "first", "noise_sigma", "max_range", "rays"}, "'laser'");
-    def.laser.fitted = r.boolean(*it, q, "fitted").value_or(def.laser.fitted);
-    def.laser.period = r.seconds(*it, q, "period", def.laser.period, true);
-    def.laser.first = r.seconds(*it, q, "first", def.laser.first, false);
-    def.laser.noise_sigma =
-        r.number(*it, q, "noise_sigma", false, true).value_or(def.laser.noise_sigma);
-    def.laser.max_range = r.number(*it, q, "max_range", true).value_or(def.laser.max_range);
-    if (auto rays = r.number(*it, q, "rays", true)) def.laser.rays = static_cast<int>(*rays);
-  }
-  if (auto it = s.find("bumpers"); it != s.end() && r.object(*it, p + "/bumpers", "'bumpers'")) {
-    r.keys(*it, p + "/bumpers", {"fitted"}, "'bumpers'");
-    def.bumpers.fitted = r.boolean(*it, p + "/bumpers", "fitted").value_or(def.bumpers.fitted);
-  }
-  if (auto it = s.find("drive"); it != s.end() && r.object(*it, p + "/drive", "'drive'")) {
-    std::string q = p + "/drive";
-    r.keys(*it, q, {"max_wheel_speed", "max_wheel_accel", "max_wheel_torque"}, "'drive'");
-    def.drive.max_wheel_speed =
-        r.number(*it, q, "max_wheel_speed", true).value_or(def.drive.max_wheel_speed);
-    def.drive.max_wheel_accel =
-        r.number(*it, q, "max_wheel_accel", true).value_or(def.drive.max_wheel_accel);
-    def.drive.max_wheel_torque =
-        r.number(*it, q, "max_wheel_torque", true).value_or(def.drive.max_wheel_torque);
-  }
-}
+// What a number must be beyond finite (E104 otherwise).
+enum class Range { Any, Positive, NonNegative };
 
 struct EventName {
   const char* name;
@@ -167,171 +37,280 @@ bool overlaps(const Footprint& a, const Footprint& b) {
   return distance(a, b) <= 0.0;
 }
 
-}  // namespace
-
-const char* to_string(EventKind kind) {
-  for (const auto& e : kEvents) {
-    if (e.kind == kind) return e.name;
-  }
-  return "?";
+std::vector<std::string> names_of(const std::map<std::string, size_t>& names) {
+  std::vector<std::string> list;
+  for (const auto& [n, i] : names) list.push_back(n);
+  return list;
 }
 
-std::optional<ScenarioSpec> load_scenario_file(const std::string& path, Diagnostics& diags) {
-  auto doc = read_json_file(path, diags);
-  if (!doc) return std::nullopt;
-  const json& root = doc->root;
-  Reader r{*doc, diags};
-  if (!r.object(root, "", "a scenario")) return std::nullopt;
-  ScenarioSpec spec;
-  spec.file = path;
-  r.keys(root, "",
-         {"format", "name", "doc", "duration", "seed", "control_period", "world", "robots",
-          "operator", "events", "expect"},
-         "a scenario");
-  if (root.value("format", json()) != kScenarioFormat) {
-    diags.add("E003", doc->loc(root.contains("format") ? "/format" : ""),
-              root.contains("format") ? "unsupported format " + root["format"].dump()
-                                      : "the scenario has no \"format\"",
-              std::string("start the file with \"format\": \"") + kScenarioFormat + "\"");
-  }
-  spec.name = r.string(root, "", "name");
-  spec.doc = r.string(root, "", "doc");
-  spec.duration = r.seconds(root, "", "duration", spec.duration, true);
-  spec.control_period = r.seconds(root, "", "control_period", spec.control_period, true);
-  if (auto seed = root.find("seed"); seed != root.end()) {
-    if (seed->is_number_unsigned() || (seed->is_number_integer() && seed->get<int64_t>() >= 0)) {
-      spec.world.seed = seed->get<uint64_t>();
-    } else {
-      diags.add("E104", doc->loc("/seed"), "'seed' must be a whole number, zero or more");
-    }
-  }
-  std::filesystem::path dir = std::filesystem::path(path).parent_path();
-
+// Reads a scenario file into spec, section by section, through the reader the diagram
+// loader uses (with its short wording: "'x' must be a number").
+struct ScenarioReader {
+  const JsonDocument& doc;
+  Diagnostics& diags;
+  ScenarioSpec& spec;
+  JsonReader r{doc, diags, JsonReader::Wording::Short};
   std::map<std::string, size_t> obstacle_names;
-  if (auto w = root.find("world"); w != root.end() && r.object(*w, "/world", "'world'")) {
-    r.keys(*w, "/world", {"step", "ground_friction", "obstacles", "doc"}, "'world'");
-    if (auto step = r.number(*w, "/world", "step", true)) spec.world.step = *step;
-    if (auto f = r.number(*w, "/world", "ground_friction", false, true))
-      spec.world.ground_friction = *f;
-    if (auto obs = w->find("obstacles");
-        obs != w->end() && r.array(*obs, "/world/obstacles", "'obstacles'")) {
-      for (size_t i = 0; i < obs->size(); ++i) {
-        const json& o = (*obs)[i];
-        std::string p = "/world/obstacles/" + std::to_string(i);
-        if (!r.object(o, p, "an obstacle")) continue;
-        r.keys(o, p,
-               {"name", "shape", "length", "width", "height", "radius", "pose", "movable", "mass",
-                "friction", "doc"},
-               "an obstacle");
-        ObstacleSpec os;
-        os.loc = doc->loc(p);
-        os.def.name = r.string(o, p, "name");
-        if (os.def.name.empty()) os.def.name = "obstacle" + std::to_string(i + 1);
-        std::string shape = o.value("shape", "box");
-        if (shape == "box") {
-          os.def.shape = ObstacleShape::Box;
-        } else if (shape == "cylinder") {
-          os.def.shape = ObstacleShape::Cylinder;
-        } else {
-          diags.add("E108", doc->loc(p + "/shape"), "unknown obstacle shape '" + shape + "'",
-                    did_you_mean(shape, {"box", "cylinder"}, "one of"));
-          continue;
-        }
-        bool ok = true;
-        for (const char* key : {"length", "width", "height", "radius", "mass"}) {
-          if (o.contains(key) && (!o[key].is_number() || !(o[key].get<double>() > 0))) {
-            diags.add("E108", doc->loc(p + "/" + key),
-                      "obstacle '" + os.def.name + "': '" + key + "' must be a positive number");
-            ok = false;
-          }
-        }
-        if (!ok) continue;
-        os.def.length = o.value("length", os.def.length);
-        os.def.width = o.value("width", os.def.width);
-        os.def.height = o.value("height", os.def.height);
-        os.def.radius = o.value("radius", os.def.radius);
-        os.def.mass = o.value("mass", os.def.mass);
-        os.def.friction = r.number(o, p, "friction", false, true).value_or(os.def.friction);
-        os.def.movable = r.boolean(o, p, "movable").value_or(false);
-        if (o.contains("pose")) os.def.pose = r.pose(o["pose"], p + "/pose");
-        std::string problem = validate(os.def);
-        if (!problem.empty()) {
-          diags.add("E108", os.loc, "obstacle '" + os.def.name + "': " + problem);
-          continue;
-        }
-        if (!obstacle_names.emplace(os.def.name, spec.obstacles.size()).second) {
-          diags.add("E107", doc->loc(p + "/name"), "two obstacles are named '" + os.def.name + "'");
-          continue;
-        }
-        spec.obstacles.push_back(std::move(os));
+  std::map<std::string, size_t> robot_names;
+
+  SourceLoc at(const std::string& p) const { return doc.loc(p); }
+  bool object(const JsonNode& j, const std::string& p, const char* what) {
+    return r.expect(j, JsonKind::Object, p, what);
+  }
+  bool list(const JsonNode& j, const std::string& p, const char* what) {
+    return r.expect(j, JsonKind::List, p, what);
+  }
+  // The member `key` of obj, when it is an object (or a list) after reporting it if not.
+  std::optional<JsonNode> object_member(const JsonNode& obj, const std::string& p, const char* key,
+                                        const char* what) {
+    auto m = obj.find(key);
+    if (!m || !object(*m, p + "/" + key, what)) return std::nullopt;
+    return m;
+  }
+  std::optional<JsonNode> list_member(const JsonNode& obj, const std::string& p, const char* key,
+                                      const char* what) {
+    auto m = obj.find(key);
+    if (!m || !list(*m, p + "/" + key, what)) return std::nullopt;
+    return m;
+  }
+
+  // A number member; a range that it is not in gives E104.
+  std::optional<double> number(const JsonNode& obj, const std::string& p, const char* key,
+                               Range range = Range::Any) {
+    auto v = r.number(obj, p, key);
+    if (!v) return std::nullopt;
+    const bool positive = range == Range::Positive;
+    if ((positive && !(*v > 0)) || (range == Range::NonNegative && !(*v >= 0)) ||
+        !std::isfinite(*v)) {
+      diags.add("E104", at(p + "/" + key),
+                std::string("'") + key + "' is " + Value(*v).str() + "; it must be " +
+                    (positive ? "positive" : "zero or more"));
+      return std::nullopt;
+    }
+    return v;
+  }
+  Time seconds(const JsonNode& obj, const std::string& p, const char* key, Time fallback,
+               bool positive) {
+    auto v = number(obj, p, key, positive ? Range::Positive : Range::NonNegative);
+    return v ? from_seconds(*v) : fallback;
+  }
+  // {"x": .., "z": .., "heading": rad} or {"heading_deg": deg}.
+  Pose2 pose(const JsonNode& obj, const std::string& p) {
+    Pose2 out;
+    if (!object(obj, p, "a pose")) return out;
+    r.check_keys(obj, p, {"x", "z", "heading", "heading_deg"}, "a pose");
+    out.x = number(obj, p, "x").value_or(0);
+    out.z = number(obj, p, "z").value_or(0);
+    if (auto h = number(obj, p, "heading")) out.heading = *h;
+    if (auto h = number(obj, p, "heading_deg")) out.heading = *h * M_PI / 180.0;
+    return out;
+  }
+
+  void header(const JsonNode& root) {
+    auto format = root.find("format");
+    if (!format || !format->is_string() || format->string() != kScenarioFormat) {
+      diags.add("E003", at(format ? "/format" : ""),
+                format ? "unsupported format " + format->to_json().dump()
+                       : "the scenario has no \"format\"",
+                std::string("start the file with \"format\": \"") + kScenarioFormat + "\"");
+    }
+    spec.name = r.string(root, "", "name");
+    spec.doc = r.string(root, "", "doc");
+    spec.duration = seconds(root, "", "duration", spec.duration, true);
+    spec.control_period = seconds(root, "", "control_period", spec.control_period, true);
+    if (auto seed = root.find("seed")) {
+      const json value = seed->to_json();
+      if (value.is_number_integer() && value.get<int64_t>() >= 0) {
+        spec.world.seed = value.get<uint64_t>();
+      } else {
+        diags.add("E104", at("/seed"), "'seed' must be a whole number, zero or more");
       }
     }
   }
 
-  std::map<std::string, size_t> robot_names;
-  if (auto robots = root.find("robots");
-      robots != root.end() && r.array(*robots, "/robots", "'robots'")) {
-    for (size_t i = 0; i < robots->size(); ++i) {
-      const json& j = (*robots)[i];
-      std::string p = "/robots/" + std::to_string(i);
-      if (!r.object(j, p, "a robot")) continue;
-      r.keys(j, p,
-             {"name", "model", "start", "colour", "color", "diagram", "params", "sensors", "doc"},
-             "a robot");
-      RobotSpec rs;
-      rs.loc = doc->loc(p);
-      rs.def.name = r.string(j, p, "name");
-      if (rs.def.name.empty() || !is_valid_id(rs.def.name)) {
-        diags.add("E013", doc->loc(j.contains("name") ? p + "/name" : p),
-                  "robot " + std::to_string(i + 1) + " needs a name made of letters, digits and _");
-        continue;
+  void gps(const JsonNode& g, const std::string& q, GpsDef& gps) {
+    r.check_keys(
+        g, q, {"fitted", "period", "first", "noise_sigma", "drift_sigma", "drift_tau", "dropout"},
+        "'gps'");
+    gps.fitted = r.boolean(g, q, "fitted").value_or(gps.fitted);
+    gps.period = seconds(g, q, "period", gps.period, true);
+    gps.first = seconds(g, q, "first", gps.first, false);
+    gps.noise_sigma = number(g, q, "noise_sigma", Range::NonNegative).value_or(gps.noise_sigma);
+    gps.drift_sigma = number(g, q, "drift_sigma", Range::NonNegative).value_or(gps.drift_sigma);
+    gps.drift_tau = number(g, q, "drift_tau", Range::Positive).value_or(gps.drift_tau);
+    gps.start_in_dropout = r.boolean(g, q, "dropout").value_or(false);
+  }
+  void compass(const JsonNode& c, const std::string& q, CompassDef& compass) {
+    r.check_keys(c, q, {"fitted", "period", "first", "noise_sigma"}, "'compass'");
+    compass.fitted = r.boolean(c, q, "fitted").value_or(compass.fitted);
+    compass.period = seconds(c, q, "period", compass.period, true);
+    compass.first = seconds(c, q, "first", compass.first, false);
+    compass.noise_sigma =
+        number(c, q, "noise_sigma", Range::NonNegative).value_or(compass.noise_sigma);
+  }
+  void laser(const JsonNode& l, const std::string& q, LaserDef& laser) {
+    r.check_keys(l, q, {"fitted", "period", "first", "noise_sigma", "max_range", "rays"},
+                 "'laser'");
+    laser.fitted = r.boolean(l, q, "fitted").value_or(laser.fitted);
+    laser.period = seconds(l, q, "period", laser.period, true);
+    laser.first = seconds(l, q, "first", laser.first, false);
+    laser.noise_sigma = number(l, q, "noise_sigma", Range::NonNegative).value_or(laser.noise_sigma);
+    laser.max_range = number(l, q, "max_range", Range::Positive).value_or(laser.max_range);
+    if (auto rays = number(l, q, "rays", Range::Positive)) laser.rays = static_cast<int>(*rays);
+  }
+  void drive(const JsonNode& d, const std::string& q, DriveDef& drive) {
+    r.check_keys(d, q, {"max_wheel_speed", "max_wheel_accel", "max_wheel_torque"}, "'drive'");
+    drive.max_wheel_speed =
+        number(d, q, "max_wheel_speed", Range::Positive).value_or(drive.max_wheel_speed);
+    drive.max_wheel_accel =
+        number(d, q, "max_wheel_accel", Range::Positive).value_or(drive.max_wheel_accel);
+    drive.max_wheel_torque =
+        number(d, q, "max_wheel_torque", Range::Positive).value_or(drive.max_wheel_torque);
+  }
+  void sensors(const JsonNode& s, const std::string& p, RobotDef& def) {
+    if (!object(s, p, "'sensors'")) return;
+    r.check_keys(s, p, {"gps", "compass", "laser", "bumpers", "drive"}, "'sensors'");
+    if (auto g = object_member(s, p, "gps", "'gps'")) gps(*g, p + "/gps", def.gps);
+    if (auto c = object_member(s, p, "compass", "'compass'")) {
+      compass(*c, p + "/compass", def.compass);
+    }
+    if (auto l = object_member(s, p, "laser", "'laser'")) laser(*l, p + "/laser", def.laser);
+    if (auto b = object_member(s, p, "bumpers", "'bumpers'")) {
+      r.check_keys(*b, p + "/bumpers", {"fitted"}, "'bumpers'");
+      def.bumpers.fitted = r.boolean(*b, p + "/bumpers", "fitted").value_or(def.bumpers.fitted);
+    }
+    if (auto d = object_member(s, p, "drive", "'drive'")) drive(*d, p + "/drive", def.drive);
+  }
+
+  // Obstacle i, or nullopt when it is not kept (reported).
+  std::optional<ObstacleSpec> obstacle(const JsonNode& o, size_t i) {
+    std::string p = "/world/obstacles/" + std::to_string(i);
+    if (!object(o, p, "an obstacle")) return std::nullopt;
+    r.check_keys(o, p,
+                 {"name", "shape", "length", "width", "height", "radius", "pose", "movable", "mass",
+                  "friction", "doc"},
+                 "an obstacle");
+    ObstacleSpec os;
+    os.loc = at(p);
+    os.def.name = r.string(o, p, "name");
+    if (os.def.name.empty()) os.def.name = "obstacle" + std::to_string(i + 1);
+    std::string shape = r.string(o, p, "shape", "box");
+    if (shape == "box") {
+      os.def.shape = ObstacleShape::Box;
+    } else if (shape == "cylinder") {
+      os.def.shape = ObstacleShape::Cylinder;
+    } else {
+      diags.add("E108", at(p + "/shape"), "unknown obstacle shape '" + shape + "'",
+                did_you_mean(shape, {"box", "cylinder"}, "one of"));
+      return std::nullopt;
+    }
+    bool ok = true;
+    for (const char* key : {"length", "width", "height", "radius", "mass"}) {
+      auto v = o.find(key);
+      if (v && (!v->is_number() || !(v->number() > 0))) {
+        diags.add("E108", at(p + "/" + key),
+                  "obstacle '" + os.def.name + "': '" + key + "' must be a positive number");
+        ok = false;
       }
-      rs.model = j.value("model", "pioneer3dx");
-      if (rs.model != "pioneer3dx") {
-        diags.add("E100", doc->loc(p + "/model"), "unknown robot model '" + rs.model + "'",
-                  did_you_mean(rs.model, {"pioneer3dx"}, "one of"), rs.def.name);
-        continue;
+    }
+    if (!ok) return std::nullopt;
+    const std::pair<const char*, double*> sizes[] = {{"length", &os.def.length},
+                                                     {"width", &os.def.width},
+                                                     {"height", &os.def.height},
+                                                     {"radius", &os.def.radius},
+                                                     {"mass", &os.def.mass}};
+    for (const auto& [key, field] : sizes) {
+      if (auto v = o.find(key)) *field = v->number();
+    }
+    os.def.friction = number(o, p, "friction", Range::NonNegative).value_or(os.def.friction);
+    os.def.movable = r.boolean(o, p, "movable").value_or(false);
+    if (auto pose_node = o.find("pose")) os.def.pose = pose(*pose_node, p + "/pose");
+    std::string problem = validate(os.def);
+    if (!problem.empty()) {
+      diags.add("E108", os.loc, "obstacle '" + os.def.name + "': " + problem);
+      return std::nullopt;
+    }
+    if (!obstacle_names.emplace(os.def.name, spec.obstacles.size()).second) {
+      diags.add("E107", at(p + "/name"), "two obstacles are named '" + os.def.name + "'");
+      return std::nullopt;
+    }
+    return os;
+  }
+
+  void world(const JsonNode& w) {
+    r.check_keys(w, "/world", {"step", "ground_friction", "obstacles", "doc"}, "'world'");
+    if (auto step = number(w, "/world", "step", Range::Positive)) spec.world.step = *step;
+    if (auto f = number(w, "/world", "ground_friction", Range::NonNegative)) {
+      spec.world.ground_friction = *f;
+    }
+    if (auto obs = list_member(w, "/world", "obstacles", "'obstacles'")) {
+      for (size_t i = 0; i < obs->size(); ++i) {
+        if (auto os = obstacle((*obs)[i], i)) spec.obstacles.push_back(std::move(*os));
       }
-      if (j.contains("start")) rs.def.start = r.pose(j["start"], p + "/start");
-      rs.def.colour = j.value("colour", j.value("color", rs.def.colour));
-      if (j.contains("sensors")) read_sensors(r, j["sensors"], p + "/sensors", rs.def);
-      rs.diagram_loc = doc->loc(p + "/diagram");
-      std::string diagram = r.string(j, p, "diagram");
-      if (!diagram.empty()) {
-        auto full = (dir / diagram).lexically_normal();
-        std::error_code ec;
-        if (!std::filesystem::is_regular_file(full, ec)) {
-          diags.add("E103", rs.diagram_loc,
-                    "robot '" + rs.def.name + "': diagram '" + diagram + "' does not exist",
-                    "paths are relative to the scenario file (" + full.string() + ")", rs.def.name);
-        }
-        rs.diagram = full.string();
-      }
-      if (auto params = j.find("params");
-          params != j.end() && r.object(*params, p + "/params", "'params'")) {
-        rs.params_loc = doc->loc(p + "/params");
-        for (const auto& [k, v] : params->items()) {
-          if (auto value = value_from_json(v)) rs.params[k] = *value;
-        }
-      }
-      std::string problem = validate(rs.def);
-      if (!problem.empty()) {
-        diags.add("E104", rs.loc, "robot '" + rs.def.name + "': " + problem, {}, rs.def.name);
-        continue;
-      }
-      if (!robot_names.emplace(rs.def.name, spec.robots.size()).second) {
-        diags.add("E107", doc->loc(p + "/name"), "two robots are named '" + rs.def.name + "'");
-        continue;
-      }
-      spec.robots.push_back(std::move(rs));
     }
   }
-  if (spec.robots.empty() && !diags.has_errors()) {
-    diags.add("E008", doc->loc(""), "a scenario needs at least one robot in \"robots\"");
+
+  // The robot's diagram, relative to the scenario file (E103 when there is none).
+  void robot_diagram(const JsonNode& j, const std::string& p, RobotSpec& rs) {
+    rs.diagram_loc = at(p + "/diagram");
+    std::string diagram = r.string(j, p, "diagram");
+    if (diagram.empty()) return;
+    auto full = (std::filesystem::path(spec.file).parent_path() / diagram).lexically_normal();
+    std::error_code ec;
+    if (!std::filesystem::is_regular_file(full, ec)) {
+      diags.add("E103", rs.diagram_loc,
+                "robot '" + rs.def.name + "': diagram '" + diagram + "' does not exist",
+                "paths are relative to the scenario file (" + full.string() + ")", rs.def.name);
+    }
+    rs.diagram = full.string();
+  }
+
+  // Robot i, or nullopt when it is not kept (reported).
+  std::optional<RobotSpec> robot(const JsonNode& j, size_t i) {
+    std::string p = "/robots/" + std::to_string(i);
+    if (!object(j, p, "a robot")) return std::nullopt;
+    r.check_keys(
+        j, p, {"name", "model", "start", "colour", "color", "diagram", "params", "sensors", "doc"},
+        "a robot");
+    RobotSpec rs;
+    rs.loc = at(p);
+    rs.def.name = r.string(j, p, "name");
+    if (rs.def.name.empty() || !is_valid_id(rs.def.name)) {
+      diags.add("E013", at(j.find("name") ? p + "/name" : p),
+                "robot " + std::to_string(i + 1) + " needs a name made of letters, digits and _");
+      return std::nullopt;
+    }
+    rs.model = r.string(j, p, "model", "pioneer3dx");
+    if (rs.model != "pioneer3dx") {
+      diags.add("E100", at(p + "/model"), "unknown robot model '" + rs.model + "'",
+                did_you_mean(rs.model, {"pioneer3dx"}, "one of"), rs.def.name);
+      return std::nullopt;
+    }
+    if (auto start = j.find("start")) rs.def.start = pose(*start, p + "/start");
+    rs.def.colour = r.string(j, p, "colour", r.string(j, p, "color", rs.def.colour));
+    if (auto s = j.find("sensors")) sensors(*s, p + "/sensors", rs.def);
+    robot_diagram(j, p, rs);
+    if (auto params = object_member(j, p, "params", "'params'")) {
+      rs.params_loc = at(p + "/params");
+      for (size_t k = 0; k < params->size(); ++k) {
+        const JsonNode v = (*params)[k];
+        if (auto value = value_from_json(v.to_json())) rs.params[std::string(v.key())] = *value;
+      }
+    }
+    std::string problem = validate(rs.def);
+    if (!problem.empty()) {
+      diags.add("E104", rs.loc, "robot '" + rs.def.name + "': " + problem, {}, rs.def.name);
+      return std::nullopt;
+    }
+    if (!robot_names.emplace(rs.def.name, spec.robots.size()).second) {
+      diags.add("E107", at(p + "/name"), "two robots are named '" + rs.def.name + "'");
+      return std::nullopt;
+    }
+    return rs;
   }
 
   // Placement: build the world once to compare real footprints.
-  if (!diags.has_errors()) {
+  void placement() {
     World world(spec.world);
     std::vector<ObstacleId> ids;
     for (const auto& o : spec.obstacles) ids.push_back(world.add_obstacle(o.def));
@@ -358,123 +337,169 @@ std::optional<ScenarioSpec> load_scenario_file(const std::string& path, Diagnost
     }
   }
 
-  if (auto op = root.find("operator");
-      op != root.end() && r.object(*op, "/operator", "'operator'")) {
-    r.keys(*op, "/operator", {"robot", "timeline", "doc"}, "'operator'");
-    spec.operator_robot = r.string(*op, "/operator", "robot");
-    if (!spec.operator_robot.empty() && !robot_names.count(spec.operator_robot)) {
-      std::vector<std::string> names;
-      for (const auto& [n, i] : robot_names) names.push_back(n);
-      diags.add(
-          "E106", doc->loc("/operator/robot"),
-          "the operator drives '" + spec.operator_robot + "', which is not a robot of the scenario",
-          did_you_mean(spec.operator_robot, names, "one of"));
-    }
-    if (auto tl = op->find("timeline");
-        tl != op->end() && r.array(*tl, "/operator/timeline", "'timeline'")) {
-      for (size_t i = 0; i < tl->size(); ++i) {
-        const json& e = (*tl)[i];
-        std::string p = "/operator/timeline/" + std::to_string(i);
-        if (!r.object(e, p, "a timeline step")) continue;
-        r.keys(e, p, {"at", "axes", "buttons", "doc"}, "a timeline step");
-        OperatorStep step;
-        step.at = r.seconds(e, p, "at", 0, false);
-        if (auto axes = e.find("axes"); axes != e.end() && r.object(*axes, p + "/axes", "'axes'")) {
-          for (const auto& [k, v] : axes->items()) {
-            if (!v.is_number() || std::fabs(v.get<double>()) > 1.0) {
-              diags.add("E104", doc->loc(p + "/axes/" + json_pointer_escape(k)),
-                        "axis '" + k + "' must be a number in [-1, 1]");
-              continue;
-            }
-            step.axes[k] = v.get<double>();
-          }
-        }
-        if (auto buttons = e.find("buttons");
-            buttons != e.end() && r.object(*buttons, p + "/buttons", "'buttons'")) {
-          for (const auto& [k, v] : buttons->items()) {
-            if (!v.is_boolean()) {
-              diags.add("E008", doc->loc(p + "/buttons/" + json_pointer_escape(k)),
-                        "button '" + k + "' must be true or false");
-              continue;
-            }
-            step.buttons[k] = v.get<bool>();
-          }
-        }
-        spec.operator_timeline.push_back(std::move(step));
-      }
-      std::stable_sort(spec.operator_timeline.begin(), spec.operator_timeline.end(),
-                       [](const OperatorStep& a, const OperatorStep& b) { return a.at < b.at; });
-    }
-  }
-
-  if (auto events = root.find("events");
-      events != root.end() && r.array(*events, "/events", "'events'")) {
-    std::vector<std::string> kinds;
-    for (const auto& e : kEvents) kinds.emplace_back(e.name);
-    for (size_t i = 0; i < events->size(); ++i) {
-      const json& e = (*events)[i];
-      std::string p = "/events/" + std::to_string(i);
-      if (!r.object(e, p, "an event")) continue;
-      r.keys(e, p, {"at", "do", "robot", "obstacle", "pose", "doc"}, "an event");
-      ScenarioEvent ev;
-      ev.loc = doc->loc(p);
-      ev.at = r.seconds(e, p, "at", 0, false);
-      std::string what = r.string(e, p, "do");
-      const EventName* found = nullptr;
-      for (const auto& k : kEvents) {
-        if (what == k.name) found = &k;
-      }
-      if (!found) {
-        diags.add("E105", doc->loc(e.contains("do") ? p + "/do" : p),
-                  "unknown event '" + what + "'", did_you_mean(what, kinds, "one of"));
-        continue;
-      }
-      ev.kind = found->kind;
-      const char* key = found->robot ? "robot" : "obstacle";
-      ev.target = r.string(e, p, key);
-      const auto& names = found->robot ? robot_names : obstacle_names;
-      if (!names.count(ev.target)) {
-        std::vector<std::string> list;
-        for (const auto& [n, k] : names) list.push_back(n);
-        diags.add("E106", doc->loc(e.contains(key) ? p + "/" + key : p),
-                  std::string("event '") + what + "' names " + key + " '" + ev.target +
-                      "', which the scenario does not have",
-                  did_you_mean(ev.target, list, "one of"));
-        continue;
-      }
-      if (ev.kind == EventKind::MoveObstacle) {
-        if (!e.contains("pose")) {
-          diags.add("E008", ev.loc, "move_obstacle needs a \"pose\"");
+  std::optional<OperatorStep> timeline_step(const JsonNode& e, const std::string& p) {
+    if (!object(e, p, "a timeline step")) return std::nullopt;
+    r.check_keys(e, p, {"at", "axes", "buttons", "doc"}, "a timeline step");
+    OperatorStep step;
+    step.at = seconds(e, p, "at", 0, false);
+    if (auto axes = object_member(e, p, "axes", "'axes'")) {
+      for (size_t k = 0; k < axes->size(); ++k) {
+        const JsonNode v = (*axes)[k];
+        const std::string name(v.key());
+        if (!v.is_number() || std::fabs(v.number()) > 1.0) {
+          diags.add("E104", at(p + "/axes/" + json_pointer_escape(name)),
+                    "axis '" + name + "' must be a number in [-1, 1]");
           continue;
         }
-        ev.pose = r.pose(e["pose"], p + "/pose");
+        step.axes[name] = v.number();
       }
-      spec.events.push_back(std::move(ev));
     }
-    std::stable_sort(spec.events.begin(), spec.events.end(),
-                     [](const ScenarioEvent& a, const ScenarioEvent& b) { return a.at < b.at; });
+    if (auto buttons = object_member(e, p, "buttons", "'buttons'")) {
+      for (size_t k = 0; k < buttons->size(); ++k) {
+        const JsonNode v = (*buttons)[k];
+        const std::string name(v.key());
+        if (!JsonReader::is(v, JsonKind::Boolean)) {
+          diags.add("E008", at(p + "/buttons/" + json_pointer_escape(name)),
+                    "button '" + name + "' must be true or false");
+          continue;
+        }
+        step.buttons[name] = v.boolean();
+      }
+    }
+    return step;
   }
 
-  if (auto ex = root.find("expect"); ex != root.end() && r.object(*ex, "/expect", "'expect'")) {
-    r.keys(*ex, "/expect",
-           {"max_collisions", "min_clearance", "max_formation_error", "max_formation_rms",
-            "formations_seen", "steady_after", "settle_after_switch", "doc", "filter_improves",
-            "switches"},
-           "'expect'");
-    spec.expect.raw = *ex;
-    if (ex->contains("max_collisions") && (*ex)["max_collisions"].is_number_integer()) {
-      spec.expect.max_collisions = (*ex)["max_collisions"].get<int>();
+  void operator_timeline(const JsonNode& op) {
+    r.check_keys(op, "/operator", {"robot", "timeline", "doc"}, "'operator'");
+    spec.operator_robot = r.string(op, "/operator", "robot");
+    if (!spec.operator_robot.empty() && !robot_names.count(spec.operator_robot)) {
+      diags.add(
+          "E106", at("/operator/robot"),
+          "the operator drives '" + spec.operator_robot + "', which is not a robot of the scenario",
+          did_you_mean(spec.operator_robot, names_of(robot_names), "one of"));
     }
-    spec.expect.min_clearance = r.number(*ex, "/expect", "min_clearance", false, true);
-    spec.expect.max_formation_error = r.number(*ex, "/expect", "max_formation_error", true);
-    spec.expect.max_formation_rms = r.number(*ex, "/expect", "max_formation_rms", true);
-    spec.expect.steady_after = r.number(*ex, "/expect", "steady_after", false, true).value_or(0);
-    if (auto f = ex->find("formations_seen"); f != ex->end() && f->is_array()) {
-      for (const auto& name : *f) {
-        if (name.is_string()) spec.expect.formations_seen.push_back(name.get<std::string>());
+    auto tl = list_member(op, "/operator", "timeline", "'timeline'");
+    if (!tl) return;
+    for (size_t i = 0; i < tl->size(); ++i) {
+      auto step = timeline_step((*tl)[i], "/operator/timeline/" + std::to_string(i));
+      if (step) spec.operator_timeline.push_back(std::move(*step));
+    }
+    std::stable_sort(spec.operator_timeline.begin(), spec.operator_timeline.end(),
+                     [](const OperatorStep& a, const OperatorStep& b) { return a.at < b.at; });
+  }
+
+  // Event i, or nullopt when it is not kept (reported).
+  std::optional<ScenarioEvent> event(const JsonNode& e, size_t i) {
+    std::string p = "/events/" + std::to_string(i);
+    if (!object(e, p, "an event")) return std::nullopt;
+    r.check_keys(e, p, {"at", "do", "robot", "obstacle", "pose", "doc"}, "an event");
+    ScenarioEvent ev;
+    ev.loc = at(p);
+    ev.at = seconds(e, p, "at", 0, false);
+    std::string what = r.string(e, p, "do");
+    const EventName* found = nullptr;
+    for (const auto& k : kEvents) {
+      if (what == k.name) found = &k;
+    }
+    if (!found) {
+      std::vector<std::string> kinds;
+      for (const auto& k : kEvents) kinds.emplace_back(k.name);
+      diags.add("E105", at(e.find("do") ? p + "/do" : p), "unknown event '" + what + "'",
+                did_you_mean(what, kinds, "one of"));
+      return std::nullopt;
+    }
+    ev.kind = found->kind;
+    const char* key = found->robot ? "robot" : "obstacle";
+    ev.target = r.string(e, p, key);
+    const auto& names = found->robot ? robot_names : obstacle_names;
+    if (!names.count(ev.target)) {
+      diags.add("E106", at(e.find(key) ? p + "/" + key : p),
+                std::string("event '") + what + "' names " + key + " '" + ev.target +
+                    "', which the scenario does not have",
+                did_you_mean(ev.target, names_of(names), "one of"));
+      return std::nullopt;
+    }
+    if (ev.kind == EventKind::MoveObstacle) {
+      auto pose_node = e.find("pose");
+      if (!pose_node) {
+        diags.add("E008", ev.loc, "move_obstacle needs a \"pose\"");
+        return std::nullopt;
+      }
+      ev.pose = pose(*pose_node, p + "/pose");
+    }
+    return ev;
+  }
+
+  void expectations(const JsonNode& ex) {
+    r.check_keys(ex, "/expect",
+                 {"max_collisions", "min_clearance", "max_formation_error", "max_formation_rms",
+                  "formations_seen", "steady_after", "settle_after_switch", "doc",
+                  "filter_improves", "switches"},
+                 "'expect'");
+    spec.expect.raw = ex.to_json();
+    if (auto m = ex.find("max_collisions"); m && m->type() == json::value_t::number_integer) {
+      spec.expect.max_collisions = m->to_json().get<int>();
+    }
+    spec.expect.min_clearance = number(ex, "/expect", "min_clearance", Range::NonNegative);
+    spec.expect.max_formation_error = number(ex, "/expect", "max_formation_error", Range::Positive);
+    spec.expect.max_formation_rms = number(ex, "/expect", "max_formation_rms", Range::Positive);
+    spec.expect.steady_after =
+        number(ex, "/expect", "steady_after", Range::NonNegative).value_or(0);
+    if (auto f = ex.find("formations_seen"); f && f->is_array()) {
+      for (size_t i = 0; i < f->size(); ++i) {
+        const JsonNode name = (*f)[i];
+        if (name.is_string()) spec.expect.formations_seen.emplace_back(name.string());
       }
     }
   }
+
+  void read(const JsonNode& root) {
+    r.check_keys(root, "",
+                 {"format", "name", "doc", "duration", "seed", "control_period", "world", "robots",
+                  "operator", "events", "expect"},
+                 "a scenario");
+    header(root);
+    if (auto w = object_member(root, "", "world", "'world'")) world(*w);
+    if (auto robots = list_member(root, "", "robots", "'robots'")) {
+      for (size_t i = 0; i < robots->size(); ++i) {
+        if (auto rs = robot((*robots)[i], i)) spec.robots.push_back(std::move(*rs));
+      }
+    }
+    if (spec.robots.empty() && !diags.has_errors()) {
+      diags.add("E008", at(""), "a scenario needs at least one robot in \"robots\"");
+    }
+    if (!diags.has_errors()) placement();
+    if (auto op = object_member(root, "", "operator", "'operator'")) operator_timeline(*op);
+    if (auto events = list_member(root, "", "events", "'events'")) {
+      for (size_t i = 0; i < events->size(); ++i) {
+        if (auto ev = event((*events)[i], i)) spec.events.push_back(std::move(*ev));
+      }
+      std::stable_sort(spec.events.begin(), spec.events.end(),
+                       [](const ScenarioEvent& a, const ScenarioEvent& b) { return a.at < b.at; });
+    }
+    if (auto ex = object_member(root, "", "expect", "'expect'")) expectations(*ex);
+  }
+};
+
+}  // namespace
+
+const char* to_string(EventKind kind) {
+  for (const auto& e : kEvents) {
+    if (e.kind == kind) return e.name;
+  }
+  return "?";
+}
+
+std::optional<ScenarioSpec> load_scenario_file(const std::string& path, Diagnostics& diags) {
+  // Read through the position index, as diagrams are: no nlohmann tree is needed.
+  auto doc = read_json_file(path, diags, {}, JsonTree::Skip);
+  if (!doc) return std::nullopt;
+  const JsonNode root = doc->node();
+  ScenarioSpec spec;
+  ScenarioReader reader{*doc, diags, spec};
+  if (!reader.object(root, "", "a scenario")) return std::nullopt;
+  spec.file = path;
+  reader.read(root);
   return spec;
 }
 

@@ -29,8 +29,12 @@ std::string ParamInfo::range_str() const {
          bound_str(max) + (max_exclusive || std::isinf(max) ? ")" : "]");
 }
 
-int BlockInfo::input_index(std::string_view name) const { return index_of(inputs, name); }
-int BlockInfo::output_index(std::string_view name) const { return index_of(outputs, name); }
+int BlockInfo::input_index(std::string_view name) const {
+  return index_of(inputs, name);
+}
+int BlockInfo::output_index(std::string_view name) const {
+  return index_of(outputs, name);
+}
 int BlockInfo::param_index(std::string_view name) const {
   for (size_t i = 0; i < params.size(); ++i) {
     if (params[i].name == name) return static_cast<int>(i);
@@ -47,8 +51,15 @@ void BlockRegistry::add(BlockInfo info) {
     throw std::logic_error("block " + info.type + " has no behaviour");
   }
   // Every block can fail; the fault arrives on `error`, wired or not (VPL's fault output).
-  if (!info.is_layout_only && info.output_index("error") < 0) {
-    info.output("error", Type::fault(), "faults raised by this block (invalid maths, refused commands)");
+  const bool has_fault = std::any_of(info.outputs.begin(), info.outputs.end(),
+                                     [](const PortInfo& p) { return p.is_fault; });
+  if (!info.is_layout_only && !has_fault) {
+    if (info.output_index("error") >= 0) {
+      throw std::logic_error("block " + info.type + " declares 'error', the name of its faults");
+    }
+    info.output("error", Type::fault(),
+                "faults raised by this block (invalid maths, refused commands)");
+    info.outputs.back().is_fault = true;
   }
   if (info.family.empty()) info.family = info.type.substr(0, info.type.find('.'));
   auto at = std::lower_bound(blocks_.begin(), blocks_.end(), info.type,

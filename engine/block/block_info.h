@@ -28,6 +28,21 @@ struct PortInfo {
   /// An optional input may stay unwired; the block checks FireContext::connected().
   /// An unwired required input means the block can never fire (warning W026).
   bool optional = false;
+  /// The output `error` that the registry adds to every block, last: the block's faults
+  /// arrive on it when it is wired (FireContext::fault).
+  bool is_fault = false;
+};
+
+/// What the engine does with a block beyond firing it.
+enum class BlockRole : unsigned char {
+  Ordinary,
+  /// Sends what arrives to the diagram output its first parameter names (flow.notify,
+  /// flow.reply): the compiler wires it there.
+  Notify,
+  Reply,
+  /// The engine's own boundary blocks (a diagram's inputs and outputs), in no library: not
+  /// the user's blocks, so never warned about as unreachable or never completing.
+  Boundary,
 };
 
 struct ParamInfo {
@@ -164,6 +179,10 @@ class BlockInfo {
     ports = f;
     return *this;
   }
+  BlockInfo& role(BlockRole r) {
+    block_role = r;
+    return *this;
+  }
   /// Layout only (Comment): never compiled into the schedule.
   BlockInfo& layout_only() {
     is_layout_only = true;
@@ -191,6 +210,12 @@ class BlockInfo {
   NumberKernel kernel = nullptr;
   ExplainFn explain = nullptr;
   bool is_layout_only = false;
+  BlockRole block_role = BlockRole::Ordinary;
+
+  /// Whether the compiler wires the block's output to a diagram output (Notify, Reply).
+  bool sends_to_diagram_output() const {
+    return block_role == BlockRole::Notify || block_role == BlockRole::Reply;
+  }
 
   /// The fire function of every on_number block.
   static void fire_number_kernel(FireContext& c);

@@ -8,8 +8,8 @@
 #include <unordered_map>
 
 #include "engine/block/fire_context.h"
-#include "engine/load/loader.h"
 #include "engine/block/setup_context.h"
+#include "engine/load/loader.h"
 
 namespace formica {
 
@@ -20,6 +20,7 @@ namespace {
 const BlockInfo& root_input_info() {
   static const BlockInfo info = [] {
     BlockInfo b("formica.input", "A message arriving at an input of the root diagram");
+    b.role(BlockRole::Boundary);
     b.output("out", Type::any());
     b.on_event([](FireContext& c, const Value& payload, uint64_t) { c.emit(0, payload); });
     return b;
@@ -30,6 +31,7 @@ const BlockInfo& root_input_info() {
 const BlockInfo& root_output_info() {
   static const BlockInfo info = [] {
     BlockInfo b("formica.output", "A message leaving through an output of the root diagram");
+    b.role(BlockRole::Boundary);
     b.input("in", Type::any());
     b.on_fire([](FireContext& c) { c.forward_output(c.in(0)); });
     return b;
@@ -42,6 +44,7 @@ const BlockInfo& root_output_info() {
 const BlockInfo& alias_info() {
   static const BlockInfo info = [] {
     BlockInfo b("formica.alias", "A sub-diagram boundary that widens int to number");
+    b.role(BlockRole::Boundary);
     b.input("in", Type::any());
     b.output("out", Type::any());
     b.on_fire([](FireContext& c) { c.emit(0, widen(c.in(0), c.config<Type>())); });
@@ -62,10 +65,24 @@ std::string wire_text(const WireSpec& w) {
   return w.from.block + "." + w.from.port + " -> " + w.to.block + "." + w.to.port;
 }
 
+// For did-you-mean in messages only.
+std::vector<std::string> port_names(const std::vector<PortInfo>& ports) {
+  std::vector<std::string> names;
+  for (const auto& p : ports) names.push_back(p.name);
+  return names;
+}
+std::vector<std::string> interface_names(const std::map<std::string, int>& ports) {
+  std::vector<std::string> names;
+  for (const auto& [k, v] : ports) names.push_back(k);
+  return names;
+}
+
 }  // namespace
 
 struct CompileNode {
-  enum class Role { Block, RootInput, RootOutput, Alias };
+  /// A block of a diagram, or a declared input or output of the root diagram or of a
+  /// sub-diagram (an alias: removed once typed, unless it must widen what passes).
+  enum class Role { Block, RootInput, RootOutput, SubInput, SubOutput };
   struct Source {
     int node = -1;
     int port = -1;
@@ -98,12 +115,55 @@ struct CompileNode {
   bool setup_done = false;
 
   bool is_source() const { return info && info->event; }
+  bool is_alias() const { return role == Role::SubInput || role == Role::SubOutput; }
 };
 
 struct Level {
   std::string prefix;
   uint32_t var_base = 0;
   std::vector<std::pair<std::string, Type>> vars;
+};
+
+// A diagram's inputs and outputs as nodes: those of the diagram being flattened, or of a
+// sub-diagram block in it.
+struct DiagramInterface {
+  std::map<std::string, int> inputs;   // name -> boundary node
+  std::map<std::string, int> outputs;  // name -> boundary node
+};
+
+// What a block id of a diagram stands for while its wires are resolved.
+struct LocalBlock {
+  int node = -1;  // a plain block
+  bool is_sub = false;
+  bool failed = false;  // not made (unknown type, recursion): reported, and so are its wires
+  DiagramInterface sub;
+};
+
+// One diagram being flattened: the root, or one use of a sub-diagram.
+struct FlattenScope {
+  const DiagramSpec& spec;
+  const std::string& prefix;  // of its paths: "" for the root, "nav/" in block nav
+  const std::vector<Value>& param_values;
+  bool root = false;
+  int level = 0;
+  std::vector<bool> used;  // per declared parameter: referenced by a block
+  DiagramInterface own;
+  // Keyed by views of the spec's ids, which outlive the scope; only looked up, never
+  // walked, so its order cannot reach the schedule.
+  std::unordered_map<std::string_view, LocalBlock> local;
+  std::vector<std::pair<int, std::string>> notifies;  // node, output name
+
+  std::vector<std::string> block_ids() const {
+    std::vector<std::string> names;
+    for (const auto& b : spec.blocks) names.push_back(b.id);
+    return names;
+  }
+};
+
+// A port of a node; node -1 for none.
+struct PortRef {
+  int node = -1;
+  int port = -1;
 };
 
 class Compiler {
@@ -119,19 +179,29 @@ class Compiler {
   CompileNode& node(int i) { return nodes_[i]; }
 
  private:
-  struct SubInterface {
-    std::map<std::string, int> inputs;   // name -> alias node
-    std::map<std::string, int> outputs;  // name -> alias node
-  };
-  struct LocalBlock {
-    int node = -1;  // a plain block
-    bool is_sub = false;
-    bool failed = false;  // not made (unknown type, recursion): reported, and so are its wires
-    SubInterface sub;
-  };
-
-  void flatten(const DiagramSpec& spec, const std::string& prefix,
-               const std::vector<Value>& param_values, bool root, std::vector<std::string>& stack);
+  // Flattening: a diagram's nodes, and those of its sub-diagrams, with their wires. Returns
+  // the diagram's interface.
+  DiagramInterface flatten(const DiagramSpec& spec, const std::string& prefix,
+                           const std::vector<Value>& param_values, bool root,
+                           std::vector<std::string>& stack);
+  int add_level(const DiagramSpec& spec, const std::string& prefix);
+  void add_interface(FlattenScope& scope);
+  int add_boundary(const FlattenScope& scope, const DeclSpec& d, bool input);
+  LocalBlock add_block(FlattenScope& scope, const BlockSpec& b, std::vector<std::string>& stack);
+  LocalBlock add_sub_diagram(FlattenScope& scope, const BlockSpec& b,
+                             std::vector<std::string>& stack);
+  void report_unknown_type(const BlockSpec& b, const std::string& path);
+  std::vector<Value> sub_param_values(FlattenScope& scope, const BlockSpec& b,
+                                      const DiagramSpec& sub);
+  int add_block_node(FlattenScope& scope, const BlockSpec& b, const BlockInfo& info);
+  bool set_block_params(FlattenScope& scope, const BlockSpec& b, CompileNode& n);
+  void connect_notifies(const FlattenScope& scope);
+  struct WireEnd;
+  static const WireEnd kFromEnd;
+  static const WireEnd kToEnd;
+  PortRef resolve_end(const FlattenScope& scope, const WireSpec& w, const WireEnd& end);
+  void add_wire(const FlattenScope& scope, const WireSpec& w);
+  void report_unused_params(const FlattenScope& scope);
   std::optional<Value> resolve_param(const ParamSpec& p, const DiagramSpec& spec,
                                      const std::vector<Value>& param_values,
                                      std::vector<bool>& used, const std::string& block_path);
@@ -203,7 +273,7 @@ void PortsContext::add_output(std::string name, Type t, std::string doc) {
   }
   // Dynamic outputs go before the implicit `error`, so `error` stays last.
   auto at = node_.outputs.end();
-  if (!node_.outputs.empty() && node_.outputs.back().name == "error") --at;
+  if (!node_.outputs.empty() && node_.outputs.back().is_fault) --at;
   node_.outputs.insert(at, {std::move(name), std::move(t), std::move(doc), false, false});
 }
 void PortsContext::error(std::string_view code, std::string message, std::string hint,
@@ -390,380 +460,346 @@ void Compiler::connect(int from_node, int from_port, int to_node, int to_port, c
   slot = {from_node, from_port, loc, wire, std::move(implicit_wire)};
 }
 
-void Compiler::flatten(const DiagramSpec& spec, const std::string& prefix,
-                       const std::vector<Value>& param_values, bool root,
-                       std::vector<std::string>& stack) {
-  int level_index = static_cast<int>(levels_.size());
-  {
-    Level level{prefix, var_count_, {}};
-    for (const auto& v : spec.variables) {
-      level.vars.emplace_back(v.name, v.type);
-      variables_.push_back({prefix + v.name, v.type, v.value});
+int Compiler::add_level(const DiagramSpec& spec, const std::string& prefix) {
+  const int index = static_cast<int>(levels_.size());
+  Level level{prefix, var_count_, {}};
+  for (const auto& v : spec.variables) {
+    level.vars.emplace_back(v.name, v.type);
+    variables_.push_back({prefix + v.name, v.type, v.value});
+  }
+  var_count_ += static_cast<uint32_t>(spec.variables.size());
+  levels_.push_back(std::move(level));
+  return index;
+}
+
+// A declared input or output of the diagram: a root boundary block, or an alias that
+// eliminate_aliases removes again.
+int Compiler::add_boundary(const FlattenScope& scope, const DeclSpec& d, bool input) {
+  CompileNode n;
+  if (input) {
+    n.role = scope.root ? CompileNode::Role::RootInput : CompileNode::Role::SubInput;
+    n.info = scope.root ? &root_input_info() : &alias_info();
+  } else {
+    n.role = scope.root ? CompileNode::Role::RootOutput : CompileNode::Role::SubOutput;
+    n.info = scope.root ? &root_output_info() : &alias_info();
+  }
+  n.path = scope.prefix + (input ? kInputsId : kOutputsId) + "." + d.name;
+  n.loc = d.loc;
+  n.level = scope.level;
+  // A root input is a source: it has no input of its own; a root output forwards.
+  if (!input || !scope.root) n.inputs.push_back({"in", d.type, d.doc});
+  if (input || !scope.root) n.outputs.push_back({"out", d.type, d.doc});
+  n.in_from.resize(n.inputs.size());
+  return add_node(std::move(n));
+}
+
+void Compiler::add_interface(FlattenScope& scope) {
+  for (const auto& d : scope.spec.inputs) {
+    const int node = add_boundary(scope, d, true);
+    scope.own.inputs[d.name] = node;
+    if (scope.root) root_inputs_.emplace_back(d.name, node);
+  }
+  for (const auto& d : scope.spec.outputs) {
+    const int node = add_boundary(scope, d, false);
+    scope.own.outputs[d.name] = node;
+    if (scope.root) root_outputs_.emplace_back(d.name, node);
+  }
+}
+
+LocalBlock Compiler::add_block(FlattenScope& scope, const BlockSpec& b,
+                               std::vector<std::string>& stack) {
+  if (b.type.empty()) {
+    // The loader reports a missing type (E014); a spec made in code may not have.
+    if (!diags_.has_errors()) {
+      diags_.add("E014", b.loc, "block '" + b.id + "' has no type", {}, scope.prefix + b.id);
     }
-    var_count_ += static_cast<uint32_t>(spec.variables.size());
-    levels_.push_back(std::move(level));
+    return LocalBlock{.failed = true};
   }
-  std::vector<bool> used(spec.params.size(), false);
-  // Sub-diagrams add more, but most diagrams have none.
-  if (root) nodes_.reserve(spec.inputs.size() + spec.outputs.size() + spec.blocks.size());
+  const BlockInfo* info = registry_.find(b.type);
+  if (!info) return add_sub_diagram(scope, b, stack);
+  if (info->is_layout_only) return LocalBlock{};
+  const int index = add_block_node(scope, b, *info);
+  if (info->sends_to_diagram_output()) {
+    const Value& out = nodes_[index].params[0];
+    if (out.is_string()) scope.notifies.emplace_back(index, out.as_string());
+  }
+  return LocalBlock{.node = index};
+}
 
-  // The diagram's own interface.
-  std::map<std::string, int> inputs;
-  std::map<std::string, int> outputs;
-  for (const auto& d : spec.inputs) {
-    CompileNode n;
-    n.role = root ? CompileNode::Role::RootInput : CompileNode::Role::Alias;
-    n.info = root ? &root_input_info() : &alias_info();
-    n.path = prefix + kInputsId + "." + d.name;
-    n.loc = d.loc;
-    n.level = level_index;
-    if (!root) n.inputs.push_back({"in", d.type, d.doc});
-    n.outputs.push_back({"out", d.type, d.doc});
-    n.in_from.resize(n.inputs.size());
-    inputs[d.name] = add_node(std::move(n));
-    if (root) root_inputs_.emplace_back(d.name, inputs[d.name]);
+void Compiler::report_unknown_type(const BlockSpec& b, const std::string& path) {
+  auto names = registry_.names();
+  std::string hint = did_you_mean(b.type, names, "a block type");
+  if (closest_name(b.type, names).empty()) {
+    hint = "not a block type (see `formica blocks`) nor a diagram file beside this one";
   }
-  for (const auto& d : spec.outputs) {
-    CompileNode n;
-    n.role = root ? CompileNode::Role::RootOutput : CompileNode::Role::Alias;
-    n.info = root ? &root_output_info() : &alias_info();
-    n.path = prefix + kOutputsId + "." + d.name;
-    n.loc = d.loc;
-    n.level = level_index;
-    n.inputs.push_back({"in", d.type, d.doc});
-    if (!root) n.outputs.push_back({"out", d.type, d.doc});
-    n.in_from.resize(1);
-    outputs[d.name] = add_node(std::move(n));
-    if (root) root_outputs_.emplace_back(d.name, outputs[d.name]);
-  }
+  diags_.add("E010", b.type_loc, "unknown block type '" + b.type + "'", hint, path);
+}
 
-  // Keyed by views of the spec's ids, which outlive this call; only looked up, never walked,
-  // so its order cannot reach the schedule.
-  std::unordered_map<std::string_view, LocalBlock> local;
-  local.reserve(spec.blocks.size());
-  std::vector<std::pair<int, std::string>> notifies;  // node, output name
-  for (const auto& b : spec.blocks) {
-    std::string path = prefix + b.id;
-    if (b.type.empty()) {
-      // The loader reports a missing type (E014); a spec made in code may not have.
-      if (!diags_.has_errors()) {
-        diags_.add("E014", b.loc, "block '" + b.id + "' has no type", {}, path);
-      }
-      local[b.id] = LocalBlock{.failed = true};
+LocalBlock Compiler::add_sub_diagram(FlattenScope& scope, const BlockSpec& b,
+                                     std::vector<std::string>& stack) {
+  const std::string path = scope.prefix + b.id;
+  const std::string file = find_sub_file(b.type, scope.spec.file);
+  if (file.empty()) {
+    report_unknown_type(b, path);
+    return LocalBlock{.failed = true};
+  }
+  const std::string key = canonical_key(file);
+  if (std::find(stack.begin(), stack.end(), key) != stack.end()) {
+    std::string chain;
+    for (const auto& f : stack) chain += std::filesystem::path(f).filename().string() + " -> ";
+    diags_.add("E060", b.type_loc,
+               "diagram '" + b.type + "' uses itself: " + chain +
+                   std::filesystem::path(file).filename().string(),
+               "a diagram cannot contain itself; loop with flow.wait or a variable instead", path);
+    return LocalBlock{.failed = true};
+  }
+  const DiagramSpec* sub = load_sub(file);
+  if (!sub || stack.size() > 64) {
+    if (sub) diags_.add("E060", b.type_loc, "diagrams nested more than 64 deep", {}, path);
+    return LocalBlock{.failed = true};  // a failed load reported its own errors
+  }
+  const std::vector<Value> sub_values = sub_param_values(scope, b, *sub);
+  stack.push_back(key);
+  LocalBlock lb{.is_sub = true};
+  lb.sub = flatten(*sub, path + "/", sub_values, false, stack);
+  stack.pop_back();
+  return lb;
+}
+
+// A sub-diagram's parameters: declared defaults, overridden by the block's params.
+std::vector<Value> Compiler::sub_param_values(FlattenScope& scope, const BlockSpec& b,
+                                              const DiagramSpec& sub) {
+  const std::string path = scope.prefix + b.id;
+  std::vector<Value> values;
+  for (const auto& d : sub.params) values.push_back(d.value);
+  std::vector<std::string> declared;
+  for (const auto& d : sub.params) declared.push_back(d.name);
+  for (const auto& p : b.params) {
+    auto it = std::find(declared.begin(), declared.end(), p.name);
+    if (it == declared.end()) {
+      diags_.add("E030", p.loc, "diagram '" + b.type + "' has no parameter '" + p.name + "'",
+                 did_you_mean(p.name, declared, "one of its parameters"), path);
       continue;
     }
-    const BlockInfo* info = registry_.find(b.type);
-    if (info && info->is_layout_only) {
-      local[b.id] = LocalBlock{};
-      continue;
-    }
-    if (!info) {
-      std::string file = find_sub_file(b.type, spec.file);
-      if (file.empty()) {
-        auto names = registry_.names();
-        std::string hint = did_you_mean(b.type, names, "a block type");
-        if (closest_name(b.type, names).empty()) {
-          hint = "not a block type (see `formica blocks`) nor a diagram file beside this one";
-        }
-        diags_.add("E010", b.type_loc, "unknown block type '" + b.type + "'", hint, path);
-        local[b.id] = LocalBlock{.failed = true};
-        continue;
-      }
-      const std::string key = canonical_key(file);
-      if (std::find(stack.begin(), stack.end(), key) != stack.end()) {
-        std::string chain;
-        for (const auto& f : stack) chain += std::filesystem::path(f).filename().string() + " -> ";
-        diags_.add("E060", b.type_loc,
-                   "diagram '" + b.type + "' uses itself: " + chain +
-                       std::filesystem::path(file).filename().string(),
-                   "a diagram cannot contain itself; loop with flow.wait or a variable instead",
-                   path);
-        local[b.id] = LocalBlock{.failed = true};
-        continue;
-      }
-      const DiagramSpec* sub = load_sub(file);
-      if (!sub || stack.size() > 64) {
-        if (sub) diags_.add("E060", b.type_loc, "diagrams nested more than 64 deep", {}, path);
-        local[b.id] = LocalBlock{.failed = true};  // a failed load reported its own errors
-        continue;
-      }
-      // The sub-diagram's parameters: declared defaults, overridden by the block's params.
-      std::vector<Value> sub_values;
-      for (const auto& d : sub->params) sub_values.push_back(d.value);
-      std::vector<std::string> declared;
-      for (const auto& d : sub->params) declared.push_back(d.name);
-      for (const auto& p : b.params) {
-        auto it = std::find(declared.begin(), declared.end(), p.name);
-        if (it == declared.end()) {
-          diags_.add("E030", p.loc, "diagram '" + b.type + "' has no parameter '" + p.name + "'",
-                     did_you_mean(p.name, declared, "one of its parameters"), path);
-          continue;
-        }
-        auto v = resolve_param(p, spec, param_values, used, path);
-        if (!v) continue;
-        size_t k = static_cast<size_t>(it - declared.begin());
-        if (check_param_value(*v, sub->params[k].type, nullptr, p.name, b.id, path, p.loc)) {
-          sub_values[k] = *v;
-        }
-      }
-      size_t first = nodes_.size();
-      stack.push_back(key);
-      flatten(*sub, path + "/", sub_values, false, stack);
-      stack.pop_back();
-      LocalBlock lb;
-      lb.is_sub = true;
-      for (size_t i = first; i < nodes_.size(); ++i) {
-        const auto& n = nodes_[i];
-        if (n.role != CompileNode::Role::Alias || n.level == level_index) continue;
-        std::string in_prefix = path + "/" + kInputsId + ".";
-        std::string out_prefix = path + "/" + kOutputsId + ".";
-        if (n.path.rfind(in_prefix, 0) == 0)
-          lb.sub.inputs[n.path.substr(in_prefix.size())] = int(i);
-        if (n.path.rfind(out_prefix, 0) == 0) {
-          lb.sub.outputs[n.path.substr(out_prefix.size())] = int(i);
-        }
-      }
-      local[b.id] = std::move(lb);
-      continue;
-    }
-
-    CompileNode n;
-    n.info = info;
-    n.path = path;
-    n.type_name = b.type;
-    n.loc = b.loc;
-    n.level = level_index;
-    n.params.resize(info->params.size());
-    n.given.assign(info->params.size(), false);
-    n.param_locs.assign(info->params.size(), b.loc);
-    for (const auto& p : b.params) {
-      int k = info->param_index(p.name);
-      if (k < 0) {
-        std::vector<std::string> param_names;
-        for (const auto& q : info->params) param_names.push_back(q.name);
-        diags_.add("E030", p.loc, "block type " + info->type + " has no parameter '" + p.name + "'",
-                   param_names.empty() ? info->type + " takes no parameters"
-                                       : did_you_mean(p.name, param_names, "one of"),
-                   path);
-        continue;
-      }
-      auto v = resolve_param(p, spec, param_values, used, path);
-      n.param_locs[k] = p.loc;
-      if (!v) {
-        n.given[k] = true;  // reported; do not also report it missing
-        continue;
-      }
-      if (check_param_value(*v, info->params[k].type, &info->params[k], p.name, b.id, path,
-                            p.loc)) {
-        n.params[k] = *v;
-      }
-      n.given[k] = true;
-    }
-    bool params_ok = true;
-    for (size_t k = 0; k < info->params.size(); ++k) {
-      if (n.given[k]) {
-        if (n.params[k].is_nothing()) params_ok = false;
-        continue;
-      }
-      if (info->params[k].required()) {
-        diags_.add("E033", b.loc,
-                   "block '" + b.id + "' (" + info->type + ") needs parameter '" +
-                       info->params[k].name + "'",
-                   info->params[k].name + ": " + info->params[k].doc, path);
-        params_ok = false;
-      } else {
-        n.params[k] = info->params[k].default_value;
-      }
-    }
-    n.inputs = info->inputs;
-    n.outputs = info->outputs;
-    if (info->ports && params_ok) {
-      CompileNode& tmp = n;
-      PortsContext pc(*this, tmp);
-      info->ports(pc);
-    }
-    if (!params_ok) n.setup_failed = true;
-    n.in_from.resize(n.inputs.size());
-    int index = add_node(std::move(n));
-    local[b.id] = LocalBlock{index, false, {}};
-    if (std::string_view type = info->type; type == "flow.notify" || type == "flow.reply") {
-      const Value& out = nodes_[index].params[0];
-      if (out.is_string()) notifies.emplace_back(index, out.as_string());
+    auto v = resolve_param(p, scope.spec, scope.param_values, scope.used, path);
+    if (!v) continue;
+    size_t k = static_cast<size_t>(it - declared.begin());
+    if (check_param_value(*v, sub.params[k].type, nullptr, p.name, b.id, path, p.loc)) {
+      values[k] = *v;
     }
   }
+  return values;
+}
 
-  // flow.notify / flow.reply: feed the diagram's named output.
-  for (const auto& [index, name] : notifies) {
+int Compiler::add_block_node(FlattenScope& scope, const BlockSpec& b, const BlockInfo& info) {
+  CompileNode n;
+  n.info = &info;
+  n.path = scope.prefix + b.id;
+  n.type_name = b.type;
+  n.loc = b.loc;
+  n.level = scope.level;
+  const bool params_ok = set_block_params(scope, b, n);
+  n.inputs = info.inputs;
+  n.outputs = info.outputs;
+  if (info.ports && params_ok) {
+    PortsContext pc(*this, n);
+    info.ports(pc);
+  }
+  if (!params_ok) n.setup_failed = true;
+  n.in_from.resize(n.inputs.size());
+  return add_node(std::move(n));
+}
+
+// The block's parameters as given, resolved and checked, and the defaults of the others.
+// False when one is missing or invalid (reported).
+bool Compiler::set_block_params(FlattenScope& scope, const BlockSpec& b, CompileNode& n) {
+  const BlockInfo& info = *n.info;
+  n.params.resize(info.params.size());
+  n.given.assign(info.params.size(), false);
+  n.param_locs.assign(info.params.size(), b.loc);
+  for (const auto& p : b.params) {
+    int k = info.param_index(p.name);
+    if (k < 0) {
+      std::vector<std::string> param_names;
+      for (const auto& q : info.params) param_names.push_back(q.name);
+      diags_.add("E030", p.loc, "block type " + info.type + " has no parameter '" + p.name + "'",
+                 param_names.empty() ? info.type + " takes no parameters"
+                                     : did_you_mean(p.name, param_names, "one of"),
+                 n.path);
+      continue;
+    }
+    auto v = resolve_param(p, scope.spec, scope.param_values, scope.used, n.path);
+    n.param_locs[k] = p.loc;
+    n.given[k] = true;  // when it is not valid, reported; not also reported missing
+    if (v &&
+        check_param_value(*v, info.params[k].type, &info.params[k], p.name, b.id, n.path, p.loc)) {
+      n.params[k] = *v;
+    }
+  }
+  bool params_ok = true;
+  for (size_t k = 0; k < info.params.size(); ++k) {
+    if (n.given[k]) {
+      if (n.params[k].is_nothing()) params_ok = false;
+      continue;
+    }
+    if (info.params[k].required()) {
+      diags_.add(
+          "E033", b.loc,
+          "block '" + b.id + "' (" + info.type + ") needs parameter '" + info.params[k].name + "'",
+          info.params[k].name + ": " + info.params[k].doc, n.path);
+      params_ok = false;
+    } else {
+      n.params[k] = info.params[k].default_value;
+    }
+  }
+  return params_ok;
+}
+
+// flow.notify / flow.reply: feed the diagram's named output.
+void Compiler::connect_notifies(const FlattenScope& scope) {
+  const auto& outputs = scope.own.outputs;
+  for (const auto& [index, name] : scope.notifies) {
     auto it = outputs.find(name);
     if (it == outputs.end()) {
-      std::vector<std::string> names;
-      for (const auto& [k, v] : outputs) names.push_back(k);
       diags_.add("E061", nodes_[index].param_locs[0],
                  "'" + nodes_[index].path + "' sends to output '" + name +
                      "', which the diagram does not declare",
-                 names.empty() ? "declare it in the diagram's \"outputs\""
-                               : did_you_mean(name, names, "a declared output"),
+                 outputs.empty()
+                     ? "declare it in the diagram's \"outputs\""
+                     : did_you_mean(name, interface_names(outputs), "a declared output"),
                  nodes_[index].path);
       continue;
     }
     connect(index, 0, it->second, 0, nodes_[index].loc, nullptr,
             nodes_[index].path + " -> outputs." + name);
   }
+}
 
-  // For did-you-mean in messages only.
-  auto ids = [&] {
-    std::vector<std::string> names;
-    for (const auto& b : spec.blocks) names.push_back(b.id);
-    return names;
-  };
-  auto port_names = [](const std::vector<PortInfo>& ports) {
-    std::vector<std::string> names;
-    for (const auto& p : ports) names.push_back(p.name);
-    return names;
-  };
-  auto interface_names = [](const std::map<std::string, int>& m) {
-    std::vector<std::string> names;
-    for (const auto& [k, v] : m) names.push_back(k);
-    return names;
-  };
+// What differs between the two ends of a wire: the producing end names the diagram's
+// inputs or a block's output, the consuming end the diagram's outputs or a block's input.
+struct Compiler::WireEnd {
+  Endpoint WireSpec::*endpoint;
+  SourceRef WireSpec::*loc;
+  std::string_view own;    // the side of the diagram's interface this end may name
+  std::string_view other;  // and the side it may not
+  std::map<std::string, int> DiagramInterface::*interface_ports;  // of the diagram itself
+  std::map<std::string, int> DiagramInterface::*sub_ports;        // of a sub-diagram block
+  std::vector<PortInfo> CompileNode::*block_ports;
+  const char* code;       // a port that is not there, or on the wrong side
+  const char* interface;  // "input": "the diagram has no input 'x'"
+  const char* port;       // "output": "block 'b' has no output 'x'"
+  const char* verb;       // "start": "a wire cannot start at", "wire ... starts at"
+  const char* other_hint;
+};
 
-  for (const auto& w : spec.wires) {
-    // The producing end.
-    int from_node = -1;
-    int from_port = -1;
-    // Compared as views: their lengths first, not a strlen and a compare per wire end.
-    const std::string_view from_block = w.from.block;
-    const std::string_view to_block = w.to.block;
-    if (from_block == kInputsId) {
-      auto it = inputs.find(w.from.port);
-      if (it == inputs.end()) {
-        diags_.add("E061", w.from_loc, "the diagram has no input '" + w.from.port + "'",
-                   did_you_mean(w.from.port, interface_names(inputs), "a declared input"));
-      } else {
-        from_node = it->second;
-        from_port = 0;
-      }
-    } else if (from_block == kOutputsId) {
-      diags_.add("E022", w.from_loc, "a wire cannot start at the diagram's outputs",
-                 "wire into \"outputs.NAME\" instead");
-    } else if (auto it = local.find(w.from.block); it == local.end()) {
-      diags_.add("E020", w.from_loc,
-                 "wire " + wire_text(w) + " starts at unknown block '" + w.from.block + "'",
-                 did_you_mean(w.from.block, ids(), "a block id"));
-    } else if (it->second.failed) {
-      // The block's own error is reported.
-    } else if (it->second.is_sub) {
-      auto out = it->second.sub.outputs.find(w.from.port);
-      if (out == it->second.sub.outputs.end()) {
-        diags_.add("E022", w.from_loc,
-                   "sub-diagram '" + w.from.block + "' has no output '" + w.from.port + "'",
-                   did_you_mean(w.from.port, interface_names(it->second.sub.outputs), "one of"),
-                   prefix + w.from.block);
-      } else {
-        from_node = out->second;
-        from_port = 0;
-      }
-    } else if (it->second.node >= 0) {
-      const auto& n = nodes_[it->second.node];
-      int k = -1;
-      for (size_t i = 0; i < n.outputs.size(); ++i) {
-        if (n.outputs[i].name == w.from.port) k = static_cast<int>(i);
-      }
-      if (k < 0) {
-        diags_.add(
-            "E022", w.from_loc, "block '" + w.from.block + "' has no output '" + w.from.port + "'",
-            "outputs of " + n.info->type + " are: " +
-                [&] {
-                  std::string s;
-                  for (const auto& p : n.outputs) s += (s.empty() ? "" : ", ") + p.name;
-                  return s;
-                }() +
-                (closest_name(w.from.port, port_names(n.outputs)).empty()
-                     ? ""
-                     : " (did you mean '" + closest_name(w.from.port, port_names(n.outputs)) +
-                           "'?)"),
-            n.path);
-      } else {
-        from_node = it->second.node;
-        from_port = k;
-      }
-    } else {
-      diags_.add("E020", w.from_loc, "wire " + wire_text(w) + " starts at a comment", {},
-                 prefix + w.from.block);
-    }
+const Compiler::WireEnd Compiler::kFromEnd{.endpoint = &WireSpec::from,
+                                           .loc = &WireSpec::from_loc,
+                                           .own = kInputsId,
+                                           .other = kOutputsId,
+                                           .interface_ports = &DiagramInterface::inputs,
+                                           .sub_ports = &DiagramInterface::outputs,
+                                           .block_ports = &CompileNode::outputs,
+                                           .code = "E022",
+                                           .interface = "input",
+                                           .port = "output",
+                                           .verb = "start",
+                                           .other_hint = "wire into \"outputs.NAME\" instead"};
+const Compiler::WireEnd Compiler::kToEnd{.endpoint = &WireSpec::to,
+                                         .loc = &WireSpec::to_loc,
+                                         .own = kOutputsId,
+                                         .other = kInputsId,
+                                         .interface_ports = &DiagramInterface::outputs,
+                                         .sub_ports = &DiagramInterface::inputs,
+                                         .block_ports = &CompileNode::inputs,
+                                         .code = "E021",
+                                         .interface = "output",
+                                         .port = "input",
+                                         .verb = "end",
+                                         .other_hint = "wire from \"inputs.NAME\" instead"};
 
-    // The consuming end.
-    int to_node = -1;
-    int to_port = -1;
-    if (to_block == kOutputsId) {
-      auto it = outputs.find(w.to.port);
-      if (it == outputs.end()) {
-        diags_.add("E061", w.to_loc, "the diagram has no output '" + w.to.port + "'",
-                   did_you_mean(w.to.port, interface_names(outputs), "a declared output"));
-        // A misspelt output: the one it probably meant is not also "never driven".
-        std::string meant = closest_name(w.to.port, interface_names(outputs));
-        if (!meant.empty()) nodes_[outputs[meant]].broken_wire = true;
-      } else {
-        to_node = it->second;
-        to_port = 0;
-      }
-    } else if (to_block == kInputsId) {
-      diags_.add("E021", w.to_loc, "a wire cannot end at the diagram's inputs",
-                 "wire from \"inputs.NAME\" instead");
-    } else if (auto it = local.find(w.to.block); it == local.end()) {
-      diags_.add("E020", w.to_loc,
-                 "wire " + wire_text(w) + " ends at unknown block '" + w.to.block + "'",
-                 did_you_mean(w.to.block, ids(), "a block id"));
-    } else if (it->second.failed) {
-      // The block's own error is reported.
-    } else if (it->second.is_sub) {
-      auto in = it->second.sub.inputs.find(w.to.port);
-      if (in == it->second.sub.inputs.end()) {
-        diags_.add("E021", w.to_loc,
-                   "sub-diagram '" + w.to.block + "' has no input '" + w.to.port + "'",
-                   did_you_mean(w.to.port, interface_names(it->second.sub.inputs), "one of"),
-                   prefix + w.to.block);
-      } else {
-        to_node = in->second;
-        to_port = 0;
-      }
-    } else if (it->second.node >= 0) {
-      const auto& n = nodes_[it->second.node];
-      int k = -1;
-      for (size_t i = 0; i < n.inputs.size(); ++i) {
-        if (n.inputs[i].name == w.to.port) k = static_cast<int>(i);
-      }
-      if (k < 0) {
-        std::string list;
-        for (const auto& p : n.inputs) list += (list.empty() ? "" : ", ") + p.name;
-        std::string best = closest_name(w.to.port, port_names(n.inputs));
-        diags_.add("E021", w.to_loc, "block '" + w.to.block + "' has no input '" + w.to.port + "'",
-                   (list.empty() ? n.info->type + " has no inputs"
-                                 : "inputs of " + n.info->type + " are: " + list) +
-                       (best.empty() ? "" : " (did you mean '" + best + "'?)"),
-                   n.path);
-      } else {
-        to_node = it->second.node;
-        to_port = k;
-      }
-    } else {
-      diags_.add("E020", w.to_loc, "wire " + wire_text(w) + " ends at a comment", {},
-                 prefix + w.to.block);
-    }
-    if (from_node >= 0 && to_node >= 0) {
-      connect(from_node, from_port, to_node, to_port, w.to_loc, &w);
-      continue;
-    }
-    // The wire's error is reported: do not also warn that the input it feeds is unwired.
-    if (to_node < 0) {
-      auto it = local.find(w.to.block);
-      if (it != local.end() && it->second.node >= 0) to_node = it->second.node;
-    }
-    if (to_node >= 0) nodes_[to_node].broken_wire = true;
+// One end of a wire as a node's port, or {-1, -1} after reporting why it names none.
+PortRef Compiler::resolve_end(const FlattenScope& scope, const WireSpec& w, const WireEnd& end) {
+  const Endpoint& e = w.*end.endpoint;
+  const SourceRef& loc = w.*end.loc;
+  // Compared as views: their lengths first, not a strlen and a compare per wire end.
+  const std::string_view block = e.block;
+  if (block == end.own) {
+    const auto& ports = scope.own.*end.interface_ports;
+    if (auto it = ports.find(e.port); it != ports.end()) return {it->second, 0};
+    diags_.add(
+        "E061", loc, "the diagram has no " + std::string(end.interface) + " '" + e.port + "'",
+        did_you_mean(e.port, interface_names(ports), "a declared " + std::string(end.interface)));
+    // A misspelt port: the one it probably meant is not also "never driven".
+    std::string meant = closest_name(e.port, interface_names(ports));
+    if (!meant.empty()) nodes_[ports.at(meant)].broken_wire = true;
+    return {};
   }
+  if (block == end.other) {
+    diags_.add(
+        end.code, loc,
+        std::string("a wire cannot ") + end.verb + " at the diagram's " + std::string(end.other),
+        end.other_hint);
+    return {};
+  }
+  auto it = scope.local.find(block);
+  if (it == scope.local.end()) {
+    diags_.add("E020", loc,
+               "wire " + wire_text(w) + " " + end.verb + "s at unknown block '" + e.block + "'",
+               did_you_mean(e.block, scope.block_ids(), "a block id"));
+    return {};
+  }
+  const LocalBlock& local = it->second;
+  if (local.failed) return {};  // the block's own error is reported
+  if (local.is_sub) {
+    const auto& ports = local.sub.*end.sub_ports;
+    if (auto p = ports.find(e.port); p != ports.end()) return {p->second, 0};
+    diags_.add(end.code, loc,
+               "sub-diagram '" + e.block + "' has no " + end.port + " '" + e.port + "'",
+               did_you_mean(e.port, interface_names(ports), "one of"), scope.prefix + e.block);
+    return {};
+  }
+  if (local.node < 0) {
+    diags_.add("E020", loc, "wire " + wire_text(w) + " " + end.verb + "s at a comment", {},
+               scope.prefix + e.block);
+    return {};
+  }
+  const CompileNode& n = nodes_[local.node];
+  const auto& ports = n.*end.block_ports;
+  int k = -1;
+  for (size_t i = 0; i < ports.size(); ++i) {
+    if (ports[i].name == e.port) k = static_cast<int>(i);
+  }
+  if (k >= 0) return {local.node, k};
+  std::string list;
+  for (const auto& p : ports) list += (list.empty() ? "" : ", ") + p.name;
+  std::string best = closest_name(e.port, port_names(ports));
+  diags_.add(end.code, loc, "block '" + e.block + "' has no " + end.port + " '" + e.port + "'",
+             (list.empty() ? n.info->type + " has no " + end.port + "s"
+                           : std::string(end.port) + "s of " + n.info->type + " are: " + list) +
+                 (best.empty() ? "" : " (did you mean '" + best + "'?)"),
+             n.path);
+  return {};
+}
 
+void Compiler::add_wire(const FlattenScope& scope, const WireSpec& w) {
+  const PortRef from = resolve_end(scope, w, kFromEnd);
+  PortRef to = resolve_end(scope, w, kToEnd);
+  if (from.node >= 0 && to.node >= 0) {
+    connect(from.node, from.port, to.node, to.port, w.to_loc, &w);
+    return;
+  }
+  // The wire's error is reported: do not also warn that the input it feeds is unwired.
+  if (to.node < 0) {
+    auto it = scope.local.find(w.to.block);
+    if (it != scope.local.end() && it->second.node >= 0) to.node = it->second.node;
+  }
+  if (to.node >= 0) nodes_[to.node].broken_wire = true;
+}
+
+void Compiler::report_unused_params(const FlattenScope& scope) {
+  const DiagramSpec& spec = scope.spec;
   for (size_t i = 0; i < spec.params.size(); ++i) {
-    if (!used[i]) {
+    if (!scope.used[i]) {
       diags_.add(
           "W036", spec.params[i].loc,
           "parameter '" + spec.params[i].name + "' of diagram '" +
@@ -771,6 +807,25 @@ void Compiler::flatten(const DiagramSpec& spec, const std::string& prefix,
           "reference it as \"$" + spec.params[i].name + "\" in a block's params, or remove it");
     }
   }
+}
+
+DiagramInterface Compiler::flatten(const DiagramSpec& spec, const std::string& prefix,
+                                   const std::vector<Value>& param_values, bool root,
+                                   std::vector<std::string>& stack) {
+  FlattenScope scope{spec, prefix, param_values, root, add_level(spec, prefix)};
+  scope.used.assign(spec.params.size(), false);
+  // Sub-diagrams add more, but most diagrams have none.
+  if (root) nodes_.reserve(spec.inputs.size() + spec.outputs.size() + spec.blocks.size());
+  add_interface(scope);
+  scope.local.reserve(spec.blocks.size());
+  for (const auto& b : spec.blocks) {
+    LocalBlock made = add_block(scope, b, stack);
+    scope.local[b.id] = std::move(made);
+  }
+  connect_notifies(scope);
+  for (const auto& w : spec.wires) add_wire(scope, w);
+  report_unused_params(scope);
+  return std::move(scope.own);
 }
 
 // ------------------------------------------------------------------------------------------
@@ -898,7 +953,7 @@ void Compiler::setup_all(const std::vector<int>& order) {
       continue;
     }
     n.setup_done = true;
-    if (n.role == CompileNode::Role::Alias) {
+    if (n.is_alias()) {
       // A boundary takes its declared type; `any` takes what arrives.
       if (n.in_from[0].node >= 0 && n.outputs.size() == 1 && n.outputs[0].type.is_any()) {
         n.outputs[0].type = n.in_types[0];
@@ -947,10 +1002,8 @@ void Compiler::setup_all(const std::vector<int>& order) {
   // A declared output of a sub-diagram or root that nothing drives.
   for (int i : order) {
     CompileNode& n = nodes_[i];
-    bool is_output = (n.role == CompileNode::Role::RootOutput ||
-                      (n.role == CompileNode::Role::Alias &&
-                       n.path.find(std::string(kOutputsId) + ".") != std::string::npos &&
-                       n.path.rfind(std::string(kInputsId) + ".") == std::string::npos));
+    bool is_output =
+        n.role == CompileNode::Role::RootOutput || n.role == CompileNode::Role::SubOutput;
     if (is_output && n.in_from[0].node < 0 && !n.broken_wire) {
       size_t dot = n.path.rfind('.');
       diags_.add("E062", n.loc,
@@ -963,7 +1016,7 @@ void Compiler::setup_all(const std::vector<int>& order) {
 void Compiler::eliminate_aliases(const std::vector<int>& order) {
   for (int i : order) {
     CompileNode& n = nodes_[i];
-    if (n.role != CompileNode::Role::Alias) continue;
+    if (!n.is_alias()) continue;
     const auto& src = n.in_from[0];
     const Type& declared = n.outputs[0].type;
     if (src.node >= 0 && !(n.in_types[0] == declared) && !declared.is_any()) {
@@ -1217,7 +1270,7 @@ void Compiler::analyse_waves(Schedule& s, const std::vector<int>& order) {
         common = std::move(both);
       }
     }
-    bool is_internal = cb.info->type.rfind("formica.", 0) == 0;
+    bool is_internal = cb.info->block_role == BlockRole::Boundary;
     if (cb.fire && cb.rule == FireRule::All && immediate_inputs >= 2 && common.empty() &&
         !is_internal) {
       bool all_reached = true;

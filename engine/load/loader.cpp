@@ -4,6 +4,8 @@
 #include <cctype>
 #include <unordered_set>
 
+#include "engine/json/json_reader.h"
+
 namespace formica {
 
 using json = nlohmann::ordered_json;
@@ -100,92 +102,28 @@ json value_to_json(const Value& v) {
 
 namespace {
 
-const char* json_kind(json::value_t type) {
-  switch (type) {
-    case json::value_t::object:
-      return "an object";
-    case json::value_t::array:
-      return "a list";
-    case json::value_t::string:
-      return "a string";
-    case json::value_t::boolean:
-      return "a boolean";
-    case json::value_t::null:
-      return "null";
-    default:
-      return "a number";
-  }
-}
-
-// Reads from the document's index, not its nlohmann tree (a diagram file has none). Each
-// function takes the JSON pointer of what it reads as a function that makes it: pointers
-// appear only in diagnostics, so only a diagnostic builds one.
-struct Reader {
+// Reads a diagram from the document's index, not its nlohmann tree (a diagram file has
+// none). Pointers are made by functions: they appear only in diagnostics, so only a
+// diagnostic builds one.
+struct DiagramReader {
   const JsonDocument& doc;
   Diagnostics& diags;
+  JsonReader r;
+  std::string base;  // the diagram's pointer in its document: "" for a diagram file
 
-  SourceLoc at(const std::string& pointer) const { return doc.loc(pointer); }
-  SourceLoc key_at(const std::string& pointer) const { return doc.key_loc(pointer); }
-
-  template <class Pointer>
-  bool expect(const JsonNode& j, json::value_t type, const Pointer& pointer, const char* what) {
-    bool ok = j.type() == type || (type == json::value_t::number_float && j.is_number());
-    if (!ok) {
-      const char* wanted = type == json::value_t::object   ? "an object"
-                           : type == json::value_t::array  ? "a list"
-                           : type == json::value_t::string ? "a string"
-                                                           : "a number";
-      diags.add("E008", at(pointer()),
-                std::string(what) + " must be " + wanted + ", not " + json_kind(j.type()));
-    }
-    return ok;
-  }
-
-  // Reports every key of obj that allowed does not name (E009), and returns the members it
-  // does name, in the order of allowed (nullopt for those obj does not have): one pass over
-  // the members instead of a lookup per key.
-  template <size_t N, class Pointer>
-  std::array<std::optional<JsonNode>, N> check_keys(const JsonNode& obj, const Pointer& pointer,
-                                                    const std::string_view (&allowed)[N],
-                                                    const char* what) {
-    std::array<std::optional<JsonNode>, N> found;
-    for (size_t i = 0; i < obj.size(); ++i) {
-      const JsonNode member = obj[i];
-      const std::string_view key = member.key();
-      const auto known = std::find(std::begin(allowed), std::end(allowed), key);
-      if (known != std::end(allowed)) {
-        found[static_cast<size_t>(known - std::begin(allowed))] = member;
-        continue;
-      }
-      std::vector<std::string> names(std::begin(allowed), std::end(allowed));
-      diags.add("E009", key_at(pointer() + "/" + json_pointer_escape(key)),
-                "unknown key '" + std::string(key) + "' in " + what, did_you_mean(key, names));
-    }
-    return found;
-  }
-
-  template <class Pointer>
-  std::string string_field(const std::optional<JsonNode>& field, const Pointer& pointer,
-                           const char* key) {
-    if (!field) return {};
-    if (!field->is_string()) {
-      diags.add("E008", at(pointer() + "/" + key),
-                std::string("'") + key + "' must be a string, not " + json_kind(field->type()));
-      return {};
-    }
-    return std::string(field->string());
-  }
+  DiagramReader(const JsonDocument& d, Diagnostics& ds, std::string_view base_pointer)
+      : doc(d), diags(ds), r(d, ds), base(base_pointer) {}
 
   std::optional<Type> type_field(const JsonNode& obj, const std::string& pointer,
                                  const char* missing_code) {
     auto field = obj.find("type");
     if (!field) {
-      diags.add(missing_code, at(pointer), "declaration without a 'type'",
+      diags.add(missing_code, r.at(pointer), "declaration without a 'type'",
                 "write e.g. \"type\": \"number\"");
       return std::nullopt;
     }
     if (!field->is_string()) {
-      diags.add("E008", at(pointer + "/type"), "'type' must be a string");
+      diags.add("E008", r.at(pointer + "/type"), "'type' must be a string");
       return std::nullopt;
     }
     const std::string name(field->string());
@@ -196,9 +134,32 @@ struct Reader {
       std::string best =
           closest_name(name, {"any", "bool", "int", "number", "string", "vec2", "pose"});
       if (!best.empty()) hint = "did you mean '" + best + "'? " + hint;
-      diags.add("E037", at(pointer + "/type"), "unknown type '" + name + "'", hint);
+      diags.add("E037", r.at(pointer + "/type"), "unknown type '" + name + "'", hint);
     }
     return t;
+  }
+
+  // The default of a parameter or the initial value of a variable, into d.value.
+  void declared_value(const JsonNode& decl, const std::string& pointer, const char* value_key,
+                      const char* bad_code, bool value_required, DeclSpec& d) {
+    auto v = decl.find(value_key);
+    if (!v) {
+      if (value_required) {
+        diags.add(bad_code, r.at(pointer),
+                  std::string("'") + d.name + "' needs " + (value_key[0] == 'i' ? "an" : "a") +
+                      " '" + value_key + "' value",
+                  std::string("add \"") + value_key + "\": <" + d.type.short_str() + ">");
+      }
+      return;
+    }
+    auto value = value_from_json(v->to_json());
+    if (!value || !assignable(value->type(), d.type)) {
+      diags.add(bad_code, r.at(pointer + "/" + value_key),
+                std::string("'") + value_key + "' of '" + d.name + "' is " +
+                    (value ? value->type().short_str() : "null") + ", not " + d.type.short_str());
+    } else {
+      d.value = widen(*value, d.type);
+    }
   }
 
   // params, inputs, outputs, variables: objects of name -> declaration.
@@ -208,62 +169,187 @@ struct Reader {
     std::vector<DeclSpec> out;
     auto found = root.find(section);
     if (!found) return out;
-    std::string base = std::string("/") + section;
-    if (!expect(
-            *found, json::value_t::object, [&] { return base; }, section))
-      return out;
+    std::string at_section = std::string("/") + section;
+    if (!r.expect(*found, JsonKind::Object, at_section, section)) return out;
     for (size_t i = 0; i < found->size(); ++i) {
       const JsonNode decl = (*found)[i];
       const std::string name(decl.key());
-      std::string pointer = base + "/" + json_pointer_escape(name);
-      const auto at_pointer = [&] { return pointer; };
+      std::string pointer = at_section + "/" + json_pointer_escape(name);
       if (!is_valid_id(name)) {
-        diags.add("E013", key_at(pointer), "invalid name '" + name + "'",
+        diags.add("E013", r.key_at(pointer), "invalid name '" + name + "'",
                   "names are letters, digits and underscores");
         continue;
       }
-      if (!expect(decl, json::value_t::object, at_pointer, "a declaration")) continue;
+      if (!r.expect(decl, JsonKind::Object, pointer, "a declaration")) continue;
       if (value_key) {
-        check_keys(decl, at_pointer, {"type", "doc", "unit", "min", "max", value_key},
-                   "a declaration");
+        r.check_keys(decl, pointer, {"type", "doc", "unit", "min", "max", value_key},
+                     "a declaration");
       } else {
-        check_keys(decl, at_pointer, {"type", "doc", "unit", "min", "max"}, "a declaration");
+        r.check_keys(decl, pointer, {"type", "doc", "unit", "min", "max"}, "a declaration");
       }
       DeclSpec d;
       d.name = name;
       // Not a ref: pointer leaves out the diagram's base pointer (see diagram_from_json), so
       // inside a case file it names no value, and key_at() gives its nearest ancestor.
-      d.loc = SourceRef::fixed(key_at(pointer));
-      d.doc = string_field(decl.find("doc"), at_pointer, "doc");
-      d.unit = string_field(decl.find("unit"), at_pointer, "unit");
+      d.loc = SourceRef::fixed(r.key_at(pointer));
+      d.doc = r.string(decl, pointer, "doc");
+      d.unit = r.string(decl, pointer, "unit");
       // An invalid declaration is still declared, as type any without a value, so that its
       // uses are not reported again as undeclared (the compiler skips what has no value).
       auto t = type_field(decl, pointer, bad_code);
       d.type = t ? *t : Type::any();
-      if (t && value_key) {
-        auto v = decl.find(value_key);
-        if (!v) {
-          if (value_required) {
-            diags.add(bad_code, at(pointer),
-                      std::string("'") + name + "' needs " + (value_key[0] == 'i' ? "an" : "a") +
-                          " '" + value_key + "' value",
-                      std::string("add \"") + value_key + "\": <" + d.type.short_str() + ">");
-          }
-        } else {
-          auto value = value_from_json(v->to_json());
-          if (!value || !assignable(value->type(), d.type)) {
-            diags.add(bad_code, at(pointer + "/" + value_key),
-                      std::string("'") + value_key + "' of '" + name + "' is " +
-                          (value ? value->type().short_str() : "null") + ", not " +
-                          d.type.short_str());
-          } else {
-            d.value = widen(*value, d.type);
-          }
-        }
-      }
+      if (t && value_key) declared_value(decl, pointer, value_key, bad_code, value_required, d);
       out.push_back(std::move(d));
     }
     return out;
+  }
+
+  void format(const JsonNode& root, DiagramSpec& spec) {
+    auto format = root.find("format");
+    if (!format) {
+      diags.add("E003", doc.loc(base), "the diagram has no \"format\"",
+                std::string("start the file with \"format\": \"") + kDiagramFormat + "\"");
+    } else if (!format->is_string() || format->string() != kDiagramFormat) {
+      diags.add("E003", doc.loc(base + "/format"), "unsupported format " + format->to_json().dump(),
+                std::string("this version of Formica reads \"") + kDiagramFormat + "\"");
+    } else {
+      spec.format = kDiagramFormat;
+    }
+  }
+
+  // A block's "params": literals, "$name" references, "$$text" for the text "$text".
+  template <class Pointer>
+  void block_params(const JsonNode& params, const Pointer& pointer, BlockSpec& block) {
+    if (!r.expect(
+            params, JsonKind::Object, [&] { return pointer() + "/params"; }, "'params'")) {
+      return;
+    }
+    for (size_t k = 0; k < params.size(); ++k) {
+      const JsonNode value = params[k];
+      const std::string_view text = value.string();
+      ParamSpec p;
+      p.name = value.key();
+      p.loc = value.ref();
+      if (value.is_string() && text.size() > 1 && text[0] == '$' && text[1] != '$') {
+        p.reference = text.substr(1);
+      } else if (value.is_string() && text.starts_with("$$")) {
+        p.literal = Value(std::string(text.substr(1)));  // "$$x" is the text "$x"
+      } else {
+        auto v = value_from_json(value.to_json());
+        if (!v) {
+          diags.add("E031", p.loc, "parameter '" + p.name + "' of block '" + block.id + "' is null",
+                    "give a value or leave it out", block.id);
+          continue;
+        }
+        p.literal = std::move(*v);
+      }
+      block.params.push_back(std::move(p));
+    }
+  }
+
+  // Block i, or nullopt when it is not kept (reported). seen: the ids so far, as views of
+  // the document.
+  std::optional<BlockSpec> block(const JsonNode& b, size_t i,
+                                 std::unordered_set<std::string_view>& seen) {
+    const auto pointer = [&] { return base + "/blocks/" + std::to_string(i); };
+    if (!r.expect(b, JsonKind::Object, pointer, "a block")) return std::nullopt;
+    const auto [id, type, block_doc, params] =
+        r.check_keys(b, pointer, {"id", "type", "doc", "params"}, "a block");
+    BlockSpec block;
+    block.loc = b.ref();
+    block.id = r.string(id, pointer, "id");
+    block.type = r.string(type, pointer, "type");
+    block.doc = r.string(block_doc, pointer, "doc");
+    block.type_loc = type ? type->ref() : block.loc;
+    if (!id) {
+      diags.add("E011", block.loc, "block " + std::to_string(i) + " has no \"id\"",
+                "give it a short readable id, e.g. \"id\": \"target\"");
+      return std::nullopt;
+    }
+    // Positions cost a lookup each: make them only for the diagnostic that needs one.
+    auto id_loc = [&] { return doc.loc(pointer() + "/id"); };
+    if (!is_valid_id(block.id) || block.id == kInputsId || block.id == kOutputsId) {
+      diags.add("E013", id_loc(), "invalid block id '" + block.id + "'",
+                "ids are letters, digits and underscores; 'inputs' and 'outputs' are reserved",
+                block.id);
+      return std::nullopt;
+    }
+    if (!seen.insert(id->string()).second) {
+      diags.add("E012", id_loc(), "duplicate block id '" + block.id + "'",
+                "each block in a diagram needs its own id", block.id);
+      return std::nullopt;
+    }
+    // A block without a type is kept, typeless, so that its wires are not reported too.
+    if (!type || (type->is_string() && block.type.empty())) {
+      diags.add("E014", block.type_loc,
+                "block '" + block.id + "' has " + (type ? "an empty" : "no") + " \"type\"",
+                "e.g. \"type\": \"math.add\"", block.id);
+    }
+    if (params) block_params(*params, pointer, block);
+    return block;
+  }
+
+  void blocks(const JsonNode& blocks, DiagramSpec& spec) {
+    if (!r.expect(
+            blocks, JsonKind::List, [&] { return base + "/blocks"; }, "'blocks'"))
+      return;
+    // Views of the ids in the document, which outlives the loop: no copy per block. Only
+    // asked whether it holds an id, so its order does not matter.
+    std::unordered_set<std::string_view> seen;
+    seen.reserve(blocks.size());
+    spec.blocks.reserve(blocks.size());
+    for (size_t i = 0; i < blocks.size(); ++i) {
+      if (auto b = block(blocks[i], i, seen)) spec.blocks.push_back(std::move(*b));
+    }
+  }
+
+  // The "from" or "to" end of wire i (field, of wire w): false when it is malformed (E023).
+  bool wire_end(const JsonNode& w, size_t i, const std::optional<JsonNode>& field, const char* end,
+                Endpoint& e, SourceRef& loc) {
+    loc = field ? field->ref() : w.ref();
+    if (field && field->is_string() && parse_endpoint(field->string(), e)) return true;
+    diags.add(
+        "E023", loc,
+        std::string("wire ") + std::to_string(i) + ": '" + end + "' " +
+            (!field                ? "is missing"
+             : !field->is_string() ? "must be a string"
+                                   : "'" + std::string(field->string()) + "' is not block.port"),
+        "write wire ends as \"block.port\", e.g. \"tick.out\"");
+    return false;
+  }
+
+  void wires(const JsonNode& wires, DiagramSpec& spec) {
+    if (!r.expect(
+            wires, JsonKind::List, [&] { return base + "/wires"; }, "'wires'"))
+      return;
+    spec.wires.reserve(wires.size());
+    for (size_t i = 0; i < wires.size(); ++i) {
+      const JsonNode w = wires[i];
+      const auto pointer = [&] { return base + "/wires/" + std::to_string(i); };
+      if (!r.expect(w, JsonKind::Object, pointer, "a wire")) continue;
+      const auto [from, to, wire_doc] = r.check_keys(w, pointer, {"from", "to", "doc"}, "a wire");
+      WireSpec wire;
+      // Both ends, so that both are reported when both are malformed.
+      const bool from_ok = wire_end(w, i, from, "from", wire.from, wire.from_loc);
+      const bool to_ok = wire_end(w, i, to, "to", wire.to, wire.to_loc);
+      if (from_ok && to_ok) spec.wires.push_back(std::move(wire));
+    }
+  }
+
+  void view(const JsonNode& view, DiagramSpec& spec) {
+    if (!r.expect(
+            view, JsonKind::Object, [&] { return base + "/view"; }, "'view'"))
+      return;
+    for (size_t i = 0; i < view.size(); ++i) {
+      const JsonNode pos = view[i];
+      const std::string id(pos.key());
+      if (pos.is_array() && pos.size() == 2 && pos[0].is_number() && pos[1].is_number()) {
+        spec.view[id] = {pos[0].number(), pos[1].number()};
+      } else {
+        diags.add("E008", doc.loc(base + "/view/" + json_pointer_escape(id)),
+                  "view position of '" + id + "' must be [x, y]");
+      }
+    }
   }
 };
 
@@ -272,166 +358,29 @@ struct Reader {
 std::optional<DiagramSpec> diagram_from_json(const JsonDocument& doc, std::string_view base_pointer,
                                              Diagnostics& diags) {
   const JsonNode root = doc.node(base_pointer);
-  Reader r{doc, diags};
-  std::string base(base_pointer);
-  const auto at_base = [&] { return base; };
+  DiagramReader d(doc, diags, base_pointer);
   if (!root.is_object()) {
-    diags.add("E008", doc.loc(base),
-              std::string("a diagram must be a JSON object, not ") + json_kind(root.type()));
+    diags.add("E008", doc.loc(d.base),
+              std::string("a diagram must be a JSON object, not ") + json_kind_name(root));
     return std::nullopt;
   }
   DiagramSpec spec;
   spec.file = doc.file;
   spec.loc = root.ref();
-  r.check_keys(root, at_base,
-               {"format", "name", "doc", "params", "inputs", "outputs", "variables", "blocks",
-                "wires", "view"},
-               "a diagram");
-
-  auto format = root.find("format");
-  if (!format) {
-    diags.add("E003", doc.loc(base), "the diagram has no \"format\"",
-              std::string("start the file with \"format\": \"") + kDiagramFormat + "\"");
-  } else if (!format->is_string() || format->string() != kDiagramFormat) {
-    diags.add("E003", doc.loc(base + "/format"), "unsupported format " + format->to_json().dump(),
-              std::string("this version of Formica reads \"") + kDiagramFormat + "\"");
-  } else {
-    spec.format = kDiagramFormat;
-  }
-  spec.name = r.string_field(root.find("name"), at_base, "name");
-  spec.doc = r.string_field(root.find("doc"), at_base, "doc");
-
-  spec.params = r.declarations(root, "params", "default", "E035", true);
-  spec.inputs = r.declarations(root, "inputs", nullptr, "E061", false);
-  spec.outputs = r.declarations(root, "outputs", nullptr, "E061", false);
-  spec.variables = r.declarations(root, "variables", "initial", "E071", true);
-
-  if (auto blocks = root.find("blocks")) {
-    if (r.expect(
-            *blocks, json::value_t::array, [&] { return base + "/blocks"; }, "'blocks'")) {
-      // Views of the ids in the document, which outlives the loop: no copy per block. Only
-      // asked whether it holds an id, so its order does not matter.
-      std::unordered_set<std::string_view> seen;
-      seen.reserve(blocks->size());
-      spec.blocks.reserve(blocks->size());
-      for (size_t i = 0; i < blocks->size(); ++i) {
-        const JsonNode b = (*blocks)[i];
-        const auto pointer = [&] { return base + "/blocks/" + std::to_string(i); };
-        if (!r.expect(b, json::value_t::object, pointer, "a block")) continue;
-        const auto [id, type, block_doc, params] =
-            r.check_keys(b, pointer, {"id", "type", "doc", "params"}, "a block");
-        BlockSpec block;
-        block.loc = b.ref();
-        block.id = r.string_field(id, pointer, "id");
-        block.type = r.string_field(type, pointer, "type");
-        block.doc = r.string_field(block_doc, pointer, "doc");
-        block.type_loc = type ? type->ref() : block.loc;
-        if (!id) {
-          diags.add("E011", block.loc, "block " + std::to_string(i) + " has no \"id\"",
-                    "give it a short readable id, e.g. \"id\": \"target\"");
-          continue;
-        }
-        // Positions cost a lookup each: make them only for the diagnostic that needs one.
-        auto id_loc = [&] { return doc.loc(pointer() + "/id"); };
-        if (!is_valid_id(block.id) || block.id == kInputsId || block.id == kOutputsId) {
-          diags.add("E013", id_loc(), "invalid block id '" + block.id + "'",
-                    "ids are letters, digits and underscores; 'inputs' and 'outputs' are reserved",
-                    block.id);
-          continue;
-        }
-        if (!seen.insert(id->string()).second) {
-          diags.add("E012", id_loc(), "duplicate block id '" + block.id + "'",
-                    "each block in a diagram needs its own id", block.id);
-          continue;
-        }
-        // A block without a type is kept, typeless, so that its wires are not reported too.
-        if (!type || (type->is_string() && block.type.empty())) {
-          diags.add("E014", block.type_loc,
-                    "block '" + block.id + "' has " + (type ? "an empty" : "no") + " \"type\"",
-                    "e.g. \"type\": \"math.add\"", block.id);
-        }
-        if (params) {
-          if (r.expect(
-                  *params, json::value_t::object, [&] { return pointer() + "/params"; },
-                  "'params'")) {
-            for (size_t k = 0; k < params->size(); ++k) {
-              const JsonNode value = (*params)[k];
-              const std::string_view text = value.string();
-              ParamSpec p;
-              p.name = value.key();
-              p.loc = value.ref();
-              if (value.is_string() && text.size() > 1 && text[0] == '$' && text[1] != '$') {
-                p.reference = text.substr(1);
-              } else if (value.is_string() && text.starts_with("$$")) {
-                p.literal = Value(std::string(text.substr(1)));  // "$$x" is the text "$x"
-              } else {
-                auto v = value_from_json(value.to_json());
-                if (!v) {
-                  diags.add("E031", p.loc,
-                            "parameter '" + p.name + "' of block '" + block.id + "' is null",
-                            "give a value or leave it out", block.id);
-                  continue;
-                }
-                p.literal = std::move(*v);
-              }
-              block.params.push_back(std::move(p));
-            }
-          }
-        }
-        spec.blocks.push_back(std::move(block));
-      }
-    }
-  }
-
-  if (auto wires = root.find("wires")) {
-    if (r.expect(
-            *wires, json::value_t::array, [&] { return base + "/wires"; }, "'wires'")) {
-      spec.wires.reserve(wires->size());
-      for (size_t i = 0; i < wires->size(); ++i) {
-        const JsonNode w = (*wires)[i];
-        const auto pointer = [&] { return base + "/wires/" + std::to_string(i); };
-        if (!r.expect(w, json::value_t::object, pointer, "a wire")) continue;
-        const auto [from, to, wire_doc] = r.check_keys(w, pointer, {"from", "to", "doc"}, "a wire");
-        WireSpec wire;
-        bool ok = true;
-        for (const char* end : {"from", "to"}) {
-          const auto& it = std::string_view(end) == "from" ? from : to;
-          SourceRef loc = it ? it->ref() : w.ref();
-          Endpoint e;
-          if (!it || !it->is_string() || !parse_endpoint(it->string(), e)) {
-            diags.add(
-                "E023", loc,
-                std::string("wire ") + std::to_string(i) + ": '" + end + "' " +
-                    (!it                ? "is missing"
-                     : !it->is_string() ? "must be a string"
-                                        : "'" + std::string(it->string()) + "' is not block.port"),
-                "write wire ends as \"block.port\", e.g. \"tick.out\"");
-            ok = false;
-            continue;
-          }
-          (std::string_view(end) == "from" ? wire.from : wire.to) = std::move(e);
-          (std::string_view(end) == "from" ? wire.from_loc : wire.to_loc) = std::move(loc);
-        }
-        if (ok) spec.wires.push_back(std::move(wire));
-      }
-    }
-  }
-
-  if (auto view = root.find("view")) {
-    if (r.expect(
-            *view, json::value_t::object, [&] { return base + "/view"; }, "'view'")) {
-      for (size_t i = 0; i < view->size(); ++i) {
-        const JsonNode pos = (*view)[i];
-        const std::string id(pos.key());
-        if (pos.is_array() && pos.size() == 2 && pos[0].is_number() && pos[1].is_number()) {
-          spec.view[id] = {pos[0].number(), pos[1].number()};
-        } else {
-          diags.add("E008", doc.loc(base + "/view/" + json_pointer_escape(id)),
-                    "view position of '" + id + "' must be [x, y]");
-        }
-      }
-    }
-  }
+  d.r.check_keys(root, d.base,
+                 {"format", "name", "doc", "params", "inputs", "outputs", "variables", "blocks",
+                  "wires", "view"},
+                 "a diagram");
+  d.format(root, spec);
+  spec.name = d.r.string(root, d.base, "name");
+  spec.doc = d.r.string(root, d.base, "doc");
+  spec.params = d.declarations(root, "params", "default", "E035", true);
+  spec.inputs = d.declarations(root, "inputs", nullptr, "E061", false);
+  spec.outputs = d.declarations(root, "outputs", nullptr, "E061", false);
+  spec.variables = d.declarations(root, "variables", "initial", "E071", true);
+  if (auto blocks = root.find("blocks")) d.blocks(*blocks, spec);
+  if (auto wires = root.find("wires")) d.wires(*wires, spec);
+  if (auto view = root.find("view")) d.view(*view, spec);
   return spec;
 }
 

@@ -27,8 +27,7 @@ void FireContext::trace_emit(int o) {
 void FireContext::fault(std::string_view code, std::string message) {
   int error = block_->out_count - 1;  // the registry puts `error` last
   const auto& meta = inst_->schedule->meta[index_];
-  if (error >= 0 && meta.outputs[static_cast<size_t>(error)].name == "error" &&
-      output_used(error)) {
+  if (error >= 0 && meta.outputs[static_cast<size_t>(error)].is_fault && output_used(error)) {
     emit(error, Value::record(Type::fault(), {meta.path, std::string(code), message}));
     return;
   }
