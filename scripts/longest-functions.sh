@@ -25,7 +25,7 @@ if ! ctags --version 2>/dev/null | grep -q "Universal Ctags"; then
 fi
 
 # One line per function: "<lines> <file> <scope::name>".
-list=$(ctags -R --languages=C++ --kinds-C++=f --fields=+ne --extras=-F -o - \
+list=$(ctags -R --languages=C++ --kinds-C++=f --fields=+ne -o - \
   engine blocks sim cli |
   awk -F'\t' '
     {
@@ -36,8 +36,10 @@ list=$(ctags -R --languages=C++ --kinds-C++=f --fields=+ne --extras=-F -o - \
         else if ($i ~ /^(class|struct|union):/) { scope = $i; sub(/^[a-z]+:/, "", scope) }
       }
       if (start == 0 || end == 0 || $1 ~ /^__anon/) next  # a lambda counts in its function
-      sub(/^formica::(sim::)?/, "", scope)
-      name = (scope == "" || scope ~ /^formica(::sim)?$/) ? $1 : scope "::" $1
+      gsub(/(^|::)__anon[0-9a-f]+/, "", scope)  # an anonymous namespace
+      sub(/^::/, "", scope)
+      sub(/^formica(::sim)?(::|$)/, "", scope)
+      name = scope == "" ? $1 : scope "::" $1
       print end - start + 1, $2, name
     }' | sort -k1,1nr -k2,2 -k3,3)
 

@@ -53,6 +53,26 @@ TEST(BadScenario, UnknownEventSuggestsTheRightOne) {
   }
 }
 
+// A member that must be text but is not is reported where it is written (the loader once
+// let nlohmann throw for these).
+TEST(BadScenario, TextMembersOfAnotherKindAreReported) {
+  Diagnostics diags;
+  load_scenario_file(
+      (formica::testing::data_dir() / "bad-scenarios" / "E008-text-that-is-not-text.scenario.json")
+          .string(),
+      diags);
+  std::vector<std::string> messages;
+  for (const auto& d : diags.items()) {
+    if (d.code == "E008") messages.push_back(d.loc.pointer + ": " + d.message);
+  }
+  EXPECT_EQ(messages, (std::vector<std::string>{
+                          "/world/obstacles/0/shape: 'shape' must be a string",
+                          "/robots/0/model: 'model' must be a string",
+                          "/robots/0/colour: 'colour' must be a string",
+                      }))
+      << format_diagnostics(diags);
+}
+
 struct Outcome {
   std::string trajectory_hash;
   std::string world_hash;
