@@ -561,6 +561,7 @@ struct Notify {
         .input(in, "in", Type::any(), "the message")
         .output(out, "out", Type::any(), "wired to the diagram output automatically")
         .param(output, "output", Type::string(), Value(), "", "the diagram output to send to")
+        .role(BlockRole::Notify)
         .on_setup([](SetupContext& s) {
           s.set_output_type(out, s.input_type(in));
           return true;
@@ -573,6 +574,7 @@ struct Reply {
   static BlockInfo info() {
     BlockInfo b = Notify::info();
     b.type = "flow.reply";
+    b.role(BlockRole::Reply);
     b.doc = "Answers the request that started this wave through one of the diagram's outputs";
     return b;
   }
