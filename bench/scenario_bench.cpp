@@ -103,12 +103,27 @@ void BM_ScenarioRealTimeFactor(benchmark::State& state) {
       }
     }
   }
+  // Mean speed of the robots over the timed part, from the trajectory rows (one per robot
+  // per control tick) as they go by: a robot that stands still would make the physics no
+  // cheaper, but the figure shows the wander really wanders.
+  struct Travel : RunSink {
+    std::vector<Pose2> last;
+    double travelled = 0;
+    bool timing = false;
+    void row(const TrajectoryRow& r) override {
+      const auto i = static_cast<size_t>(r.robot);
+      if (last.size() <= i) last.resize(i + 1);
+      if (timing) travelled += std::hypot(r.pose.x - last[i].x, r.pose.z - last[i].z);
+      last[i] = r.pose;
+    }
+  } travel;
+  runner.add_sink(travel);
   runner.run(from_seconds(0.5));  // warm up: first scans, first waves
   size_t after = mallinfo2().uordblks;
   // Each iteration simulates one second.
   Time t = runner.world().now();
   double world0 = runner.world_seconds();
-  const size_t rows0 = runner.trajectory().size();
+  travel.timing = true;
   double diagrams0 = runner.diagram_seconds();
   auto thread_cpu = [] {
     timespec ts{};
@@ -142,16 +157,7 @@ void BM_ScenarioRealTimeFactor(benchmark::State& state) {
   state.counters["world_share"] = world / (world + diagrams);
   state.counters["diagram_share"] = diagrams / (world + diagrams);
   state.counters["waves"] = static_cast<double>(runner.runtime().waves());
-  // Mean speed of the robots over the timed part, from the trajectory (one row per robot
-  // per control tick): a robot that stands still would make the physics no cheaper, but
-  // the figure shows the wander really wanders.
-  const auto& rows = runner.trajectory();
-  double travelled = 0;
-  for (size_t k = rows0; k < rows.size(); ++k) {
-    const Pose2 a = rows[k - static_cast<size_t>(robots)].pose, b = rows[k].pose;
-    travelled += std::hypot(b.x - a.x, b.z - a.z);
-  }
-  state.counters["speed"] = travelled / robots / simulated;
+  state.counters["speed"] = travel.travelled / robots / simulated;
   state.counters["collisions"] = runner.summary()["collisions"].get<double>();
   const WorldProfile& p = runner.world().profile();
   const double steps = static_cast<double>(p.steps - p0.steps);

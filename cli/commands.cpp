@@ -1,17 +1,21 @@
 #include "cli/commands.h"
 
 #include <algorithm>
+#include <atomic>
+#include <csignal>
+#include <filesystem>
 #include <iomanip>
 #include <iostream>
 #include <sstream>
 
 #include "blocks/library.h"
-#include "engine/run/cases.h"
 #include "engine/compile/compiler.h"
 #include "engine/json/json_source.h"
 #include "engine/load/loader.h"
+#include "engine/run/cases.h"
 #include "engine/run/runtime.h"
 #include "engine/run/trace.h"
+#include "sim/run_files.h"
 #include "sim/runner.h"
 #include "sim/scenario.h"
 
@@ -141,6 +145,18 @@ int test_cases(const std::vector<std::string>& files, std::ostream& out) {
   return failed > 0 || errors ? 1 : 0;
 }
 
+namespace {
+
+// Ctrl-C stops a scenario run between two physics steps; the run is then finished as it
+// stands, so its files hold everything up to there and a summary of it.
+std::atomic<sim::ScenarioRunner*> g_interrupted_run{nullptr};
+
+extern "C" void stop_the_run(int) {
+  if (sim::ScenarioRunner* runner = g_interrupted_run.load()) runner->request_stop();
+}
+
+}  // namespace
+
 int run_scenario(const ScenarioOptions& options, std::ostream& out, std::ostream& err) {
   Diagnostics diags;
   auto spec = sim::load_scenario_file(options.file, diags);
@@ -153,18 +169,44 @@ int run_scenario(const ScenarioOptions& options, std::ostream& out, std::ostream
   sim::ScenarioRunner runner(*spec, standard_library(), diags);
   err << format_diagnostics(diags);
   if (!runner.ok()) return 1;
-  runner.run();
+  // The files are written as the run goes; the picture is drawn from what a sink keeps of
+  // the rows (sim/run_files.h).
+  std::optional<sim::RunFileSink> files;
+  std::optional<sim::TrajectorySvgSink> picture;
   if (!options.out_dir.empty()) {
-    std::string problem = runner.write_outputs(options.out_dir);
-    if (!problem.empty()) {
-      err << "error: " << problem << "\n";
-      return 1;
-    }
+    files.emplace(options.out_dir);
+    picture.emplace((std::filesystem::path(options.out_dir) / "trajectory.svg").string());
+    runner.add_sink(*files);
+    runner.add_sink(*picture);
+  }
+  auto problem = [&] {
+    if (files && !files->error().empty()) return files->error();
+    if (picture && !picture->error().empty()) return picture->error();
+    return std::string();
+  };
+  runner.start();
+  if (!problem().empty()) {
+    err << "error: " << problem() << "\n";
+    return 1;
+  }
+  g_interrupted_run.store(&runner);
+  auto previous = std::signal(SIGINT, stop_the_run);
+  runner.run();
+  std::signal(SIGINT, previous);
+  g_interrupted_run.store(nullptr);
+  runner.finish();
+  if (!problem().empty()) {
+    err << "error: " << problem() << "\n";
+    return 1;
   }
   auto summary = runner.summary();
   if (!options.quiet) out << summary.dump(2) << "\n";
   if (!options.out_dir.empty()) {
     out << "wrote " << options.out_dir << "/{trajectory.csv, events.jsonl, summary.json, trajectory.svg}\n";
+  }
+  if (runner.stop_requested()) {
+    err << "stopped at t = " << fixed(to_seconds(runner.world().now()), 3) << " s\n";
+    return 130;
   }
   return 0;
 }

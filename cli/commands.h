@@ -27,8 +27,9 @@ struct ScenarioOptions {
   std::optional<uint64_t> seed;
   bool quiet = false;
 };
-/// `formica run SCENARIO --out DIR`: runs a scenario headless; writes trajectory.csv,
-/// events.jsonl and summary.json; prints the summary and the expectations' verdicts.
+/// `formica run SCENARIO --out DIR`: runs a scenario headless; writes trajectory.csv and
+/// events.jsonl as it runs, summary.json and trajectory.svg at the end (docs/runs.md);
+/// prints the summary. Ctrl-C stops the run and finishes it as it stands (exit 130).
 int run_scenario(const ScenarioOptions& options, std::ostream& out, std::ostream& err);
 
 /// `formica run DIAGRAM`: runs a diagram on its own and prints what its outputs produced.

@@ -3,9 +3,8 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
-#include <filesystem>
-#include <fstream>
-#include <sstream>
+#include <map>
+#include <set>
 
 #include "blocks/services.h"
 #include "engine/compile/compiler.h"
@@ -32,39 +31,77 @@ double round6(double v) {
   return std::round(v * 1e6) / 1e6;
 }
 
-std::string csv_number(double v) {
-  if (std::isnan(v)) return "";
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.6f", v);
-  return buf;
+// The root outputs the runner reads, by their place in robot_outputs().
+enum RobotOutputIndex { kFormation, kTarget, kFormationError, kEvent };
+
+// Before the output was called formation_error it was `error`, the name of every block's
+// fault output.
+constexpr const char* kRetiredErrorOutput = "error";
+
+std::string hex64(uint64_t v) {
+  char hex[32];
+  std::snprintf(hex, sizeof hex, "%016llx", static_cast<unsigned long long>(v));
+  return hex;
 }
 
-bool write_atomically(const std::filesystem::path& path, const std::string& text,
-                      std::string& error) {
-  // Write beside the target, then rename over it: a killed run leaves either the old
-  // file or the new one, never half of one.
-  auto tmp = path;
-  tmp += ".tmp";
-  {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    if (!out) {
-      error = "cannot write " + tmp.string();
-      return false;
-    }
-    out << text;
-    out.flush();
-    if (!out) {
-      error = "cannot write " + tmp.string();
-      return false;
+}  // namespace
+
+const std::vector<RobotOutput>& robot_outputs() {
+  static const std::vector<RobotOutput> outputs = {
+      {"formation", Type::string(), "the formation the robot keeps (square, line, ...)",
+       "trajectory.csv's formation column; each change is a `formation` event, listed in "
+       "summary.json's formation_switches, and opens settle_after_switch seconds that the "
+       "formation error leaves out"},
+      {"target", Type::vec2(), "where the robot should be now",
+       "trajectory.csv's target_x and target_z columns"},
+      {"formation_error", Type::number(), "the robot's distance to its target",
+       "trajectory.csv's error column; summary.json's formation_error (steady-state RMS and "
+       "max)"},
+      {"event", Type::string(), "a line for the log",
+       "a `diagram` event in events.jsonl, with the robot's name and the line as message"},
+  };
+  return outputs;
+}
+
+const RobotOutput* find_robot_output(std::string_view name) {
+  for (const auto& o : robot_outputs()) {
+    if (name == o.name) return &o;
+  }
+  return nullptr;
+}
+
+namespace {
+
+// E110 for a root output the runner reads declared with a type it cannot read, W111 for
+// the retired name `error`.
+void check_outputs(const DiagramSpec& diagram, const std::string& robot, Diagnostics& diags) {
+  std::string known;
+  for (const auto& o : robot_outputs()) {
+    known += std::string(known.empty() ? "" : ", ") + o.name + " (" + o.type.short_str() + ")";
+  }
+  for (const DeclSpec& d : diagram.outputs) {
+    if (const RobotOutput* o = find_robot_output(d.name)) {
+      if (!assignable(d.type, o->type)) {
+        diags.add("E110", d.loc,
+                  "root output '" + d.name + "' of the diagram of robot '" + robot + "' is " +
+                      d.type.short_str() + ", but the scenario runner reads '" + d.name + "' as " +
+                      o->type.short_str() + ": " + o->doc,
+                  "declare it as " + o->type.short_str() +
+                      ", or give it another name if it means something else; the outputs the "
+                      "runner reads are " +
+                      known,
+                  robot);
+      }
+    } else if (d.name == kRetiredErrorOutput) {
+      diags.add("W111", d.loc,
+                "root output 'error' of the diagram of robot '" + robot +
+                    "' is not read by the scenario runner: a robot's distance to its target is "
+                    "called 'formation_error'",
+                "rename it to 'formation_error' (its declaration and the wire into "
+                "outputs.error); `error` is every block's fault output",
+                robot);
     }
   }
-  std::error_code ec;
-  std::filesystem::rename(tmp, path, ec);
-  if (ec) {
-    error = "cannot rename " + tmp.string() + ": " + ec.message();
-    return false;
-  }
-  return true;
 }
 
 }  // namespace
@@ -81,7 +118,7 @@ struct ScenarioRunner::RobotState : public OperatorService, public RadioService 
   std::string formation;
   double target_x = NAN;
   double target_z = NAN;
-  double error = NAN;
+  double formation_error = NAN;
 
   double axis(const std::string& name) const override {
     auto it = axes.find(name);
@@ -104,6 +141,7 @@ ScenarioRunner::ScenarioRunner(const ScenarioSpec& spec, const BlockRegistry& re
   for (const auto& o : spec_.obstacles) obstacles_.push_back(world_->add_obstacle(o.def));
   // Diagrams are compiled once per (file, parameters): four followers share one schedule.
   std::map<std::pair<std::string, std::string>, std::shared_ptr<const Schedule>> cache;
+  std::set<std::string> checked;  // files whose root outputs have been checked
   bool ok = true;
   for (size_t i = 0; i < spec_.robots.size(); ++i) {
     const RobotSpec& rs = spec_.robots[i];
@@ -132,13 +170,20 @@ ScenarioRunner::ScenarioRunner(const ScenarioSpec& spec, const BlockRegistry& re
         CompileOptions options;
         options.params = rs.params;
         options.params_loc = rs.params_loc;
-        cached = compile_file(rs.diagram, registry, local, options);
+        auto diagram = load_diagram_file(rs.diagram, local);
+        if (diagram) {
+          auto compiled = compile(*diagram, registry, local, options);
+          if (!local.has_errors()) cached = compiled;
+        }
         if (local.has_errors()) {
           diags.add("E109", rs.diagram_loc,
                     "the diagram of robot '" + rs.def.name + "' has errors (below)", {},
                     rs.def.name);
         }
         diags.append(local);
+        if (diagram && checked.insert(rs.diagram).second) {
+          check_outputs(*diagram, rs.def.name, diags);
+        }
       }
       schedule = cached;
       if (!schedule) ok = false;
@@ -159,30 +204,33 @@ ScenarioRunner::ScenarioRunner(const ScenarioSpec& spec, const BlockRegistry& re
 
   std::map<InstanceId, int> robot_of;
   for (const auto& r : robots_) robot_of[r->instance] = r->index;
-  runtime_->on_output(
-      [this, robot_of](InstanceId id, const std::string& output, Instant at, const Value& v) {
-        auto it = robot_of.find(id);
-        if (it == robot_of.end()) return;
-        RobotState& r = *robots_[static_cast<size_t>(it->second)];
-        if (output == "formation" && v.is_string()) {
-          if (v.as_string() != r.formation) {
-            log(at.t, json{{"kind", "formation"},
-                           {"robot", spec_.robots[static_cast<size_t>(r.index)].def.name},
-                           {"formation", v.as_string()},
-                           {"from", r.formation}});
-          }
-          r.formation = v.as_string();
-        } else if (output == "target" && v.is_record() && v.as_record().fields.size() >= 2) {
-          r.target_x = v.field(0).as_number();
-          r.target_z = v.field(1).as_number();
-        } else if (output == "error" && v.is_numeric()) {
-          r.error = v.as_number();
-        } else if (output == "event" && v.is_string()) {
-          log(at.t, json{{"kind", "diagram"},
-                         {"robot", spec_.robots[static_cast<size_t>(r.index)].def.name},
-                         {"message", v.as_string()}});
-        }
-      });
+  runtime_->on_output([this, robot_of](InstanceId id, const std::string& output, Instant at,
+                                       const Value& v) {
+    auto it = robot_of.find(id);
+    if (it == robot_of.end()) return;
+    const auto& names = robot_outputs();
+    RobotState& r = *robots_[static_cast<size_t>(it->second)];
+    // The types were checked when the diagrams were compiled; the value checks stay for
+    // outputs declared `any`.
+    if (output == names[kFormation].name && v.is_string()) {
+      if (v.as_string() != r.formation) {
+        log(at.t, json{{"kind", "formation"},
+                       {"robot", spec_.robots[static_cast<size_t>(r.index)].def.name},
+                       {"formation", v.as_string()},
+                       {"from", r.formation}});
+      }
+      r.formation = v.as_string();
+    } else if (output == names[kTarget].name && v.is_record() && v.as_record().fields.size() >= 2) {
+      r.target_x = v.field(0).as_number();
+      r.target_z = v.field(1).as_number();
+    } else if (output == names[kFormationError].name && v.is_numeric()) {
+      r.formation_error = v.as_number();
+    } else if (output == names[kEvent].name && v.is_string()) {
+      log(at.t, json{{"kind", "diagram"},
+                     {"robot", spec_.robots[static_cast<size_t>(r.index)].def.name},
+                     {"message", v.as_string()}});
+    }
+  });
   runtime_->on_fault([this, robot_of](InstanceId id, const FaultRecord& f) {
     auto it = robot_of.find(id);
     log(f.at.t,
@@ -193,17 +241,37 @@ ScenarioRunner::ScenarioRunner(const ScenarioSpec& spec, const BlockRegistry& re
              {"code", f.code},
              {"message", f.message}});
   });
-  killed_at_.assign(robots_.size(), -1);
+
+  header_.scenario = spec_.name;
+  header_.file = spec_.file;
+  header_.seed = spec_.world.seed;
+  header_.physics_step = spec_.world.step;
+  header_.control_period = spec_.control_period;
+  header_.duration = spec_.duration;
+  for (const auto& rs : spec_.robots) header_.robots.push_back({rs.def.name, rs.def.colour});
+  for (const auto& o : spec_.obstacles) header_.obstacles.push_back(o.def);
+  steady_after_ = from_seconds(spec_.expect.steady_after);
+  settle_after_switch_ = spec_.expect.raw.value("settle_after_switch", 0.0);
+  error_sums_.assign(robots_.size(), ErrorSums{});
   ok_ = ok && !diags.has_errors();
 }
 
 ScenarioRunner::~ScenarioRunner() = default;
 
 void ScenarioRunner::log(Time t, json event) {
-  json line = json::object();
-  line["t"] = round6(seconds(t));
-  for (auto& [k, v] : event.items()) line[k] = v;
-  events_.push_back({t, std::move(line)});
+  RunEvent e;
+  e.t = t;
+  e.json = json::object();
+  e.json["t"] = round6(seconds(t));
+  for (auto& [k, v] : event.items()) e.json[k] = v;
+  const std::string kind = e.kind();
+  if (kind == "fault") ++faults_;
+  if (kind == "bumper_pressed") ++bumper_presses_;
+  if (kind == "formation") {
+    last_switch_ = t;
+    formation_switches_.push_back(e);
+  }
+  sinks_.event(e);
 }
 
 void ScenarioRunner::publish(int from_robot, const std::string& topic, const Value& v) {
@@ -342,31 +410,61 @@ void ScenarioRunner::record(Time t) {
   // metrics at a fraction of the cost once robots have passed near something.
   const double reach = std::min(10.0, std::max(min_robot_clearance_, min_obstacle_clearance_));
   auto clearance = world_->min_clearance(reach);
+  // Every switch so far happened at or before t, so t is in a switch's transient exactly
+  // when it is in the latest one's.
+  const bool transient = last_switch_ && t < *last_switch_ + from_seconds(settle_after_switch_);
+  auto mix = [this](const void* p, size_t n) {
+    const auto* b = static_cast<const unsigned char*>(p);
+    for (size_t i = 0; i < n; ++i) {
+      trajectory_hash_ ^= b[i];
+      trajectory_hash_ *= 1099511628211ull;
+    }
+  };
   for (const auto& r : robots_) {
     const Robot& robot = world_->robot(r->index);
-    rows_.push_back(TrajectoryRow{t, r->index, robot.pose(), robot.wheel_powers(), r->formation,
-                                  r->target_x, r->target_z, r->error});
+    const TrajectoryRow row{
+        t,           r->index,    robot.pose(),      robot.wheel_powers(), r->formation,
+        r->target_x, r->target_z, r->formation_error};
+    mix(&row.t, sizeof row.t);
+    mix(&row.pose, sizeof row.pose);
+    mix(&row.powers, sizeof row.powers);
+    if (!std::isnan(row.formation_error) && t >= steady_after_ && !transient) {
+      ErrorSums& s = error_sums_[static_cast<size_t>(r->index)];
+      s.sum += row.formation_error * row.formation_error;
+      s.max = std::max(s.max, row.formation_error);
+      ++s.n;
+    }
     const Clearance& c = clearance[static_cast<size_t>(r->index)];
     min_robot_clearance_ = std::min(min_robot_clearance_, c.to_robot);
     min_obstacle_clearance_ = std::min(min_obstacle_clearance_, c.to_obstacle);
+    ++rows_recorded_;
+    sinks_.row(row);
   }
+}
+
+void ScenarioRunner::start() {
+  if (!ok_ || started_) return;
+  started_ = true;
+  auto wall_start = std::chrono::steady_clock::now();
+  sinks_.begin(header_);
+  world_->start();
+  runtime_->start();
+  apply_due(0);
+  drain_world();
+  runtime_->run_until(0);
+  record(0);
+  next_row_ = spec_.control_period;
+  wall_seconds_ +=
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
 }
 
 void ScenarioRunner::run(std::optional<Time> until) {
   if (!ok_) return;
+  start();
   Time end = until ? std::min(*until, spec_.duration) : spec_.duration;
-  auto wall_start = std::chrono::steady_clock::now();
-  if (world_->step_count() == 0 && runtime_->waves() == 0) {
-    world_->start();
-    runtime_->start();
-    apply_due(0);
-    drain_world();
-    runtime_->run_until(0);
-    record(0);
-    next_row_ = spec_.control_period;
-  }
   using clock = std::chrono::steady_clock;
-  while (world_->now() < end) {
+  auto wall_start = clock::now();
+  while (world_->now() < end && !stop_requested()) {
     auto t0 = clock::now();
     world_->step();
     Time t = world_->now();
@@ -382,225 +480,53 @@ void ScenarioRunner::run(std::optional<Time> until) {
       next_row_ += spec_.control_period;
     }
   }
-  wall_seconds_ +=
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
+  wall_seconds_ += std::chrono::duration<double>(clock::now() - wall_start).count();
 }
 
-nlohmann::ordered_json ScenarioRunner::summary() const {
-  json s = json::object();
-  s["scenario"] = spec_.name;
-  s["seed"] = spec_.world.seed;
-  s["duration"] = seconds(world_->now());
-  s["physics_step"] = spec_.world.step;
-  s["robots"] = spec_.robots.size();
-  s["collisions"] = collisions_;
-  json clearance = json::object();
-  clearance["robot_robot"] =
-      std::isfinite(min_robot_clearance_) ? json(round6(min_robot_clearance_)) : json(nullptr);
-  clearance["robot_obstacle"] = std::isfinite(min_obstacle_clearance_)
-                                    ? json(round6(min_obstacle_clearance_))
-                                    : json(nullptr);
-  double overall = std::min(min_robot_clearance_, min_obstacle_clearance_);
-  clearance["overall"] = std::isfinite(overall) ? json(round6(overall)) : json(nullptr);
-  s["min_clearance"] = clearance;
+void ScenarioRunner::finish() {
+  if (!ok_ || finished_) return;
+  start();  // a run finished before it ran still has its t = 0 row
+  finished_ = true;
+  sinks_.summary(summary_figures());
+  sinks_.end();
+}
 
-  // Formation error over the steady state: after `steady_after` and outside the seconds
-  // that follow a formation switch (the transition is expected to open the error).
-  Time steady = from_seconds(spec_.expect.steady_after);
-  double settle = spec_.expect.raw.value("settle_after_switch", 0.0);
-  std::vector<Time> switches;
-  for (const auto& e : events_) {
-    if (e.json.value("kind", "") == "formation") switches.push_back(e.t);
-  }
-  auto in_transient = [&](Time t) {
-    for (Time sw : switches) {
-      if (t >= sw && t < sw + from_seconds(settle)) return true;
-    }
-    return false;
-  };
-  // One pass over the rows, each robot's sums in row order.
-  struct ErrorSums {
-    double sum = 0;
-    double max = 0;
-    size_t n = 0;
-  };
-  std::vector<ErrorSums> sums(robots_.size());
-  for (const auto& row : rows_) {
-    const size_t i = static_cast<size_t>(row.robot);
-    // A killed robot's own error says nothing about the formation any more.
-    if (std::isnan(row.error) || row.t < steady || in_transient(row.t) ||
-        (killed_at_[i] >= 0 && row.t >= killed_at_[i])) {
-      continue;
-    }
-    sums[i].sum += row.error * row.error;
-    sums[i].max = std::max(sums[i].max, row.error);
-    ++sums[i].n;
-  }
-  json per_robot = json::object();
+RunSummary ScenarioRunner::summary_figures() const {
+  RunSummary s;
+  s.scenario = spec_.name;
+  s.seed = spec_.world.seed;
+  s.duration = seconds(world_->now());
+  s.physics_step = spec_.world.step;
+  s.robots = spec_.robots.size();
+  s.collisions = collisions_;
+  s.min_robot_clearance = min_robot_clearance_;
+  s.min_obstacle_clearance = min_obstacle_clearance_;
+  s.steady_after = spec_.expect.steady_after;
+  s.settle_after_switch = settle_after_switch_;
   double all_sum = 0;
   double all_max = 0;
   size_t all_n = 0;
   for (size_t i = 0; i < robots_.size(); ++i) {
-    const auto [sum, max, n] = sums[i];
+    const auto [sum, max, n] = error_sums_[i];
     if (n == 0) continue;
-    per_robot[spec_.robots[i].def.name] =
-        json{{"rms", round6(std::sqrt(sum / double(n)))}, {"max", round6(max)}, {"samples", n}};
+    s.per_robot.push_back({spec_.robots[i].def.name, std::sqrt(sum / double(n)), max, n});
     all_sum += sum;
     all_max = std::max(all_max, max);
     all_n += n;
   }
-  json error = json::object();
-  error["steady_after"] = spec_.expect.steady_after;
-  error["settle_after_switch"] = settle;
-  error["rms"] = all_n ? json(round6(std::sqrt(all_sum / double(all_n)))) : json(nullptr);
-  error["max"] = all_n ? json(round6(all_max)) : json(nullptr);
-  error["per_robot"] = per_robot;
-  s["formation_error"] = error;
-
-  json sw = json::array();
-  for (const auto& e : events_) {
-    if (e.json.value("kind", "") == "formation") sw.push_back(e.json);
+  if (all_n) {
+    s.error_rms = std::sqrt(all_sum / double(all_n));
+    s.error_max = all_max;
   }
-  s["formation_switches"] = sw;
-  int faults = 0;
-  int bumps = 0;
-  for (const auto& e : events_) {
-    faults += e.json.value("kind", "") == "fault";
-    bumps += e.json.value("kind", "") == "bumper_pressed";
-  }
-  s["faults"] = faults;
-  s["bumper_presses"] = bumps;
-  s["waves"] = runtime_->waves();
-  s["wall_seconds"] = wall_seconds_;
-  s["real_time_factor"] = wall_seconds_ > 0 ? seconds(world_->now()) / wall_seconds_ : 0.0;
-  // The exact bits of every trajectory row: equal hashes mean bit-identical runs.
-  uint64_t h = 1469598103934665603ull;
-  auto mix = [&h](const void* p, size_t n) {
-    const auto* b = static_cast<const unsigned char*>(p);
-    for (size_t i = 0; i < n; ++i) {
-      h ^= b[i];
-      h *= 1099511628211ull;
-    }
-  };
-  for (const auto& row : rows_) {
-    mix(&row.t, sizeof row.t);
-    mix(&row.pose, sizeof row.pose);
-    mix(&row.powers, sizeof row.powers);
-  }
-  char hex[32];
-  std::snprintf(hex, sizeof hex, "%016llx", static_cast<unsigned long long>(h));
-  s["trajectory_hash"] = hex;
-  s["world_hash"] = [&] {
-    char w[32];
-    std::snprintf(w, sizeof w, "%016llx", static_cast<unsigned long long>(world_->state_hash()));
-    return std::string(w);
-  }();
+  s.formation_switches = formation_switches_;
+  s.faults = faults_;
+  s.bumper_presses = bumper_presses_;
+  s.waves = runtime_->waves();
+  s.wall_seconds = wall_seconds_;
+  s.real_time_factor = wall_seconds_ > 0 ? seconds(world_->now()) / wall_seconds_ : 0.0;
+  s.trajectory_hash = hex64(trajectory_hash_);
+  s.world_hash = hex64(world_->state_hash());
   return s;
-}
-
-std::string ScenarioRunner::trajectory_csv() const {
-  std::string out = "t,robot,x,z,heading,left,right,formation,target_x,target_z,error\n";
-  for (const auto& row : rows_) {
-    out += csv_number(seconds(row.t)) + "," +
-           spec_.robots[static_cast<size_t>(row.robot)].def.name + "," + csv_number(row.pose.x) +
-           "," + csv_number(row.pose.z) + "," + csv_number(row.pose.heading) + "," +
-           csv_number(row.powers.left) + "," + csv_number(row.powers.right) + "," + row.formation +
-           "," + csv_number(row.target_x) + "," + csv_number(row.target_z) + "," +
-           csv_number(row.error) + "\n";
-  }
-  return out;
-}
-
-std::string ScenarioRunner::trajectory_svg(double every) const {
-  // World X-Z seen from above with +Z up the page and +X to the left, as a robot facing
-  // +Z sees it (headings turn from +Z towards +X, counter-clockwise on the page).
-  double min_x = INFINITY, max_x = -INFINITY, min_z = INFINITY, max_z = -INFINITY;
-  auto grow = [&](double x, double z, double r) {
-    min_x = std::min(min_x, x - r);
-    max_x = std::max(max_x, x + r);
-    min_z = std::min(min_z, z - r);
-    max_z = std::max(max_z, z + r);
-  };
-  for (const auto& row : rows_) grow(row.pose.x, row.pose.z, 0.5);
-  for (const auto& o : spec_.obstacles) {
-    double r = o.def.shape == ObstacleShape::Box ? 0.5 * std::hypot(o.def.length, o.def.width)
-                                                 : o.def.radius;
-    grow(o.def.pose.x, o.def.pose.z, r);
-  }
-  if (!std::isfinite(min_x)) return "<svg xmlns=\"http://www.w3.org/2000/svg\"/>\n";
-  const double scale = 40;  // px per m
-  double width = (max_x - min_x) * scale;
-  double height = (max_z - min_z) * scale;
-  auto px = [&](double x) { return (max_x - x) * scale; };
-  auto pz = [&](double z) { return (max_z - z) * scale; };
-  auto num = [](double v) {
-    char b[32];
-    std::snprintf(b, sizeof b, "%.2f", v);
-    return std::string(b);
-  };
-  std::string svg = "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" + num(width) +
-                    "\" height=\"" + num(height + 24) + "\" viewBox=\"0 0 " + num(width) + " " +
-                    num(height + 24) + "\" font-family=\"sans-serif\" font-size=\"12\">\n";
-  svg += "<rect width=\"100%\" height=\"100%\" fill=\"#f7f7f2\"/>\n";
-  svg += "<text x=\"6\" y=\"" + num(height + 16) + "\">" + spec_.name + ": paths, robots every " +
-         num(every) + " s, 1 m = " + num(scale) + " px</text>\n";
-  for (const auto& o : spec_.obstacles) {
-    const auto& d = o.def;
-    if (d.shape == ObstacleShape::Cylinder) {
-      svg += "<circle cx=\"" + num(px(d.pose.x)) + "\" cy=\"" + num(pz(d.pose.z)) + "\" r=\"" +
-             num(d.radius * scale) + "\" fill=\"#888\"/>\n";
-    } else {
-      // A box's length runs along its heading: rotate the rectangle by the heading.
-      double deg = d.pose.heading * 180 / M_PI;
-      svg += "<rect x=\"" + num(px(d.pose.x) - d.width * scale / 2) + "\" y=\"" +
-             num(pz(d.pose.z) - d.length * scale / 2) + "\" width=\"" + num(d.width * scale) +
-             "\" height=\"" + num(d.length * scale) + "\" fill=\"#888\" transform=\"rotate(" +
-             num(-deg) + " " + num(px(d.pose.x)) + " " + num(pz(d.pose.z)) + ")\"/>\n";
-    }
-  }
-  for (size_t i = 0; i < robots_.size(); ++i) {
-    const std::string& colour = spec_.robots[i].def.colour;
-    std::string points;
-    Time next = 0;
-    std::string bodies;
-    for (const auto& row : rows_) {
-      if (row.robot != static_cast<int>(i)) continue;
-      points += num(px(row.pose.x)) + "," + num(pz(row.pose.z)) + " ";
-      if (row.t >= next) {
-        double deg = row.pose.heading * 180 / M_PI;
-        bodies += "<rect x=\"" + num(px(row.pose.x) - 0.19 * scale) + "\" y=\"" +
-                  num(pz(row.pose.z) - 0.23 * scale) + "\" width=\"" + num(0.38 * scale) +
-                  "\" height=\"" + num(0.455 * scale) + "\" fill=\"" + colour +
-                  "\" fill-opacity=\"0.5\" stroke=\"" + colour + "\" transform=\"rotate(" +
-                  num(-deg) + " " + num(px(row.pose.x)) + " " + num(pz(row.pose.z)) + ")\"/>\n";
-        next += from_seconds(every);
-      }
-    }
-    svg += "<polyline points=\"" + points + "\" fill=\"none\" stroke=\"" + colour +
-           "\" stroke-width=\"1.5\"/>\n" + bodies;
-    svg += "<text x=\"6\" y=\"" + num(16 + 14 * static_cast<double>(i)) + "\" fill=\"" + colour +
-           "\">" + spec_.robots[i].def.name + "</text>\n";
-  }
-  return svg + "</svg>\n";
-}
-
-std::string ScenarioRunner::events_jsonl() const {
-  std::string out;
-  for (const auto& e : events_) out += e.json.dump() + "\n";
-  return out;
-}
-
-std::string ScenarioRunner::write_outputs(const std::string& dir) const {
-  std::error_code ec;
-  std::filesystem::create_directories(dir, ec);
-  if (ec) return "cannot create " + dir + ": " + ec.message();
-  std::string error;
-  std::filesystem::path d(dir);
-  if (!write_atomically(d / "trajectory.csv", trajectory_csv(), error)) return error;
-  if (!write_atomically(d / "events.jsonl", events_jsonl(), error)) return error;
-  if (!write_atomically(d / "summary.json", summary().dump(2) + "\n", error)) return error;
-  if (!write_atomically(d / "trajectory.svg", trajectory_svg(), error)) return error;
-  return {};
 }
 
 }  // namespace formica::sim

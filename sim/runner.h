@@ -5,71 +5,88 @@
 //   Diagnostics diags;
 //   auto spec = load_scenario_file("diagrams/scenarios/paper.scenario.json", diags);
 //   ScenarioRunner runner(*spec, standard_library(), diags);
-//   runner.run();
-//   runner.write_outputs("out/paper");   // trajectory.csv, events.jsonl, summary.json
+//   RunFileSink files("out/paper");      // sim/run_files.h
+//   runner.add_sink(files);
+//   runner.run();                        // rows and events reach the sinks as they happen
+//   runner.finish();                     // the summary, then end()
 //
-// Root outputs a robot diagram may declare, which the runner records per control tick:
-// `formation` (string), `target` (vec2: where the robot wants to be) and `error` (number:
-// its distance to the target). They fill trajectory.csv and the summary's metrics.
+// The runner keeps nothing that grows with the run: rows and events go to its sinks
+// (sim/run_sink.h), and the summary's figures are accumulated as the rows go by.
+//
+// What a robot diagram tells the runner is a declared interface: robot_outputs() below,
+// the root outputs the runner reads by name, each with the type it must have. The runner
+// checks them when it compiles the diagrams (E110 for a wrong type, W111 for the retired
+// name `error`).
 #pragma once
 
+#include <atomic>
 #include <memory>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "engine/block/block_info.h"
 #include "engine/core/diagnostics.h"
 #include "engine/run/runtime.h"
+#include "sim/run_sink.h"
 #include "sim/scenario.h"
 #include "sim/world.h"
 
 namespace formica::sim {
 
-struct TrajectoryRow {
-  Time t = 0;
-  int robot = 0;
-  Pose2 pose;
-  WheelPair powers;
-  std::string formation;
-  double target_x = NAN;
-  double target_z = NAN;
-  double error = NAN;
+/// A root output of a robot diagram that the runner reads (docs/runs.md). A diagram
+/// declares any of them it has something to say on; an output the runner does not know
+/// is left alone.
+struct RobotOutput {
+  const char* name;
+  Type type;        // the declared type must be assignable to it (int widens to number)
+  const char* doc;  // what the diagram says on it
+  const char* use;  // what the runner does with it
 };
-
-struct LoggedEvent {
-  Time t = 0;
-  nlohmann::ordered_json json;  // {"t": .., "kind": .., ...}
-};
+const std::vector<RobotOutput>& robot_outputs();
+/// The runner's entry for a root output name, or null.
+const RobotOutput* find_robot_output(std::string_view name);
 
 class ScenarioRunner {
  public:
   /// Builds the world and compiles every robot's diagram. Check ok() afterwards; problems
-  /// are in diags (E109 wraps a robot diagram's own diagnostics).
+  /// are in diags (E109 wraps a robot diagram's own diagnostics, E110 is a root output of
+  /// the wrong type).
   ScenarioRunner(const ScenarioSpec& spec, const BlockRegistry& registry, Diagnostics& diags);
   ~ScenarioRunner();
   ScenarioRunner(const ScenarioRunner&) = delete;
   ScenarioRunner& operator=(const ScenarioRunner&) = delete;
 
   bool ok() const { return ok_; }
-  /// Runs until the scenario's duration (or `until`, if given and earlier).
+
+  /// Sends the run to `sink` too (not owned; it must outlive the run). Add sinks before
+  /// the run starts: one added later misses what came before.
+  void add_sink(RunSink& sink) { sinks_.add(sink); }
+  /// Starts the world and the diagrams, sends begin() to the sinks and records t = 0.
+  /// run() does this if you did not; calling it again does nothing.
+  void start();
+  /// Runs until the scenario's duration (or `until`, if given and earlier), or until
+  /// request_stop(). Call it again to go on.
   void run(std::optional<Time> until = std::nullopt);
+  /// Asks run() to return after the physics step it is in; from any thread, or from a
+  /// sink. A stopped run stays stopped: finish() it to give the summary of the run so far.
+  void request_stop() { stop_requested_.store(true, std::memory_order_relaxed); }
+  bool stop_requested() const { return stop_requested_.load(std::memory_order_relaxed); }
+  /// Sends the summary and end() to the sinks, once; later calls do nothing.
+  void finish();
+  bool finished() const { return finished_; }
 
   const ScenarioSpec& spec() const { return spec_; }
   World& world() { return *world_; }
   Runtime& runtime() { return *runtime_; }
-  const std::vector<TrajectoryRow>& trajectory() const { return rows_; }
-  const std::vector<LoggedEvent>& events() const { return events_; }
-  /// The metrics of summary.json (collisions, clearance, formation error, switches).
-  nlohmann::ordered_json summary() const;
-  /// Writes trajectory.csv, events.jsonl, summary.json and trajectory.svg into dir, each
-  /// atomically.
-  /// Returns an empty string, or what went wrong.
-  std::string write_outputs(const std::string& dir) const;
-  std::string trajectory_csv() const;
-  /// Obstacles, every robot's path, and the robots drawn every `every` seconds.
-  std::string trajectory_svg(double every = 5.0) const;
-  std::string events_jsonl() const;
+  const RunHeader& header() const { return header_; }
+  /// Trajectory rows recorded so far (one per robot per control tick).
+  size_t rows_recorded() const { return rows_recorded_; }
+  /// The figures of summary.json as of now (collisions, clearance, formation error...).
+  RunSummary summary_figures() const;
+  /// summary.json as of now: summary_figures().to_json().
+  nlohmann::ordered_json summary() const { return summary_figures().to_json(); }
 
   /// Wall seconds spent stepping the world and running the diagrams' waves.
   double world_seconds() const { return world_seconds_; }
@@ -80,31 +97,51 @@ class ScenarioRunner {
 
  private:
   struct RobotState;
+  // Running sums of one robot's steady-state formation error, in row order.
+  struct ErrorSums {
+    double sum = 0;
+    double max = 0;
+    size_t n = 0;
+  };
   void apply_due(Time t);
   void drain_world();
   void record(Time t);
   void log(Time t, nlohmann::ordered_json event);
 
   ScenarioSpec spec_;
+  RunHeader header_;
+  FanOutSink sinks_;
   std::unique_ptr<World> world_;
   std::unique_ptr<Runtime> runtime_;
   std::vector<std::unique_ptr<RobotState>> robots_;
   std::vector<ObstacleId> obstacles_;
-  std::vector<Time> killed_at_;  // per robot, -1 while alive
-  std::vector<TrajectoryRow> rows_;
-  std::vector<LoggedEvent> events_;
   std::vector<WorldEvent> world_events_;
   std::vector<SensorUpdate> updates_;
   size_t next_event_ = 0;
   size_t next_operator_ = 0;
   int operator_robot_ = -1;
   Time next_row_ = 0;
+  bool started_ = false;
+  bool finished_ = false;
+  std::atomic<bool> stop_requested_{false};
   double wall_seconds_ = 0;
   double world_seconds_ = 0;
   double diagram_seconds_ = 0;
+
+  // The summary's figures, accumulated as the run goes.
+  size_t rows_recorded_ = 0;
   int collisions_ = 0;
+  int faults_ = 0;
+  int bumper_presses_ = 0;
   double min_robot_clearance_ = INFINITY;
   double min_obstacle_clearance_ = INFINITY;
+  Time steady_after_ = 0;
+  double settle_after_switch_ = 0;
+  std::optional<Time> last_switch_;                    // the latest formation switch so far
+  std::vector<RunEvent> formation_switches_;           // grows with switches only, not with time
+  std::vector<ErrorSums> error_sums_;                  // per robot
+  uint64_t trajectory_hash_ = 1469598103934665603ull;  // FNV-1a offset basis
+
   int channel_gps_ = 0;
   int channel_compass_ = 0;
   int channel_laser_ = 0;

@@ -73,6 +73,8 @@ const std::vector<DiagnosticCode>& diagnostic_codes() {
       {"E107", Severity::Error, "duplicate name", "Two robots, or two obstacles, share a name."},
       {"E108", Severity::Error, "invalid obstacle", "An obstacle with an unknown shape or a non-positive size or mass."},
       {"E109", Severity::Error, "robot diagram has errors", "The diagram of a robot does not compile; its own diagnostics follow."},
+      {"E110", Severity::Error, "robot output of the wrong type", "A robot diagram declares a root output that the scenario runner reads (formation, target, formation_error, event) with a type the runner cannot read. The runner's table of outputs is in docs/runs.md."},
+      {"W111", Severity::Warning, "retired robot output name", "A robot diagram declares a root output named error. The runner reads a robot's distance to its target from formation_error: error is the fault output of every block."},
       // Notes
       {"N001", Severity::Note, "too many diagnostics", "Collection stopped after 500 diagnostics."},
   };

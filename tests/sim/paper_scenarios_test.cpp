@@ -36,7 +36,7 @@ fs::path scenario_dir() { return formica::testing::source_dir() / "diagrams" / "
 struct Run {
   ScenarioSpec spec;
   json summary;
-  std::vector<LoggedEvent> events;
+  std::vector<RunEvent> events;
   std::vector<TrajectoryRow> rows;
   std::string diagnostics;
   bool ok = false;
@@ -54,8 +54,8 @@ struct Run {
     }
     return out;
   }
-  std::vector<const LoggedEvent*> events_of(const std::string& kind) const {
-    std::vector<const LoggedEvent*> out;
+  std::vector<const RunEvent*> events_of(const std::string& kind) const {
+    std::vector<const RunEvent*> out;
     for (const auto& e : events) {
       if (e.json.value("kind", "") == kind) out.push_back(&e);
     }
@@ -112,11 +112,14 @@ std::shared_ptr<const Run> run_scenario(const std::string& file) {
   if (spec && !diags.has_errors()) {
     run->spec = *spec;
     ScenarioRunner runner(*spec, standard_library(), diags);
+    MemorySink memory;
+    runner.add_sink(memory);
     if (runner.ok()) {
       runner.run();
-      run->summary = runner.summary();
-      run->events = runner.events();
-      run->rows = runner.trajectory();
+      runner.finish();
+      run->summary = memory.final_summary->to_json();
+      run->events = std::move(memory.events);
+      run->rows = std::move(memory.rows);
       run->ok = true;
     }
   }
@@ -125,9 +128,9 @@ std::shared_ptr<const Run> run_scenario(const std::string& file) {
   return cached;
 }
 
-// The steady-state formation error, as summary.json defines it: the robots' own `error`
-// outputs after `steady_after`, leaving out `settle` seconds after every formation switch,
-// and leaving out a robot once it has been killed (it claims no place any more).
+// The steady-state formation error, as summary.json defines it: the robots' own
+// `formation_error` outputs after `steady_after`, leaving out `settle` seconds after every
+// formation switch, and leaving out a robot once it has been killed (it claims no place any more).
 struct ErrorStats {
   double rms = 0;
   double max = 0;
@@ -142,15 +145,16 @@ ErrorStats steady_error(const Run& run) {
   double sum = 0;
   for (const auto& row : run.rows) {
     double t = to_seconds(row.t);
-    if (std::isnan(row.error) || t < run.spec.expect.steady_after || t >= run.kill_time(row.robot)) {
+    if (std::isnan(row.formation_error) || t < run.spec.expect.steady_after ||
+        t >= run.kill_time(row.robot)) {
       continue;
     }
     bool transient = std::any_of(switches.begin(), switches.end(), [&](Time sw) {
       return row.t >= sw && row.t < sw + from_seconds(settle);
     });
     if (transient) continue;
-    sum += row.error * row.error;
-    s.max = std::max(s.max, row.error);
+    sum += row.formation_error * row.formation_error;
+    s.max = std::max(s.max, row.formation_error);
     ++s.samples;
   }
   if (s.samples) s.rms = std::sqrt(sum / double(s.samples));
@@ -159,7 +163,7 @@ ErrorStats steady_error(const Run& run) {
 
 // The true formation error while the square is held: each follower's true position against
 // the place eq. 6 gives from its master's true position and the leader's true heading. With
-// noisy GPS the robots' own `error` outputs measure what they believe, not this.
+// noisy GPS the robots' own `formation_error` outputs measure what they believe, not this.
 ErrorStats true_square_error(const Run& run) {
   int leader = run.robot(run.spec.operator_robot);
   std::map<int, int> robot_of_slot;
@@ -387,8 +391,8 @@ TEST(PaperScenario, CircleKeepsEveryFollowerOnItsArc) {
     double first_half = 0, second_half = 0;
     for (const auto* r : run->rows_of(run->robot(name))) {
       double t = to_seconds(r->t);
-      if (t > 15 && t < 30) first_half = std::max(first_half, r->error);
-      if (t > 40 && t < 54) second_half = std::max(second_half, r->error);
+      if (t > 15 && t < 30) first_half = std::max(first_half, r->formation_error);
+      if (t > 40 && t < 54) second_half = std::max(second_half, r->formation_error);
     }
     EXPECT_LT(first_half, 0.2) << name;
     EXPECT_LT(second_half, first_half + 0.03) << name << ": the error grows round the circle";
@@ -418,7 +422,7 @@ TEST(PaperScenario, FailureReattachesToTheDeadRobotsMaster) {
   for (size_t i = 0; i < f3.size(); ++i) {
     double t = to_seconds(f3[i]->t);
     if (t < killed + 6) continue;
-    EXPECT_LT(f3[i]->error, 0.2) << "t = " << t;
+    EXPECT_LT(f3[i]->formation_error, 0.2) << "t = " << t;
     const Pose2& l = lrows[i]->pose;
     EXPECT_NEAR(std::hypot(f3[i]->pose.x - l.x, f3[i]->pose.z - l.z), 1.2 * std::sqrt(2.0), 0.25) << "t = " << t;
     EXPECT_GT(std::hypot(f3[i]->pose.x - wreck.x, f3[i]->pose.z - wreck.z), 1.0);
@@ -455,7 +459,7 @@ TEST(PaperScenario, BumperStopsWaitsAndGoesOnWhenTheCrateIsMoved) {
   // The robot behind it (slot 3, which follows slot 2) stops short by laser, then goes on.
   EXPECT_EQ(run->messages("f3", "something close ahead").size(), 1u);
   // And it catches up: back in its place well before the end.
-  EXPECT_LT(f1.back()->error, 0.05);
+  EXPECT_LT(f1.back()->formation_error, 0.05);
 }
 
 // Noisy GPS: the Kalman filter improves the formation --------------------------------------

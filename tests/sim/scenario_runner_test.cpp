@@ -1,13 +1,15 @@
 // Scenario files and the runner that couples the world to the diagrams: bad files give
-// clear diagnostics; a run is deterministic, repeated and on another thread; outputs are
-// written whole.
+// clear diagnostics; a run is deterministic, repeated and on another thread; the output
+// files are written as it runs (more in run_sink_test.cpp).
 #include <gtest/gtest.h>
 
 #include <filesystem>
 #include <fstream>
+#include <set>
 #include <thread>
 
 #include "blocks/library.h"
+#include "sim/run_files.h"
 #include "sim/runner.h"
 #include "sim/scenario.h"
 #include "support/paths.h"
@@ -30,7 +32,8 @@ TEST(BadScenario, EachFileGivesItsCode) {
     auto spec = load_scenario_file(file.string(), diags);
     if (spec && !diags.has_errors()) {
       ScenarioRunner runner(*spec, standard_library(), diags);
-      EXPECT_FALSE(runner.ok()) << file;
+      // A warning does not stop a run; an error does.
+      EXPECT_EQ(runner.ok(), code[0] == 'W') << file;
     }
     EXPECT_TRUE(diags.contains(code)) << file.filename() << " should give " << code << ":\n"
                                       << format_diagnostics(diags);
@@ -65,9 +68,11 @@ Outcome run_wander(double seconds) {
   EXPECT_TRUE(spec && !diags.has_errors()) << format_diagnostics(diags);
   ScenarioRunner runner(*spec, standard_library(), diags);
   EXPECT_TRUE(runner.ok()) << format_diagnostics(diags);
+  MemorySink memory;
+  runner.add_sink(memory);
   runner.run(from_seconds(seconds));
   auto s = runner.summary();
-  return {s["trajectory_hash"], s["world_hash"], runner.trajectory_csv()};
+  return {s["trajectory_hash"], s["world_hash"], memory.trajectory_csv()};
 }
 
 TEST(ScenarioRunner, RunIsDeterministicRepeatedAndOnAnotherThread) {
@@ -101,32 +106,87 @@ TEST(ScenarioRunner, TheWanderersMoveAndTurn) {
   EXPECT_NE(o.csv.find(",0.300000,-0.300000,"), std::string::npos) << "no robot ever turned";
 }
 
-TEST(ScenarioRunner, OutputsAreWrittenWhole) {
+TEST(ScenarioRunner, OutputsAreWrittenAndTheSummaryWhole) {
   Diagnostics diags;
   auto spec = load_scenario_file(scenario("wander.scenario.json"), diags);
   ASSERT_TRUE(spec);
   spec->duration = from_seconds(3);
-  ScenarioRunner runner(*spec, standard_library(), diags);
-  ASSERT_TRUE(runner.ok()) << format_diagnostics(diags);
-  runner.run();
   fs::path dir = fs::temp_directory_path() / "formica-runner-test";
   fs::remove_all(dir);
-  ASSERT_EQ(runner.write_outputs(dir.string()), "");
-  for (const char* f : {"trajectory.csv", "events.jsonl", "summary.json"}) {
-    EXPECT_TRUE(fs::exists(dir / f)) << f;
-    EXPECT_FALSE(fs::exists(dir / (std::string(f) + ".tmp"))) << f;
+  for (int pass = 0; pass < 2; ++pass) {
+    // The second pass writes into the same folder: its files replace the first's.
+    ScenarioRunner runner(*spec, standard_library(), diags);
+    ASSERT_TRUE(runner.ok()) << format_diagnostics(diags);
+    RunFileSink files(dir.string());
+    runner.add_sink(files);
+    runner.run();
+    runner.finish();
+    ASSERT_EQ(files.error(), "");
+    for (const char* f : {"trajectory.csv", "events.jsonl", "summary.json"}) {
+      EXPECT_TRUE(fs::exists(dir / f)) << f;
+      EXPECT_FALSE(fs::exists(dir / (std::string(f) + ".tmp"))) << f;
+    }
+    std::ifstream summary(dir / "summary.json");
+    auto s = nlohmann::json::parse(summary);
+    EXPECT_EQ(s["robots"], 4);
+    EXPECT_DOUBLE_EQ(s["duration"].get<double>(), 3.0);
+    // One row per robot per control tick (0.1 s), t = 0 included.
+    std::ifstream csv(dir / "trajectory.csv");
+    size_t lines = 0;
+    for (std::string line; std::getline(csv, line);) ++lines;
+    EXPECT_EQ(lines, 1u + 4u * 31u);
   }
-  std::ifstream summary(dir / "summary.json");
-  auto s = nlohmann::json::parse(summary);
-  EXPECT_EQ(s["robots"], 4);
-  EXPECT_DOUBLE_EQ(s["duration"].get<double>(), 3.0);
-  // One row per robot per control tick (0.1 s), t = 0 included.
-  std::ifstream csv(dir / "trajectory.csv");
-  size_t lines = 0;
-  for (std::string line; std::getline(csv, line);) ++lines;
-  EXPECT_EQ(lines, 1u + 4u * 31u);
-  // Writing again replaces the files (a rename over the old ones).
-  ASSERT_EQ(runner.write_outputs(dir.string()), "");
+}
+
+// The root outputs the runner reads are a declared table; the shipped diagrams keep to it.
+TEST(RobotOutputs, AreATableWithTypesDocsAndUses) {
+  std::set<std::string> names;
+  for (const auto& o : robot_outputs()) {
+    EXPECT_TRUE(names.insert(o.name).second) << o.name;
+    EXPECT_FALSE(std::string(o.doc).empty()) << o.name;
+    EXPECT_FALSE(std::string(o.use).empty()) << o.name;
+    EXPECT_EQ(find_robot_output(o.name), &o);
+  }
+  // `error` is every block's fault output: the runner reads no output of that name.
+  EXPECT_EQ(find_robot_output("error"), nullptr);
+  ASSERT_NE(find_robot_output("formation_error"), nullptr);
+  EXPECT_EQ(find_robot_output("formation_error")->type, Type::number());
+  EXPECT_EQ(find_robot_output("target")->type, Type::vec2());
+}
+
+TEST(RobotOutputs, EveryShippedScenarioChecksClean) {
+  auto files = formica::testing::files_in(formica::testing::source_dir() / "diagrams" / "scenarios",
+                                          ".scenario.json");
+  ASSERT_GE(files.size(), 8u);
+  for (const auto& file : files) {
+    Diagnostics diags;
+    auto spec = load_scenario_file(file.string(), diags);
+    ASSERT_TRUE(spec) << file;
+    ScenarioRunner runner(*spec, standard_library(), diags);
+    EXPECT_TRUE(runner.ok()) << file;
+    EXPECT_EQ(diags.items().size(), 0u) << file << ":\n" << format_diagnostics(diags);
+  }
+}
+
+TEST(RobotOutputs, AWrongTypeIsReportedAtItsDeclaration) {
+  Diagnostics diags;
+  auto spec = load_scenario_file((formica::testing::data_dir() / "bad-scenarios" /
+                                  "E110-output-of-the-wrong-type.scenario.json")
+                                     .string(),
+                                 diags);
+  ASSERT_TRUE(spec);
+  ScenarioRunner runner(*spec, standard_library(), diags);
+  EXPECT_FALSE(runner.ok());
+  ASSERT_TRUE(diags.contains("E110")) << format_diagnostics(diags);
+  for (const auto& d : diags.items()) {
+    if (d.code != "E110") continue;
+    EXPECT_NE(d.loc.file.find("formation-error-as-string.diagram.json"), std::string::npos);
+    EXPECT_EQ(d.loc.line, 6);
+    EXPECT_EQ(d.block, "r1");
+    EXPECT_NE(d.message.find("'formation_error'"), std::string::npos) << d.message;
+    EXPECT_NE(d.message.find("string"), std::string::npos) << d.message;
+    EXPECT_NE(d.message.find("number"), std::string::npos) << d.message;
+  }
 }
 
 }  // namespace

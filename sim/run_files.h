@@ -1,0 +1,115 @@
+// The files of a run (docs/runs.md), written while it runs.
+//
+//   RunFileSink files("out/paper");       // trajectory.csv, events.jsonl, summary.json
+//   TrajectorySvgSink picture("out/paper/trajectory.svg");
+//   runner.add_sink(files);
+//   runner.add_sink(picture);
+//   runner.run();
+//   runner.finish();
+//   if (!files.error().empty()) ...
+//
+// trajectory.csv and events.jsonl are appended as the run goes and flushed in whole lines
+// (every simulated second, and whenever 64 KiB are waiting), so a live reader, a stopped
+// run and a killed one all find the run so far, ending at a line. summary.json and
+// trajectory.svg are written once, at the end, beside the target and renamed over it: a
+// reader never finds half of one. begin() removes a summary.json or trajectory.svg left by
+// an earlier run in the folder, so the files there always belong to one run.
+#pragma once
+
+#include <cstdio>
+#include <string>
+#include <vector>
+
+#include "sim/run_sink.h"
+
+namespace formica::sim {
+
+/// Writes text to path through path + ".tmp" and a rename. Returns false and sets error.
+bool write_file_atomically(const std::string& path, const std::string& text, std::string& error);
+
+/// trajectory.csv, events.jsonl and summary.json in a folder (made if missing).
+class RunFileSink : public RunSink {
+ public:
+  explicit RunFileSink(std::string dir);
+  ~RunFileSink() override;  // flushes and closes what is open: a partial run stays readable
+  RunFileSink(const RunFileSink&) = delete;
+  RunFileSink& operator=(const RunFileSink&) = delete;
+
+  void begin(const RunHeader& header) override;
+  void row(const TrajectoryRow& row) override;
+  void event(const RunEvent& event) override;
+  void summary(const RunSummary& summary) override;
+  void end() override;
+
+  /// Empty, or the first thing that went wrong (a folder or file that cannot be written).
+  /// After an error the sink writes nothing more.
+  const std::string& error() const { return error_; }
+  /// Writes what is waiting now rather than at the next flush point.
+  void flush();
+
+  static constexpr size_t kFlushBytes = 64 * 1024;
+
+ private:
+  struct File {
+    std::FILE* f = nullptr;
+    std::string pending;  // whole lines not yet written
+  };
+  bool open(File& file, const std::string& name);
+  void write(File& file);
+  void close(File& file);
+  void fail(const std::string& what);
+
+  std::string dir_;
+  RunHeader header_;
+  File csv_;
+  File jsonl_;
+  Time next_flush_ = 0;
+  std::string error_;
+};
+
+/// trajectory.svg: obstacles (as at t = 0), every robot's path, and the robot drawn every
+/// `every` seconds. It keeps only what the picture needs: the bounds, and per robot the
+/// path's points and the drawn poses. Up to kMaxPoints points a robot the path has every
+/// row (the same picture as from the whole trajectory); beyond that it keeps every second
+/// point and then takes every second row, and so on, so a soak of any length holds at most
+/// kMaxPoints points and kMaxBodies drawn poses per robot (the drawn interval doubles).
+class TrajectorySvgSink : public RunSink {
+ public:
+  /// With a path, end() writes the picture there (atomically) and begin() removes an old one.
+  explicit TrajectorySvgSink(std::string path = {}, double every = 5.0);
+
+  void begin(const RunHeader& header) override;
+  void row(const TrajectoryRow& row) override;
+  void end() override;
+
+  /// The picture of what has been seen so far.
+  std::string svg() const;
+  const std::string& error() const { return error_; }
+  size_t points(int robot) const { return robots_.at(static_cast<size_t>(robot)).points.size(); }
+
+  static constexpr size_t kMaxPoints = 20000;
+  static constexpr size_t kMaxBodies = 1000;
+
+ private:
+  struct Point {
+    double x = 0;
+    double z = 0;
+  };
+  struct Track {
+    std::vector<Point> points;
+    std::vector<Pose2> bodies;
+    size_t stride = 1;  // keep one row in this many
+    size_t seen = 0;    // rows so far; row n is kept when n % stride == 0
+    Point last;         // the latest row, so the path ends where the robot is
+    bool last_kept = false;
+  };
+
+  std::string path_;
+  double every_;
+  RunHeader header_;
+  std::vector<Track> robots_;
+  double min_x_ = INFINITY, max_x_ = -INFINITY, min_z_ = INFINITY, max_z_ = -INFINITY;
+  std::string error_;
+};
+
+}  // namespace formica::sim

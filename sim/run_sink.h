@@ -1,0 +1,164 @@
+// What a scenario run produces, as it happens. The runner talks to one RunSink while it
+// runs and keeps nothing that grows with the run's length: every trajectory row and event
+// goes to the sink the moment it is made, and the summary's figures are accumulated as the
+// rows go by (docs/runs.md).
+//
+//   MemorySink memory;                 // or RunFileSink files("out/paper");
+//   ScenarioRunner runner(spec, standard_library(), diags);
+//   runner.add_sink(memory);
+//   runner.run();                      // begin(), then row() and event() as they happen
+//   runner.finish();                   // summary(), then end()
+//
+// The calls come in this order, on the thread that runs the scenario: begin once, rows and
+// events interleaved in time order (a row at t after every event up to t), then summary and
+// end once, when the caller finishes the run. A run that is abandoned (a stopped run never
+// finished, an exception) gives no summary and no end: a file sink's destructor still
+// flushes what it has, so the files hold the run so far.
+#pragma once
+
+#include <cmath>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "engine/core/time.h"
+#include "sim/drive.h"
+#include "sim/obstacle.h"
+#include "sim/types.h"
+
+namespace formica::sim {
+
+/// A robot of the run, by index (TrajectoryRow::robot).
+struct RunRobot {
+  std::string name;
+  std::string colour;  // SVG colour name or #rrggbb
+};
+
+/// What is known before the first step: enough to label rows and draw the world.
+struct RunHeader {
+  std::string scenario;                // ScenarioSpec::name
+  std::string file;                    // the scenario file, as given
+  uint64_t seed = 0;                   // WorldDef::seed
+  double physics_step = 0.01;          // s, WorldDef::step
+  Time control_period = 0;             // one trajectory row per robot this often
+  Time duration = 0;                   // as planned; a stopped run ends earlier
+  std::vector<RunRobot> robots;        // indexed by TrajectoryRow::robot
+  std::vector<ObstacleDef> obstacles;  // at t = 0; timeline events move or remove them
+};
+
+/// One robot at one control tick: one line of trajectory.csv. The last three fields are
+/// what the robot's diagram last said on its root outputs `target` and `formation_error`
+/// (NaN until it says something; robot_outputs() in sim/runner.h).
+struct TrajectoryRow {
+  Time t = 0;
+  int robot = 0;  // index into RunHeader::robots
+  Pose2 pose;     // true pose of the axle middle
+  WheelPair powers;
+  std::string formation;  // root output `formation`, empty until it says one
+  double target_x = NAN;
+  double target_z = NAN;
+  double formation_error = NAN;  // trajectory.csv's `error` column
+};
+
+/// One line of events.jsonl: `json` is the whole line, {"t": s, "kind": .., ...} (the kinds
+/// are listed in docs/runs.md); `t` is the same time, exact.
+struct RunEvent {
+  Time t = 0;
+  nlohmann::ordered_json json;
+  std::string kind() const { return json.value("kind", ""); }
+};
+
+/// A robot's steady-state formation error (summary.json formation_error.per_robot).
+struct RobotErrorStats {
+  std::string robot;
+  double rms = 0;
+  double max = 0;
+  size_t samples = 0;
+};
+
+/// The figures of summary.json, exact (to_json() rounds them as the file does). Infinite
+/// clearances and empty optionals are null in the file.
+struct RunSummary {
+  std::string scenario;
+  uint64_t seed = 0;
+  double duration = 0;  // s simulated: the planned duration, or less for a stopped run
+  double physics_step = 0;
+  size_t robots = 0;
+  int collisions = 0;                     // collision episodes begun
+  double min_robot_clearance = INFINITY;  // m, between chassis outlines, over every row
+  double min_obstacle_clearance = INFINITY;
+  // Formation error: root output `formation_error` after steady_after, leaving out the
+  // settle_after_switch seconds that follow every formation switch.
+  double steady_after = 0;
+  double settle_after_switch = 0;
+  std::optional<double> error_rms;  // over every robot's samples; none without samples
+  std::optional<double> error_max;
+  std::vector<RobotErrorStats> per_robot;  // robots with samples, by index
+  std::vector<RunEvent> formation_switches;
+  int faults = 0;  // unhandled block faults
+  int bumper_presses = 0;
+  uint64_t waves = 0;
+  double wall_seconds = 0;
+  double real_time_factor = 0;
+  std::string trajectory_hash;  // FNV-1a of every row's t, pose and powers, exact bits
+  std::string world_hash;       // World::state_hash() at the end
+
+  /// summary.json, as written (`to_json().dump(2)` plus a newline).
+  nlohmann::ordered_json to_json() const;
+};
+
+/// Receives a run as it happens. Every call has a default that does nothing, so a sink
+/// overrides only what it needs. Calls must return quickly: the run waits for them.
+class RunSink {
+ public:
+  virtual ~RunSink() = default;
+  virtual void begin(const RunHeader& header) { (void)header; }
+  virtual void row(const TrajectoryRow& row) { (void)row; }
+  virtual void event(const RunEvent& event) { (void)event; }
+  virtual void summary(const RunSummary& summary) { (void)summary; }
+  virtual void end() {}
+};
+
+/// Keeps everything it is given: for tests and short runs. Its memory grows with the run.
+class MemorySink : public RunSink {
+ public:
+  void begin(const RunHeader& h) override { header = h; }
+  void row(const TrajectoryRow& r) override { rows.push_back(r); }
+  void event(const RunEvent& e) override { events.push_back(e); }
+  void summary(const RunSummary& s) override { final_summary = s; }
+  void end() override { ended = true; }
+
+  /// The text the file sink writes for what this sink holds.
+  std::string trajectory_csv() const;
+  std::string events_jsonl() const;
+
+  RunHeader header;
+  std::vector<TrajectoryRow> rows;
+  std::vector<RunEvent> events;
+  std::optional<RunSummary> final_summary;
+  bool ended = false;
+};
+
+/// Hands every call to several sinks, in the order they were added. Does not own them.
+class FanOutSink : public RunSink {
+ public:
+  void add(RunSink& sink) { sinks_.push_back(&sink); }
+  bool empty() const { return sinks_.empty(); }
+
+  void begin(const RunHeader& h) override;
+  void row(const TrajectoryRow& r) override;
+  void event(const RunEvent& e) override;
+  void summary(const RunSummary& s) override;
+  void end() override;
+
+ private:
+  std::vector<RunSink*> sinks_;
+};
+
+/// The lines of the files, shared by every sink that writes them.
+std::string trajectory_csv_header();  // "t,robot,x,z,...,error\n"
+std::string trajectory_csv_line(const RunHeader& header, const TrajectoryRow& row);
+std::string events_jsonl_line(const RunEvent& event);  // one JSON object and "\n"
+
+}  // namespace formica::sim
