@@ -12,10 +12,15 @@ endif()
 option(FORMICA_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(FORMICA_BENCH "Build the benchmarks in bench/" ON)
 option(FORMICA_TESTS "Build the tests in tests/" ON)
+option(FORMICA_CHECKED "Compile FORMICA_ASSERT and the blocks' own invariant checks in" OFF)
 option(FORMICA_FUZZ "Build the libFuzzer targets in tests/fuzz (clang)" OFF)
 
 # Warnings are errors in our own code only; third-party headers come in as SYSTEM.
 set(FORMICA_WARNINGS -Wall -Wextra -Werror -Wno-missing-field-initializers)
+
+if(FORMICA_CHECKED)
+  add_compile_definitions(FORMICA_CHECKED=1)
+endif()
 
 if(FORMICA_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
