@@ -6,7 +6,7 @@
 #include "blocks/library.h"
 #include "engine/block/block.h"
 #include "engine/expr/expr.h"
-#include "engine/load/loader.h"
+#include "engine/core/ids.h"
 
 namespace formica {
 

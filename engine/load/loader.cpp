@@ -8,17 +8,6 @@ namespace formica {
 
 using json = nlohmann::ordered_json;
 
-bool is_valid_id(std::string_view id) {
-  // ASCII only, whatever the locale: ids are the same in every program that reads the file.
-  const auto letter = [](char c) { return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z'); };
-  if (id.empty() || id.size() > 128) return false;
-  if (!(letter(id[0]) || id[0] == '_')) return false;
-  for (char c : id) {
-    if (!(letter(c) || (c >= '0' && c <= '9') || c == '_')) return false;
-  }
-  return true;
-}
-
 bool parse_endpoint(std::string_view text, Endpoint& out) {
   size_t dot = text.find('.');
   if (dot == std::string_view::npos || text.find('.', dot + 1) != std::string_view::npos) {

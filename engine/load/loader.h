@@ -7,8 +7,9 @@
 #include <string>
 
 #include "engine/core/diagnostics.h"
-#include "engine/load/diagram_spec.h"
+#include "engine/core/ids.h"
 #include "engine/json/json_source.h"
+#include "engine/load/diagram_spec.h"
 
 namespace formica {
 
@@ -28,6 +29,5 @@ nlohmann::ordered_json value_to_json(const Value& v);
 
 /// "a.b" -> {a, b}; false when malformed.
 bool parse_endpoint(std::string_view text, Endpoint& out);
-bool is_valid_id(std::string_view id);
 
 }  // namespace formica
