@@ -1278,6 +1278,7 @@ std::shared_ptr<const Schedule> Compiler::run(const DiagramSpec& root,
   eliminate_aliases(order);
   auto schedule = build(order, root.name);
   if (diags_.has_errors()) return nullptr;
+  assert_consistent(*schedule);
   return schedule;
 }
 

@@ -101,9 +101,15 @@ struct Schedule {
   std::vector<std::pair<std::string, uint32_t>> outputs;
   std::vector<std::shared_ptr<const void>> configs;  // owns CompiledBlock::config
 
+  /// Index of the block, root input or root output of that name, or -1.
   int find_block(std::string_view path) const;
   int find_input(std::string_view name) const;
   int find_output(std::string_view name) const;
 };
+
+/// FORMICA_ASSERTs every promise of a compiled schedule that the wave loop relies on
+/// without checking: every index in bounds, same-wave wires and waves in schedule order,
+/// fused runs inside their waves. Does nothing unless FORMICA_CHECKED.
+void assert_consistent(const Schedule& schedule);
 
 }  // namespace formica

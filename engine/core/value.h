@@ -9,6 +9,7 @@
 #include <string_view>
 #include <vector>
 
+#include "engine/core/check.h"
 #include "engine/core/types.h"
 
 namespace formica {
@@ -57,17 +58,40 @@ class Value {
   bool is_list() const { return tag_ == Tag::List; }
   bool is_record() const { return tag_ == Tag::Record; }
 
-  // Accessors assume the kind (the loader typed every port); a wrong kind is a programmer
-  // error, caught by the sanitizer build's assertions in debug and never by a user file.
-  bool as_bool() const { return b_; }
-  int64_t as_int() const { return i_; }
+  // Accessors assume the kind (the compiler typed every port); a wrong kind is a bug of
+  // ours, never a user file's: FORMICA_ASSERT checks the kind in a FORMICA_CHECKED build
+  // (test.sh runs the suite in one) and costs nothing elsewhere.
+  bool as_bool() const {
+    FORMICA_ASSERT(tag_ == Tag::Bool, "Value::as_bool on a value that is not a bool");
+    return b_;
+  }
+  int64_t as_int() const {
+    FORMICA_ASSERT(tag_ == Tag::Int, "Value::as_int on a value that is not an int");
+    return i_;
+  }
   /// A number, widening an int.
-  double as_number() const { return tag_ == Tag::Number ? d_ : static_cast<double>(i_); }
-  const std::string& as_string() const { return *static_cast<const std::string*>(heap_.get()); }
-  const ValueList& as_list() const { return *static_cast<const ValueList*>(heap_.get()); }
-  const RecordValue& as_record() const { return *static_cast<const RecordValue*>(heap_.get()); }
+  double as_number() const {
+    FORMICA_ASSERT(tag_ == Tag::Number || tag_ == Tag::Int,
+                   "Value::as_number on a value that is not a number or an int");
+    return tag_ == Tag::Number ? d_ : static_cast<double>(i_);
+  }
+  const std::string& as_string() const {
+    FORMICA_ASSERT(tag_ == Tag::String, "Value::as_string on a value that is not a string");
+    return *static_cast<const std::string*>(heap_.get());
+  }
+  const ValueList& as_list() const {
+    FORMICA_ASSERT(tag_ == Tag::List, "Value::as_list on a value that is not a list");
+    return *static_cast<const ValueList*>(heap_.get());
+  }
+  const RecordValue& as_record() const {
+    FORMICA_ASSERT(tag_ == Tag::Record, "Value::as_record on a value that is not a record");
+    return *static_cast<const RecordValue*>(heap_.get());
+  }
   /// Field i of a record value.
-  const Value& field(size_t i) const { return as_record().fields[i]; }
+  const Value& field(size_t i) const {
+    FORMICA_ASSERT(i < as_record().fields.size(), "Value::field past the record's fields");
+    return as_record().fields[i];
+  }
 
   /// Assigns a number in place: the hot path of arithmetic blocks (no heap, no dispatch).
   void set_number(double d) {
