@@ -4,6 +4,7 @@
 #include <iomanip>
 #include <iostream>
 #include <sstream>
+#include <stdexcept>
 
 #include "blocks/library.h"
 #include "engine/run/cases.h"
@@ -108,11 +109,17 @@ int run_diagram(const RunOptions& options, std::ostream& out, std::ostream& err)
     double t = at != std::string::npos && at > eq ? std::atof(spec.c_str() + at + 1) : 0.0;
     Diagnostics idiags;
     auto v = parse_literal(text, idiags, "--input " + name);
-    if (!v || !runtime.post_input(id, name, from_seconds(t), *v)) {
+    if (!v || schedule->find_input(name) < 0) {
       std::vector<std::string> names;
       for (const auto& [n, b] : schedule->inputs) names.push_back(n);
       err << "error: the diagram has no input '" << name << "'; "
           << did_you_mean(name, names, "one of") << "\n";
+      return 1;
+    }
+    try {
+      runtime.post_input(id, name, from_seconds(t), *v);
+    } catch (const std::invalid_argument& e) {
+      err << "error: --input " << spec << ": " << e.what() << "\n";
       return 1;
     }
   }

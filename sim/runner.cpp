@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <fstream>
 #include <sstream>
+#include <stdexcept>
 
 #include "blocks/services.h"
 #include "engine/compile/compiler.h"
@@ -207,6 +208,11 @@ void ScenarioRunner::log(Time t, json event) {
 }
 
 void ScenarioRunner::publish(int from_robot, const std::string& topic, const Value& v) {
+  if (from_robot < 0 || static_cast<size_t>(from_robot) >= robots_.size()) {
+    throw std::out_of_range(
+        "ScenarioRunner::publish: topic '" + topic + "' from robot " + std::to_string(from_robot) +
+        ", which does not exist (the scenario has " + std::to_string(robots_.size()) + ")");
+  }
   // Every other robot's diagram hears it in the next microstep (Runtime::notify at now).
   int channel = runtime_->channel(radio_channel(topic));
   for (const auto& r : robots_) {
@@ -353,10 +359,18 @@ void ScenarioRunner::record(Time t) {
 }
 
 void ScenarioRunner::run(std::optional<Time> until) {
-  if (!ok_) return;
+  if (!ok_) {
+    throw std::logic_error("ScenarioRunner::run: scenario '" + spec_.name +
+                           "' did not build (see its diagnostics; check ok() first)");
+  }
+  if (until && *until < world_->now()) {
+    throw std::invalid_argument("ScenarioRunner::run: scenario '" + spec_.name + "' until " +
+                                std::to_string(to_seconds(*until)) + " s, before now (" +
+                                std::to_string(to_seconds(world_->now())) + " s)");
+  }
   Time end = until ? std::min(*until, spec_.duration) : spec_.duration;
   auto wall_start = std::chrono::steady_clock::now();
-  if (world_->step_count() == 0 && runtime_->waves() == 0) {
+  if (!runtime_->started()) {
     world_->start();
     runtime_->start();
     apply_due(0);

@@ -52,7 +52,9 @@ class ScenarioRunner {
   ScenarioRunner& operator=(const ScenarioRunner&) = delete;
 
   bool ok() const { return ok_; }
-  /// Runs until the scenario's duration (or `until`, if given and earlier).
+  /// Runs until the scenario's duration (or `until`, if given and earlier). Throws
+  /// std::logic_error if the runner is not ok(), std::invalid_argument if `until` is before
+  /// the world's now().
   void run(std::optional<Time> until = std::nullopt);
 
   const ScenarioSpec& spec() const { return spec_; }
@@ -75,7 +77,7 @@ class ScenarioRunner {
   double world_seconds() const { return world_seconds_; }
   double diagram_seconds() const { return diagram_seconds_; }
 
-  // Used by the per-robot services.
+  // Used by the per-robot services. Throws std::out_of_range if `from_robot` is no robot.
   void publish(int from_robot, const std::string& topic, const Value& v);
 
  private:

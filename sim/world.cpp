@@ -154,7 +154,16 @@ bool World::remove_obstacle(ObstacleId id) {
   return true;
 }
 
+void World::no_robot(int index, const char* fn) const {
+  throw std::out_of_range(std::string(fn) + ": no robot " + std::to_string(index) +
+                          " (the world has " + std::to_string(robot_count()) + ")");
+}
+
 bool World::move_obstacle(ObstacleId id, Pose2 pose) {
+  if (!std::isfinite(pose.x) || !std::isfinite(pose.z) || !std::isfinite(pose.heading)) {
+    throw std::invalid_argument("World::move_obstacle: obstacle " + std::to_string(id.index) +
+                                " to a pose that is not finite");
+  }
   if (!obstacle(id)) return false;
   obstacles_[id.index]->move_to(pose);
   grid_dirty_ = true;
@@ -162,7 +171,7 @@ bool World::move_obstacle(ObstacleId id, Pose2 pose) {
 }
 
 void World::kill_robot(int index) {
-  Robot& r = robot(index);
+  Robot& r = *robots_[checked(index, "World::kill_robot")];
   if (r.killed()) return;
   r.kill();
   const Pose2 p = r.pose();
@@ -341,6 +350,10 @@ const std::vector<Footprint>& World::footprints() const {
 }
 
 std::vector<Clearance> World::min_clearance(double search_radius) const {
+  if (!(search_radius >= 0)) {
+    throw std::invalid_argument("World::min_clearance: search radius " +
+                                std::to_string(search_radius) + " m (it must be at least 0)");
+  }
   ensure_grid();
   std::vector<Clearance> out(robots_.size());
   for (size_t i = 0; i < robots_.size(); ++i) {

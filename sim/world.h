@@ -110,16 +110,18 @@ class World {
 
   // --- Queries ---------------------------------------------------------------------------
   int robot_count() const { return static_cast<int>(robots_.size()); }
-  Robot& robot(int index) { return *robots_.at(index); }
-  const Robot& robot(int index) const { return *robots_.at(index); }
+  /// Throws std::out_of_range for an index that names no robot (so does every function
+  /// below that takes a robot index).
+  Robot& robot(int index) { return *robots_[checked(index, "World::robot")]; }
+  const Robot& robot(int index) const { return *robots_[checked(index, "World::robot")]; }
   /// The obstacle, or null if the handle is stale (removed) or invalid.
   const Obstacle* obstacle(ObstacleId id) const;
   /// Live obstacles in slot order.
   std::vector<ObstacleId> obstacles() const;
   /// Footprints of every robot (index order) then every live obstacle, as of now.
   const std::vector<Footprint>& footprints() const;
-  /// Per robot, the nearest other robot and obstacle within `search_radius` (m) of its
-  /// outline, by plan distance between footprints whose height bands overlap.
+  /// Per robot, the nearest other robot and obstacle within `search_radius` (m, at least 0)
+  /// of its outline, by plan distance between footprints whose height bands overlap.
   std::vector<Clearance> min_clearance(double search_radius = 10.0) const;
   /// FNV-1a over the bits of every body's position, orientation and velocities, and time.
   uint64_t state_hash() const;
@@ -135,15 +137,27 @@ class World {
   // --- Scenario edits --------------------------------------------------------------------
   /// Removes an obstacle; false if the handle is stale.
   bool remove_obstacle(ObstacleId id);
-  /// Teleports an obstacle and stops it; false if the handle is stale.
+  /// Teleports an obstacle and stops it; false if the handle is stale. Throws
+  /// std::invalid_argument for a pose that is not finite.
   bool move_obstacle(ObstacleId id, Pose2 pose);
   /// Stops a robot dead: drive disabled for good, every body's velocity zeroed. The robot
   /// stays in the world as a body the others must avoid; its sensors keep working.
   void kill_robot(int index);
-  void set_gps_dropout(int index, bool on) { robot(index).gps().set_dropout(on); }
-  void set_laser_failed(int index, bool failed) { robot(index).laser().set_failed(failed); }
+  void set_gps_dropout(int index, bool on) {
+    robots_[checked(index, "World::set_gps_dropout")]->gps().set_dropout(on);
+  }
+  void set_laser_failed(int index, bool failed) {
+    robots_[checked(index, "World::set_laser_failed")]->laser().set_failed(failed);
+  }
 
  private:
+  // The index as a size_t, or std::out_of_range naming `fn`.
+  size_t checked(int index, const char* fn) const {
+    if (index < 0 || index >= robot_count()) [[unlikely]]
+      no_robot(index, fn);
+    return static_cast<size_t>(index);
+  }
+  [[noreturn]] void no_robot(int index, const char* fn) const;
   static void near_callback(void* data, dxGeom* a, dxGeom* b);
   void collide_pair(dxGeom* a, dxGeom* b);
   double friction_of(dxGeom* g) const;

@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <filesystem>
+#include <stdexcept>
 
 #include "engine/compile/compiler.h"
 #include "engine/json/json_source.h"
@@ -100,12 +101,22 @@ std::vector<CaseResult> run_case_file(const std::string& path, const BlockRegist
       // Everything since the previous step belongs to this one: events due before `at`
       // run first, then the messages sent at `at`.
       sent.clear();
-      runtime.run_until(from_seconds(at) - 1);
+      if (from_seconds(at) < runtime.now().t) {
+        result.failures.push_back(where + ": earlier than the step before it");
+        break;
+      }
+      if (from_seconds(at) > runtime.now().t) runtime.run_until(from_seconds(at) - 1);
       if (step.contains("send")) {
         for (const auto& [input, v] : step["send"].items()) {
           auto value = value_from_json(v);
-          if (!value || !runtime.post_input(id, input, from_seconds(at), *value)) {
+          if (!value || schedule->find_input(input) < 0) {
             result.failures.push_back(where + ": the diagram has no input '" + input + "'");
+            continue;
+          }
+          try {
+            runtime.post_input(id, input, from_seconds(at), *value);
+          } catch (const std::invalid_argument& e) {
+            result.failures.push_back(where + ": " + e.what());
           }
         }
       }

@@ -1,7 +1,10 @@
 #include "engine/run/harness.h"
 
+#include <stdexcept>
+
 #include "engine/block/block.h"
 #include "engine/compile/compiler.h"
+#include "engine/core/check.h"
 #include "engine/load/loader.h"
 #include "engine/run/trace.h"
 
@@ -42,11 +45,28 @@ class BlockHarness::Recorder : public TraceSink {
   std::map<std::string, Value> last;
 };
 
-BlockHarness::BlockHarness(std::string type, nlohmann::ordered_json params,
-                           const BlockRegistry& registry,
+BlockHarness::BlockHarness(const BlockRegistry& registry, std::string type,
+                           nlohmann::ordered_json params,
                            std::map<std::string, std::string> input_types,
                            nlohmann::ordered_json variables)
-    : registry_(registry), recorder_(std::make_unique<Recorder>()) {
+    : type_(type), registry_(registry), recorder_(std::make_unique<Recorder>()) {
+  const std::string self = "BlockHarness: block '" + type + "': ";
+  if (params.is_null()) params = nlohmann::ordered_json::object();  // `{}` in a call is null
+  if (variables.is_null()) variables = nlohmann::ordered_json::object();
+  if (!params.is_object()) throw std::invalid_argument(self + "params must be a JSON object");
+  if (!variables.is_object()) {
+    throw std::invalid_argument(self + "variables must be a JSON object");
+  }
+  for (const auto& [name, decl] : variables.items()) {
+    if (!decl.is_object() || !decl.contains("initial")) {
+      throw std::invalid_argument(self + "variable '" + name +
+                                  "' needs {\"type\": ..., \"initial\": ...}");
+    }
+    if (!Type::parse(decl.value("type", "number"))) {
+      throw std::invalid_argument(self + "variable '" + name + "' has an unknown type '" +
+                                  decl.value("type", "number") + "'");
+    }
+  }
   registry_.add(harness_source_info());
   const BlockInfo* info = registry_.find(type);
   if (!info) {
@@ -80,9 +100,23 @@ BlockHarness::BlockHarness(std::string type, nlohmann::ordered_json params,
     Diagnostics ignored;
     auto alone = compile(probe, registry_, ignored);
     if (alone) {
-      inputs = alone->meta[static_cast<size_t>(alone->find_block("dut"))].inputs;
+      int dut = alone->find_block("dut");
+      FORMICA_ASSERT(dut >= 0, "the probe diagram lost its block");
+      inputs = alone->meta[static_cast<size_t>(dut)].inputs;
     } else {
       inputs = info->inputs;
+    }
+  }
+  for (const auto& [name, t] : input_types) {
+    bool found = false;
+    for (const auto& in : inputs) found = found || in.name == name;
+    if (!found) {
+      throw std::invalid_argument(self + "input_types names '" + name +
+                                  "', which is not one of its inputs");
+    }
+    if (!Type::parse(t)) {
+      throw std::invalid_argument(self + "input_types gives input '" + name +
+                                  "' an unknown type '" + t + "'");
     }
   }
   ValueList names;
@@ -92,6 +126,7 @@ BlockHarness::BlockHarness(std::string type, nlohmann::ordered_json params,
     names.push_back(Value(in.name));
     auto it = input_types.find(in.name);
     types.push_back(Value(it != input_types.end() ? it->second : in.type.str()));
+    input_types_.push_back(it != input_types.end() ? *Type::parse(it->second) : in.type);
   }
   DiagramSpec spec = probe;
   BlockSpec src;
@@ -105,7 +140,9 @@ BlockHarness::BlockHarness(std::string type, nlohmann::ordered_json params,
   }
   schedule_ = compile(spec, registry_, diags_);
   if (!schedule_) return;
-  source_block_ = static_cast<uint32_t>(schedule_->find_block("src"));
+  int src_block = schedule_->find_block("src");
+  FORMICA_ASSERT(src_block >= 0, "the harness diagram lost its source");
+  source_block_ = static_cast<uint32_t>(src_block);
   runtime_ = std::make_unique<Runtime>();
   runtime_->add(schedule_, "harness");
   runtime_->set_trace(recorder_.get());
@@ -114,20 +151,44 @@ BlockHarness::BlockHarness(std::string type, nlohmann::ordered_json params,
 
 BlockHarness::~BlockHarness() = default;
 
+Time BlockHarness::checked_time(const char* fn, double at_seconds) const {
+  if (!runtime_) {
+    throw std::logic_error(std::string(fn) + ": block '" + type_ +
+                           "' did not compile (check ok()):\n" + format_diagnostics(diags_));
+  }
+  Time at = from_seconds(at_seconds);
+  if (at < runtime_->now().t) {
+    throw std::invalid_argument(std::string(fn) + ": block '" + type_ + "' at " +
+                                Value(at_seconds).str() + " s, before now (" +
+                                Value(to_seconds(runtime_->now().t)).str() + " s)");
+  }
+  return at;
+}
+
 std::map<std::string, Value> BlockHarness::fire(const std::map<std::string, Value>& inputs,
                                                 double at_seconds) {
-  if (!runtime_) return {};
-  if (at_seconds < 0) at_seconds = fired_once_ ? now_ + 0.1 : now_;
-  fired_once_ = true;
+  if (at_seconds < 0 && runtime_) at_seconds = fired_once_ ? now_ + 0.1 : now_;
+  Time at = checked_time("BlockHarness::fire", at_seconds);
   ValueList payload(input_names_.size());
   for (const auto& [name, value] : inputs) {
     auto it = std::find(input_names_.begin(), input_names_.end(), name);
-    if (it == input_names_.end()) throw std::logic_error("harness: no input " + name);
-    payload[static_cast<size_t>(it - input_names_.begin())] = value;
+    if (it == input_names_.end()) {
+      std::string known;
+      for (const auto& n : input_names_) known += (known.empty() ? "" : ", ") + n;
+      throw std::invalid_argument("BlockHarness::fire: block '" + type_ + "' has no input '" +
+                                  name + "' (inputs: " + (known.empty() ? "none" : known) + ")");
+    }
+    const size_t i = static_cast<size_t>(it - input_names_.begin());
+    if (!value.is_nothing() && !assignable(value.type(), input_types_[i])) {
+      throw std::invalid_argument("BlockHarness::fire: input '" + name + "' of block '" + type_ +
+                                  "' takes " + input_types_[i].str() + ", not " + value.str() +
+                                  " (" + value.type().str() + ")");
+    }
+    payload[i] = value;
   }
+  fired_once_ = true;
   // Events already due run first, then the wave with these inputs.
-  Time at = from_seconds(at_seconds);
-  runtime_->run_until(at - 1);
+  if (at > runtime_->now().t) runtime_->run_until(at - 1);
   recorder_->last.clear();
   runtime_->post(0, source_block_, at, Value::list(std::move(payload)));
   runtime_->run_until(at);
@@ -136,9 +197,9 @@ std::map<std::string, Value> BlockHarness::fire(const std::map<std::string, Valu
 }
 
 std::map<std::string, Value> BlockHarness::advance(double at_seconds) {
-  if (!runtime_) return {};
+  Time at = checked_time("BlockHarness::advance", at_seconds);
   recorder_->last.clear();
-  runtime_->run_until(from_seconds(at_seconds));
+  runtime_->run_until(at);
   now_ = at_seconds;
   return recorder_->last;
 }
@@ -149,9 +210,8 @@ void BlockHarness::set_services(ServiceHub* services) {
 
 std::map<std::string, Value> BlockHarness::notify(const std::string& channel, Value payload,
                                                   double at_seconds) {
-  if (!runtime_) return {};
-  Time at = from_seconds(at_seconds);
-  runtime_->run_until(at - 1);
+  Time at = checked_time("BlockHarness::notify", at_seconds);
+  if (at > runtime_->now().t) runtime_->run_until(at - 1);
   recorder_->last.clear();
   runtime_->notify(0, runtime_->channel(channel), at, payload);
   runtime_->run_until(at);

@@ -1,11 +1,40 @@
 #include "engine/run/runtime.h"
 
 #include <algorithm>
+#include <cstdio>
 #include <cstdlib>
 #include <cstring>
 #include <stdexcept>
 
+#include "engine/core/check.h"
+
 namespace formica {
+
+namespace {
+
+std::string seconds_str(Time t) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.9g s", to_seconds(t));
+  return buf;
+}
+
+std::string quoted(std::string_view s) {
+  return "'" + std::string(s) + "'";
+}
+
+std::string names_of(const std::vector<std::pair<std::string, uint32_t>>& ports) {
+  if (ports.empty()) return "none";
+  std::string out;
+  for (const auto& [name, block] : ports) out += (out.empty() ? "" : ", ") + name;
+  return out;
+}
+
+std::string block_str(const Schedule& s, uint32_t block) {
+  return "block " + std::to_string(block) + " " + quoted(s.meta[block].path) + " (" +
+         s.blocks[block].info->type + ")";
+}
+
+}  // namespace
 
 // FireContext functions that need the runtime --------------------------------------------
 
@@ -88,8 +117,17 @@ Runtime::~Runtime() {
 
 InstanceId Runtime::add(std::shared_ptr<const Schedule> schedule, std::string name,
                         ServiceHub* services, uint64_t seed) {
-  if (started_) throw std::logic_error("Runtime::add after start");
-  if (find_instance(name) >= 0) throw std::logic_error("duplicate instance name " + name);
+  if (!schedule) {
+    throw std::invalid_argument("Runtime::add: instance " + quoted(name) + " has no schedule");
+  }
+  if (started_) {
+    throw std::logic_error("Runtime::add: instance " + quoted(name) +
+                           " added after start(); add every instance first");
+  }
+  if (find_instance(name) >= 0) {
+    throw std::invalid_argument("Runtime::add: an instance named " + quoted(name) +
+                                " already exists (names order simultaneous events)");
+  }
   auto inst = std::make_unique<InstanceState>();
   inst->schedule = schedule.get();
   inst->runtime = this;
@@ -110,14 +148,62 @@ int Runtime::find_instance(std::string_view name) const {
   return -1;
 }
 
-bool Runtime::connect(InstanceId from, std::string_view output, InstanceId to,
+InstanceState& Runtime::checked(InstanceId id, const char* fn) const {
+  if (id >= instances_.size()) {
+    throw std::out_of_range(std::string(fn) + ": no instance " + std::to_string(id) +
+                            " (the runtime has " + std::to_string(instances_.size()) + ")");
+  }
+  return *instances_[id];
+}
+
+int Runtime::checked_channel(int ch, const char* fn) const {
+  if (ch < 0 || static_cast<size_t>(ch) >= channels_.size()) {
+    throw std::invalid_argument(std::string(fn) + ": no channel " + std::to_string(ch) +
+                                " (channel ids come from Runtime::channel)");
+  }
+  return ch;
+}
+
+Instant Runtime::when(Time at, const char* fn, const InstanceState& inst,
+                      const std::string& what) const {
+  if (!started_) {
+    throw std::logic_error(std::string(fn) + ": " + what + " of instance " + quoted(inst.name) +
+                           " before start()");
+  }
+  if (at < now_.t) {
+    throw std::invalid_argument(std::string(fn) + ": " + what + " of instance " +
+                                quoted(inst.name) + " at " + seconds_str(at) +
+                                ", in the past (now is " + seconds_str(now_.t) + ")");
+  }
+  return at > now_.t ? Instant{at, 0} : Instant{at, now_.microstep + 1};
+}
+
+void Runtime::connect(InstanceId from, std::string_view output, InstanceId to,
                       std::string_view input) {
-  if (from >= instances_.size() || to >= instances_.size()) return false;
-  int out = instances_[from]->schedule->find_output(output);
-  int in = instances_[to]->schedule->find_input(input);
-  if (out < 0 || in < 0) return false;
+  const InstanceState& a = checked(from, "Runtime::connect");
+  const InstanceState& b = checked(to, "Runtime::connect");
+  const std::string what = quoted(a.name) + "." + std::string(output) + " -> " + quoted(b.name) +
+                           "." + std::string(input);
+  if (started_) throw std::logic_error("Runtime::connect: " + what + " after start()");
+  int out = a.schedule->find_output(output);
+  if (out < 0) {
+    throw std::invalid_argument("Runtime::connect: " + what + ": instance " + quoted(a.name) +
+                                " has no output " + quoted(output) +
+                                " (outputs: " + names_of(a.schedule->outputs) + ")");
+  }
+  int in = b.schedule->find_input(input);
+  if (in < 0) {
+    throw std::invalid_argument("Runtime::connect: " + what + ": instance " + quoted(b.name) +
+                                " has no input " + quoted(input) +
+                                " (inputs: " + names_of(b.schedule->inputs) + ")");
+  }
+  const Type& from_type = a.schedule->meta[static_cast<size_t>(out)].inputs.at(0).type;
+  const Type& to_type = b.schedule->meta[static_cast<size_t>(in)].outputs.at(0).type;
+  if (!assignable(from_type, to_type)) {
+    throw std::invalid_argument("Runtime::connect: " + what + ": the output carries " +
+                                from_type.str() + ", the input takes " + to_type.str());
+  }
   links_[{from, static_cast<uint32_t>(out)}].push_back({to, static_cast<uint32_t>(in)});
-  return true;
 }
 
 void Runtime::set_trace(TraceSink* trace) {
@@ -145,6 +231,7 @@ void Runtime::reset(InstanceState& inst) {
 }
 
 void Runtime::start() {
+  if (started_) throw std::logic_error("Runtime::start: already started");
   started_ = true;
   fired_.resize(instances_.size());
   subscriptions_.resize(instances_.size());
@@ -179,6 +266,9 @@ void Runtime::start() {
 }
 
 void Runtime::push(InstanceState& inst, uint32_t block, Instant at, Value&& payload, uint64_t tag) {
+  FORMICA_ASSERT(at > now_ || (at == now_ && waves_ == 0), "an event in the past");
+  FORMICA_ASSERT(block < inst.schedule->blocks.size(), "an event at a block out of range");
+  FORMICA_ASSERT(inst.schedule->blocks[block].info->event, "an event at a block with no event");
   uint32_t slot;
   if (free_payloads_.empty()) {
     slot = static_cast<uint32_t>(payloads_.size());
@@ -215,32 +305,58 @@ void Runtime::subscribe(InstanceState& inst, uint32_t block, std::string_view na
 }
 
 bool Runtime::subscribed(InstanceId id, int ch) const {
-  if (id >= subscriptions_.size()) return false;
+  checked(id, "Runtime::subscribed");
+  checked_channel(ch, "Runtime::subscribed");
+  if (id >= subscriptions_.size()) return false;  // before start()
   const auto& subs = subscriptions_[id];
   return static_cast<size_t>(ch) < subs.size() && !subs[static_cast<size_t>(ch)].empty();
 }
 
 void Runtime::notify(InstanceId id, int ch, Time at, const Value& payload) {
+  InstanceState& inst = checked(id, "Runtime::notify");
+  checked_channel(ch, "Runtime::notify");
+  Instant t = when(at, "Runtime::notify", inst, "a notification");
   if (!subscribed(id, ch)) return;
-  InstanceState& inst = *instances_[id];
-  Instant when{std::max(at, now_.t), at > now_.t ? 0u : now_.microstep + 1};
   for (uint32_t block : subscriptions_[id][static_cast<size_t>(ch)]) {
-    push(inst, block, when, Value(payload), 0);
+    push(inst, block, t, Value(payload), 0);
   }
 }
 
 void Runtime::post(InstanceId id, uint32_t block, Time at, Value payload, uint64_t tag) {
-  Instant when{std::max(at, now_.t), at > now_.t ? 0u : now_.microstep + 1};
-  push(*instances_.at(id), block, when, std::move(payload), tag);
+  InstanceState& inst = checked(id, "Runtime::post");
+  const Schedule& s = *inst.schedule;
+  if (block >= s.blocks.size()) {
+    throw std::out_of_range("Runtime::post: instance " + quoted(inst.name) + " has no block " +
+                            std::to_string(block) + " (it has " + std::to_string(s.blocks.size()) +
+                            ")");
+  }
+  if (!s.blocks[block].info->event) {
+    throw std::invalid_argument("Runtime::post: " + block_str(s, block) + " of instance " +
+                                quoted(inst.name) +
+                                " has no event function: only a block made with on_event "
+                                "takes events");
+  }
+  push(inst, block, when(at, "Runtime::post", inst, "an event at " + block_str(s, block)),
+       std::move(payload), tag);
 }
 
-bool Runtime::post_input(InstanceId id, std::string_view input, Time at, Value v) {
-  if (id >= instances_.size()) return false;
-  int block = instances_[id]->schedule->find_input(input);
-  if (block < 0) return false;
-  Instant when{std::max(at, now_.t), at > now_.t ? 0u : now_.microstep + 1};
-  push(*instances_[id], static_cast<uint32_t>(block), when, std::move(v), 0);
-  return true;
+void Runtime::post_input(InstanceId id, std::string_view input, Time at, Value v) {
+  InstanceState& inst = checked(id, "Runtime::post_input");
+  const Schedule& s = *inst.schedule;
+  int block = s.find_input(input);
+  if (block < 0) {
+    throw std::invalid_argument("Runtime::post_input: instance " + quoted(inst.name) +
+                                " has no input " + quoted(input) +
+                                " (inputs: " + names_of(s.inputs) + ")");
+  }
+  const Type& type = s.meta[static_cast<size_t>(block)].outputs.at(0).type;
+  if (!assignable(v.type(), type)) {
+    throw std::invalid_argument("Runtime::post_input: input " + quoted(input) + " of instance " +
+                                quoted(inst.name) + " takes " + type.str() + ", not " + v.str() +
+                                " (" + v.type().str() + ")");
+  }
+  Instant t = when(at, "Runtime::post_input", inst, "a message to input " + quoted(input));
+  push(inst, static_cast<uint32_t>(block), t, std::move(v), 0);
 }
 
 void Runtime::forward_output(InstanceState& inst, uint32_t block, const Value& v) {
@@ -268,6 +384,10 @@ bool Runtime::step() {
   if (queue_.empty()) return false;
   Event e = queue_.top();
   queue_.pop();
+  FORMICA_ASSERT(e.at >= now_, "the event queue went back in time");
+  FORMICA_ASSERT(queue_.empty() || !Later{}(e, queue_.top()), "the event queue is out of order");
+  FORMICA_ASSERT(e.instance < instances_.size(), "an event for an instance out of range");
+  FORMICA_ASSERT(e.payload < payloads_.size(), "an event payload out of range");
   Value payload = std::move(payloads_[e.payload]);
   free_payloads_.push_back(e.payload);
   now_ = e.at;
@@ -278,6 +398,10 @@ bool Runtime::step() {
 }
 
 bool Runtime::run_until(Time end) {
+  if (end < now_.t) {
+    throw std::invalid_argument("Runtime::run_until: " + seconds_str(end) + " is before now (" +
+                                seconds_str(now_.t) + ")");
+  }
   if (!started_) start();
   while (!queue_.empty() && queue_.top().at.t <= end) step();
   if (now_.t < end) now_ = Instant{end, 0};
@@ -286,6 +410,11 @@ bool Runtime::run_until(Time end) {
 
 void Runtime::wave(InstanceState& inst, uint32_t source, const Value& payload, uint64_t tag) {
   const Schedule& s = *inst.schedule;
+  FORMICA_ASSERT(source < s.blocks.size() && source < s.waves.size() && source < s.updates.size(),
+                 "a wave from a block out of range");
+  FORMICA_ASSERT(inst.slots.size() == s.slot_count && inst.present.size() == s.slot_count,
+                 "an instance's slots do not match its schedule");
+  FORMICA_ASSERT(fired_[inst.index].size() == s.blocks.size(), "fired marks out of step");
   if (++inst.epoch == 0) {
     // 2^32 waves in one instance: start the presence marks again.
     std::fill(inst.present.begin(), inst.present.end(), 0);

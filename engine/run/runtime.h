@@ -1,5 +1,10 @@
 // The runtime: one event queue in superdense time for many diagram instances. Each event
 // starts one synchronous wave in one instance; blocks fire in the schedule's fixed order.
+//
+// Misuse of this API throws in every build, with a message naming the function, the
+// instance and the block or port: std::out_of_range for an instance or block that does not
+// exist, std::invalid_argument for a bad name, type or time, std::logic_error for a call
+// at the wrong moment (before or after start()).
 #pragma once
 
 #include <functional>
@@ -25,13 +30,14 @@ class Runtime {
   Runtime(const Runtime&) = delete;
   Runtime& operator=(const Runtime&) = delete;
 
-  /// Adds an instance of a schedule. Names must be unique: events at the same instant are
-  /// ordered by name, so the creation order never changes a result.
+  /// Adds an instance of a schedule, before start(). Names must be unique: events at the
+  /// same instant are ordered by name, so the creation order never changes a result.
   InstanceId add(std::shared_ptr<const Schedule> schedule, std::string name,
                  ServiceHub* services = nullptr, uint64_t seed = 0);
   /// Messages from an output of one instance to an input of another, delivered in the next
-  /// microstep. Returns false if either port does not exist.
-  bool connect(InstanceId from, std::string_view output, InstanceId to, std::string_view input);
+  /// microstep; before start(). Both ports must exist and the output's type must fit the
+  /// input's.
+  void connect(InstanceId from, std::string_view output, InstanceId to, std::string_view input);
   /// Called for every message leaving a root output.
   using OutputFn =
       std::function<void(InstanceId, const std::string& output, Instant, const Value&)>;
@@ -41,29 +47,35 @@ class Runtime {
   void set_trace(TraceSink* trace);
 
   /// Resets every instance and runs the blocks' start functions (clocks schedule ticks).
+  /// Once only; step() and run_until() call it if you have not.
   void start();
-  /// Runs every event at or before `end`. Returns false when the queue is empty.
+  bool started() const { return started_; }
+  /// Runs every event at or before `end` (not before now()). Returns false when the queue
+  /// is empty.
   bool run_until(Time end);
   /// Runs one event (one wave). Returns false when the queue is empty.
   bool step();
   /// Time of the next event, or nothing.
   std::optional<Instant> next_event() const;
 
+  // Events, after start(), at `at` (not before now(); at now() they run in the next
+  // microstep).
   /// Posts an event at a block of an instance (its `event` function starts the wave).
   void post(InstanceId id, uint32_t block, Time at, Value payload, uint64_t tag = 0);
-  /// Posts a message to a root input of an instance at time `at` (not in the past).
-  bool post_input(InstanceId id, std::string_view input, Time at, Value v);
-  /// The id of a notification channel ("gps", "laser", ...).
+  /// Posts a message to a root input of an instance; its type must fit the input's.
+  void post_input(InstanceId id, std::string_view input, Time at, Value v);
+  /// The id of a notification channel ("gps", "laser", ...), made on first use.
   int channel(std::string_view name);
-  /// Starts a wave at every block of the instance subscribed to the channel.
+  /// Starts a wave at every block of the instance subscribed to the channel (none: no wave).
   void notify(InstanceId id, int channel, Time at, const Value& payload);
   bool subscribed(InstanceId id, int channel) const;
 
   Instant now() const { return now_; }
   uint64_t waves() const { return waves_; }
   size_t instance_count() const { return instances_.size(); }
-  const InstanceState& instance(InstanceId id) const { return *instances_[id]; }
-  InstanceState& instance(InstanceId id) { return *instances_[id]; }
+  const InstanceState& instance(InstanceId id) const { return checked(id, "Runtime::instance"); }
+  InstanceState& instance(InstanceId id) { return checked(id, "Runtime::instance"); }
+  /// The instance's id, or -1.
   int find_instance(std::string_view name) const;
 
   // Used by FireContext.
@@ -96,6 +108,12 @@ class Runtime {
     InstanceId to;
     uint32_t block;
   };
+  // The instance, or std::out_of_range naming `fn`.
+  InstanceState& checked(InstanceId id, const char* fn) const;
+  // The instant an event posted from outside at `at` runs at, or std::invalid_argument
+  // naming `fn` and `what` if `at` is in the past; std::logic_error before start().
+  Instant when(Time at, const char* fn, const InstanceState& inst, const std::string& what) const;
+  int checked_channel(int channel, const char* fn) const;
   void push(InstanceState& inst, uint32_t block, Instant at, Value&& payload, uint64_t tag);
   void wave(InstanceState& inst, uint32_t source, const Value& payload, uint64_t tag);
   void reset(InstanceState& inst);

@@ -29,7 +29,7 @@ inline Value pose(double x, double z, double h) {
 /// One wave through a fresh block; fails the test if the block does not compile.
 inline Outputs once(const std::string& type, const std::map<std::string, Value>& in,
                     nlohmann::ordered_json params = nlohmann::ordered_json::object()) {
-  BlockHarness h(type, std::move(params));
+  BlockHarness h(standard_library(), type, std::move(params));
   EXPECT_TRUE(h.ok()) << format_diagnostics(h.diagnostics());
   return h.fire(in);
 }
@@ -82,7 +82,7 @@ inline std::string last_fault(const BlockHarness& h) {
 inline ::testing::AssertionResult rejects_param(const std::string& type,
                                                 nlohmann::ordered_json params,
                                                 const std::string& code, const std::string& param) {
-  BlockHarness h(type, std::move(params));
+  BlockHarness h(standard_library(), type, std::move(params));
   if (h.ok()) return ::testing::AssertionFailure() << type << " loaded";
   for (const auto& d : h.diagnostics().items()) {
     if (d.code == code && d.message.find("'" + param + "'") != std::string::npos) {
@@ -142,7 +142,7 @@ inline void expect_family_rejects_non_finite(const std::string& family,
     for (size_t poisoned = 0; poisoned < b.inputs.size(); ++poisoned) {
       const PortInfo& p = b.inputs[poisoned];
       if (p.deferred || !carries_numbers(p.type)) continue;
-      BlockHarness h(b.type);
+      BlockHarness h(standard_library(), b.type);
       ASSERT_TRUE(h.ok()) << b.type << "\n" << format_diagnostics(h.diagnostics());
       // A block firing on any input legitimately fires on the others once the NaN is
       // stopped, so it gets the poisoned input alone.

@@ -17,13 +17,13 @@ constexpr double kEps = 1e-12;
 // PID ------------------------------------------------------------------------------------------
 
 TEST(ControlPid, Proportional) {
-  BlockHarness h("control.pid", {{"kp", 2.0}});
+  BlockHarness h(standard_library(), "control.pid", {{"kp", 2.0}});
   EXPECT_EQ(num(h.fire({{"in", 0.5}}), "out"), 1.0);
   EXPECT_EQ(num(h.fire({{"in", -3.0}}), "out"), -6.0);
 }
 
 TEST(ControlPid, IntegralUsesElapsedTime) {
-  BlockHarness h("control.pid", {{"kp", 0.0}, {"ki", 1.0}});
+  BlockHarness h(standard_library(), "control.pid", {{"kp", 0.0}, {"ki", 1.0}});
   // By hand, rectangle rule on the current error: the first firing integrates over the
   // `dt` parameter (0.1 s), later ones over the real time since the previous firing.
   EXPECT_NEAR(num(h.fire({{"in", 1.0}}, 0.0), "out"), 0.1, kEps);
@@ -32,7 +32,7 @@ TEST(ControlPid, IntegralUsesElapsedTime) {
 }
 
 TEST(ControlPid, Derivative) {
-  BlockHarness h("control.pid", {{"kp", 0.0}, {"kd", 0.5}});
+  BlockHarness h(standard_library(), "control.pid", {{"kp", 0.0}, {"kd", 0.5}});
   EXPECT_EQ(num(h.fire({{"in", 0.0}}, 0.0), "out"), 0.0);  // no previous error: 0
   // 0.5 * (1 - 0) / 0.2 s.
   EXPECT_NEAR(num(h.fire({{"in", 1.0}}, 0.2), "out"), 2.5, kEps);
@@ -41,7 +41,8 @@ TEST(ControlPid, Derivative) {
 }
 
 TEST(ControlPid, AntiWindupByClamping) {
-  BlockHarness h("control.pid", {{"kp", 0.0}, {"ki", 1.0}, {"out_min", -1.0}, {"out_max", 1.0}});
+  BlockHarness h(standard_library(), "control.pid",
+                 {{"kp", 0.0}, {"ki", 1.0}, {"out_min", -1.0}, {"out_max", 1.0}});
   ASSERT_TRUE(h.ok()) << format_diagnostics(h.diagnostics());
   EXPECT_NEAR(num(h.fire({{"in", 1.0}}, 0.0), "out"), 0.1, kEps);
   EXPECT_NEAR(num(h.fire({{"in", 1.0}}, 1.0), "out"), 1.0, kEps);
@@ -52,7 +53,7 @@ TEST(ControlPid, AntiWindupByClamping) {
 }
 
 TEST(ControlPid, ResetClearsTheMemory) {
-  BlockHarness h("control.pid", {{"kp", 0.0}, {"ki", 1.0}});
+  BlockHarness h(standard_library(), "control.pid", {{"kp", 0.0}, {"ki", 1.0}});
   h.fire({{"in", 1.0}}, 0.0);
   h.fire({{"in", 1.0}}, 2.0);
   EXPECT_EQ(data_outputs(h.fire({{"reset", true}}, 2.1)), 0u);
@@ -68,7 +69,7 @@ TEST(ControlPid, BadParametersAreLoadErrors) {
 // Filters ---------------------------------------------------------------------------------------
 
 TEST(ControlLowPass, ExactStepResponseWithIrregularSteps) {
-  BlockHarness h("control.low_pass", {{"tau", 1.0}});
+  BlockHarness h(standard_library(), "control.low_pass", {{"tau", 1.0}});
   EXPECT_EQ(num(h.fire({{"in", 0.0}}, 0.0), "out"), 0.0);  // the first sample passes
   // A unit step just after t = 0: the continuous solution is 1 - exp(-t/tau), whatever the
   // sampling, because the discretisation is exact.
@@ -83,7 +84,7 @@ TEST(ControlLowPass, TimeConstantMustBePositive) {
 }
 
 TEST(ControlRateLimiter, LimitsTheSlope) {
-  BlockHarness h("control.rate_limiter", {{"rate", 2.0}});
+  BlockHarness h(standard_library(), "control.rate_limiter", {{"rate", 2.0}});
   EXPECT_EQ(num(h.fire({{"in", 0.0}}, 0.0), "out"), 0.0);
   EXPECT_NEAR(num(h.fire({{"in", 1.0}}, 0.1), "out"), 0.2, kEps);  // 2/s * 0.1 s
   EXPECT_NEAR(num(h.fire({{"in", 1.0}}, 0.6), "out"), 1.0, kEps);  // 1.0 allowed, 0.8 needed
@@ -92,7 +93,7 @@ TEST(ControlRateLimiter, LimitsTheSlope) {
 }
 
 TEST(ControlIntegrator, ZeroOrderHold) {
-  BlockHarness h("control.integrator");
+  BlockHarness h(standard_library(), "control.integrator");
   // By hand: 2 held for 0.5 s, then 3 held for 0.5 s, then 0.
   EXPECT_EQ(num(h.fire({{"in", 2.0}}, 0.0), "out"), 0.0);
   EXPECT_NEAR(num(h.fire({{"in", 3.0}}, 0.5), "out"), 1.0, kEps);
@@ -103,7 +104,8 @@ TEST(ControlIntegrator, ZeroOrderHold) {
 }
 
 TEST(ControlIntegrator, Limits) {
-  BlockHarness h("control.integrator", {{"initial", 0.5}, {"lo", 0.0}, {"hi", 2.0}});
+  BlockHarness h(standard_library(), "control.integrator",
+                 {{"initial", 0.5}, {"lo", 0.0}, {"hi", 2.0}});
   ASSERT_TRUE(h.ok());
   EXPECT_EQ(num(h.fire({{"in", 1.0}}, 0.0), "out"), 0.5);
   EXPECT_EQ(num(h.fire({{"in", -10.0}}, 3.0), "out"), 2.0);  // 3.5, limited
@@ -114,7 +116,7 @@ TEST(ControlIntegrator, Limits) {
 }
 
 TEST(ControlUnitDelay, EmitsThePreviousValue) {
-  BlockHarness h("control.unit_delay", {{"initial", -1.0}});
+  BlockHarness h(standard_library(), "control.unit_delay", {{"initial", -1.0}});
   ASSERT_TRUE(h.ok()) << format_diagnostics(h.diagnostics());
   EXPECT_EQ(num(h.fire({{"tick", true}}), "out"), -1.0);
   // In one wave: the old value out, the new one stored.
@@ -161,7 +163,7 @@ TEST(ControlUnitDelay, BreaksACycle) {
 }
 
 TEST(ControlMovingAverage, Window) {
-  BlockHarness h("control.moving_average", {{"window", 3}});
+  BlockHarness h(standard_library(), "control.moving_average", {{"window", 3}});
   ASSERT_TRUE(h.ok());
   // By hand: fewer samples than the window average what there is.
   EXPECT_EQ(num(h.fire({{"in", 1.0}}), "out"), 1.0);
@@ -205,7 +207,7 @@ struct AxisFilter {
 
 TEST(ControlKalman, MatchesAnIndependentPerAxisFilter) {
   const double q = 0.5, r = 2.0, v0 = 1.5;
-  BlockHarness h("control.kalman_cv2d", {{"q", q}, {"r", r}, {"v0", v0}});
+  BlockHarness h(standard_library(), "control.kalman_cv2d", {{"q", q}, {"r", r}, {"v0", v0}});
   ASSERT_TRUE(h.ok()) << format_diagnostics(h.diagnostics());
   AxisFilter fx{3.0, 0, r * r, 0, v0 * v0};
   AxisFilter fz{-1.0, 0, r * r, 0, v0 * v0};
@@ -235,7 +237,7 @@ TEST(ControlKalman, MatchesAnIndependentPerAxisFilter) {
 
 TEST(ControlKalman, LearnsAConstantVelocity) {
   // Noise-free fixes of a robot at (1, -0.5) m/s: the estimate converges to that velocity.
-  BlockHarness h("control.kalman_cv2d", {{"r", 0.1}});
+  BlockHarness h(standard_library(), "control.kalman_cv2d", {{"r", 0.1}});
   Outputs out;
   for (int i = 0; i <= 200; ++i) {
     double t = 0.1 * i;
@@ -247,8 +249,8 @@ TEST(ControlKalman, LearnsAConstantVelocity) {
 }
 
 TEST(ControlKalman, PredictTicks) {
-  BlockHarness with_tick("control.kalman_cv2d");
-  BlockHarness without("control.kalman_cv2d");
+  BlockHarness with_tick(standard_library(), "control.kalman_cv2d");
+  BlockHarness without(standard_library(), "control.kalman_cv2d");
   EXPECT_EQ(data_outputs(with_tick.fire({{"predict", true}}, 0.0)), 0u);  // nothing before a fix
   with_tick.fire({{"fix", v2(0, 0)}}, 0.1);
   without.fire({{"fix", v2(0, 0)}}, 0.1);

@@ -105,7 +105,7 @@ TEST(DriveWheelsFromRadius, ZeroRadius) {
   EXPECT_EQ(num(still, "left"), 0.0);
   EXPECT_EQ(num(still, "right"), 0.0);
   // Moving on a zero radius needs an infinite rotation rate.
-  BlockHarness h("drive.wheels_from_radius");
+  BlockHarness h(standard_library(), "drive.wheels_from_radius");
   Outputs out = h.fire({{"speed", 0.5}, {"radius", 0.0}});
   EXPECT_EQ(data_outputs(out), 0u);
   EXPECT_EQ(last_fault(h), "drive.zero_radius");
@@ -188,7 +188,7 @@ TEST(DriveSpeedLimit, ClampsToVmax) {
 }
 
 TEST(DriveAccelLimit, RampsFromRestUsingElapsedTime) {
-  BlockHarness h("drive.accel_limit", {{"max_accel", 1.0}});
+  BlockHarness h(standard_library(), "drive.accel_limit", {{"max_accel", 1.0}});
   ASSERT_TRUE(h.ok());
   // By hand, 1 m/s^2: 0.1 s after the start the wheels may reach 0.1 m/s.
   Outputs a = h.fire({{"left", 1.0}, {"right", 1.0}}, 0.1);

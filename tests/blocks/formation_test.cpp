@@ -139,7 +139,7 @@ TEST(FormationBearing, AcrossPlusMinusPi) {
 }
 
 TEST(FormationBearing, CoincidentRobotsHoldTheLastBearing) {
-  BlockHarness h("formation.bearing");
+  BlockHarness h(standard_library(), "formation.bearing");
   // Nothing to hold yet: no bearing, defined = false.
   Outputs first = h.fire({{"self", v2(2, 2)}, {"master", v2(2, 2)}});
   EXPECT_EQ(first.count("bearing"), 0u);
@@ -184,7 +184,7 @@ TEST(FormationCircleRadius, NoHeadingChangeIsStraight) {
 }
 
 TEST(FormationCircleRadius, ZeroOrNegativeChordFaults) {
-  BlockHarness h("formation.circle_radius");
+  BlockHarness h(standard_library(), "formation.circle_radius");
   EXPECT_EQ(data_outputs(h.fire({{"chord", 0.0}, {"angle", 1.0}})), 0u);
   EXPECT_EQ(last_fault(h), "formation.coincident");
   EXPECT_EQ(data_outputs(h.fire({{"chord", -1.0}, {"angle", 1.0}})), 0u);
@@ -362,7 +362,7 @@ TEST(FormationTable, LineAndOpening) {
 }
 
 TEST(FormationTable, SlotInputAndUnknownFormations) {
-  BlockHarness h("formation.formation_table", {{"slot", 3}});
+  BlockHarness h(standard_library(), "formation.formation_table", {{"slot", 3}});
   // The slot arrives on its own first: nothing to say without a formation.
   EXPECT_EQ(data_outputs(h.fire({{"slot", Value(1)}})), 0u);
   Outputs out = h.fire({{"formation", "line"}});
@@ -413,8 +413,8 @@ Step step_of(const Outputs& out) {
 }
 
 TEST(FormationTransition, ThreeStepsToTheLineAndBack) {
-  BlockHarness h(
-      "formation.transition");  // recognise 0.3 s, drop back >= 1 s, gap 1.8 m, clear 3 s
+  // Defaults: recognise 0.3 s, drop back >= 1 s, gap 1.8 m, clear 3 s.
+  BlockHarness h(standard_library(), "formation.transition");
   ASSERT_TRUE(h.ok());
   EXPECT_EQ(step_of(h.fire({{"obstacle", false}}, 0.0)).name, "square");
   // 1. the obstacle is recognised (the followers keep the square).
@@ -443,7 +443,7 @@ TEST(FormationTransition, ThreeStepsToTheLineAndBack) {
 }
 
 TEST(FormationTransition, AFlickerIsNotAnObstacle) {
-  BlockHarness h("formation.transition");
+  BlockHarness h(standard_library(), "formation.transition");
   EXPECT_EQ(step_of(h.fire({{"obstacle", true}}, 0.0)).name, "recognised");
   EXPECT_EQ(step_of(h.fire({{"obstacle", false}}, 0.1)).name, "square");
   // The memory of the flicker does not start a switch by itself.
@@ -451,7 +451,7 @@ TEST(FormationTransition, AFlickerIsNotAnObstacle) {
 }
 
 TEST(FormationTransition, OperatorButtons) {
-  BlockHarness h("formation.transition");
+  BlockHarness h(standard_library(), "formation.transition");
   // A request needs no recognition.
   EXPECT_EQ(step_of(h.fire({{"request", "line"}}, 0.0)).name, "drop_back");
   EXPECT_EQ(step_of(h.fire({{"gap", 2.0}}, 1.1)).name, "line");
@@ -467,7 +467,7 @@ TEST(FormationTransition, OperatorButtons) {
 }
 
 TEST(FormationTransition, DropBackAbortsWhenTheObstacleIsLongGone) {
-  BlockHarness h("formation.transition");
+  BlockHarness h(standard_library(), "formation.transition");
   h.fire({{"obstacle", true}}, 0.0);
   EXPECT_EQ(step_of(h.fire({{"obstacle", true}}, 0.3)).name, "drop_back");
   // The gap never opens; without an obstacle for 3 s the switch is abandoned.
@@ -476,7 +476,7 @@ TEST(FormationTransition, DropBackAbortsWhenTheObstacleIsLongGone) {
 }
 
 TEST(FormationTransition, ZeroTimesPassSeveralStepsInOneWave) {
-  BlockHarness h("formation.transition",
+  BlockHarness h(standard_library(), "formation.transition",
                  {{"recognise_time", 0}, {"drop_back_time", 0}, {"gap_open", 0}});
   ASSERT_TRUE(h.ok());
   EXPECT_EQ(step_of(h.fire({{"obstacle", true}, {"gap", 0.0}}, 0.0)).name, "line");
@@ -514,7 +514,8 @@ TEST(FormationObstacleAhead, TakesTheLasersScan) {
 }
 
 TEST(FormationObstacleAhead, SectorAndHysteresis) {
-  BlockHarness h("formation.obstacle_ahead");  // half-angle 0.5 rad, 1.5 m, hysteresis 0.2 m
+  // Defaults: half-angle 0.5 rad, 1.5 m, hysteresis 0.2 m.
+  BlockHarness h(standard_library(), "formation.obstacle_ahead");
   ASSERT_TRUE(h.ok());
   // Ray 90 is straight ahead; ray 150 (60 deg left) is nearer but outside 0.5 rad.
   Outputs a = h.fire(scan({{90, 1.0}, {150, 0.5}}));
@@ -536,7 +537,7 @@ TEST(FormationObstacleAhead, CorridorOfTheFormationsWidth) {
   // (inside) and 0.8 cos 30 = 0.693 m ahead; the ray at 60 deg, 0.7 m, is 0.606 m to the side
   // (outside).
   nlohmann::ordered_json p = {{"half_angle", kPi / 2}, {"half_width", 0.5}};
-  BlockHarness h("formation.obstacle_ahead", p);
+  BlockHarness h(standard_library(), "formation.obstacle_ahead", p);
   ASSERT_TRUE(h.ok()) << format_diagnostics(h.diagnostics());
   Outputs out = h.fire(scan({{120, 0.8}, {150, 0.7}}));
   EXPECT_NEAR(num(out, "closest"), 0.8 * std::cos(kPi / 6), 1e-12);
@@ -548,7 +549,7 @@ TEST(FormationObstacleAhead, CorridorOfTheFormationsWidth) {
 }
 
 TEST(FormationObstacleAhead, BadScans) {
-  BlockHarness h("formation.obstacle_ahead");
+  BlockHarness h(standard_library(), "formation.obstacle_ahead");
   // Ten rays from 1 rad on, all outside the 0.5 rad sector.
   Value ten = scan_value(ValueList(10, Value(1.0)), 1.0, 0.01);
   EXPECT_EQ(data_outputs(h.fire({{"scan", ten}})), 0u);

@@ -33,7 +33,7 @@ TEST(LogicCompare, UnknownOperatorIsALoadError) {
 }
 
 TEST(LogicCompare, NaNFaults) {
-  BlockHarness h("logic.compare");
+  BlockHarness h(standard_library(), "logic.compare");
   Outputs out = h.fire({{"a", kNaN}, {"b", 1.0}});
   EXPECT_EQ(data_outputs(out), 0u);
   EXPECT_TRUE(is_non_finite_fault(last_fault(h), "logic"));
@@ -48,7 +48,7 @@ TEST(LogicEqual, ValuesOfOneType) {
 }
 
 TEST(LogicEqual, DifferentTypesAreALoadError) {
-  BlockHarness h("logic.equal", nlohmann::ordered_json::object(), standard_library(),
+  BlockHarness h(standard_library(), "logic.equal", nlohmann::ordered_json::object(),
                  {{"a", "string"}, {"b", "bool"}});
   EXPECT_FALSE(h.ok());
   EXPECT_TRUE(h.diagnostics().contains("E040")) << format_diagnostics(h.diagnostics());
@@ -71,7 +71,7 @@ TEST(LogicBoolean, TruthTables) {
 }
 
 TEST(LogicThreshold, HysteresisHoldsBetweenTheLevels) {
-  BlockHarness h("logic.threshold", {{"high", 2.0}, {"low", 1.0}});
+  BlockHarness h(standard_library(), "logic.threshold", {{"high", 2.0}, {"low", 1.0}});
   ASSERT_TRUE(h.ok());
   // Sequence by hand: starts off; 1.5 is between (hold off); 2.5 above high (on); 1.5 hold
   // on; 1.0 is not below low (hold on); 0.5 below low (off); 2.0 is not above high (off).
@@ -85,8 +85,8 @@ TEST(LogicThreshold, LowAboveHighIsALoadError) {
 }
 
 TEST(LogicEdges, PulsesOnlyOnChange) {
-  BlockHarness rise("logic.rising_edge");
-  BlockHarness fall("logic.falling_edge");
+  BlockHarness rise(standard_library(), "logic.rising_edge");
+  BlockHarness fall(standard_library(), "logic.falling_edge");
   // Levels f t t f f t: rising edges at 1 and 5, falling at 3 (the level before the first
   // message is `initial` = false, so index 0 is no edge).
   const bool levels[] = {false, true, true, false, false, true};
@@ -104,14 +104,14 @@ TEST(LogicEdges, PulsesOnlyOnChange) {
 }
 
 TEST(LogicEdges, InitialLevelDecidesTheFirstMessage) {
-  BlockHarness rise("logic.rising_edge", {{"initial", true}});
+  BlockHarness rise(standard_library(), "logic.rising_edge", {{"initial", true}});
   EXPECT_EQ(rise.fire({{"x", true}}).count("out"), 0u);  // true after true: no edge
-  BlockHarness fall("logic.falling_edge", {{"initial", true}});
+  BlockHarness fall(standard_library(), "logic.falling_edge", {{"initial", true}});
   EXPECT_EQ(fall.fire({{"x", false}}).count("out"), 1u);  // false after true: an edge
 }
 
 TEST(LogicLatch, SetResetAndResetWins) {
-  BlockHarness h("logic.latch");
+  BlockHarness h(standard_library(), "logic.latch");
   EXPECT_TRUE(flag(h.fire({{"set", Value("go")}}), "out"));  // any message sets
   EXPECT_TRUE(flag(h.fire({{"set", false}}), "out"));        // a bool false is no trigger
   EXPECT_FALSE(flag(h.fire({{"reset", true}}), "out"));      // reset
@@ -120,7 +120,7 @@ TEST(LogicLatch, SetResetAndResetWins) {
 }
 
 TEST(LogicCounter, CountsAndResets) {
-  BlockHarness h("logic.counter", {{"start", 10}, {"step", 5}});
+  BlockHarness h(standard_library(), "logic.counter", {{"start", 10}, {"step", 5}});
   ASSERT_TRUE(h.ok());
   auto count = [](const Outputs& o) { return o.at("count").as_int(); };
   EXPECT_EQ(count(h.fire({{"increment", true}})), 15);
@@ -132,7 +132,7 @@ TEST(LogicCounter, CountsAndResets) {
 }
 
 TEST(LogicSelect, PassesTheChosenInput) {
-  BlockHarness h("logic.select", nlohmann::ordered_json::object(), standard_library(),
+  BlockHarness h(standard_library(), "logic.select", nlohmann::ordered_json::object(),
                  {{"a", "number"}, {"b", "number"}});
   ASSERT_TRUE(h.ok()) << format_diagnostics(h.diagnostics());
   EXPECT_EQ(num(h.fire({{"cond", true}, {"a", 1.0}, {"b", 2.0}}), "out"), 1.0);
@@ -147,7 +147,7 @@ TEST(LogicSelect, PassesTheChosenInput) {
 }
 
 TEST(LogicSelect, OutputTypeIsTheCommonType) {
-  BlockHarness h("logic.select", nlohmann::ordered_json::object(), standard_library(),
+  BlockHarness h(standard_library(), "logic.select", nlohmann::ordered_json::object(),
                  {{"a", "int"}, {"b", "number"}});
   ASSERT_TRUE(h.ok()) << format_diagnostics(h.diagnostics());
   const Schedule* s = h.schedule();
@@ -160,7 +160,7 @@ TEST(LogicSelect, OutputTypeIsTheCommonType) {
 }
 
 TEST(LogicSelect, IncompatibleTypesAreALoadError) {
-  BlockHarness h("logic.select", nlohmann::ordered_json::object(), standard_library(),
+  BlockHarness h(standard_library(), "logic.select", nlohmann::ordered_json::object(),
                  {{"a", "string"}, {"b", "vec2"}});
   EXPECT_FALSE(h.ok());
   EXPECT_TRUE(h.diagnostics().contains("E040")) << format_diagnostics(h.diagnostics());

@@ -18,7 +18,7 @@ constexpr double kEps = 1e-12;
 
 // The fault a fresh block raises for these inputs ("" if none), checking it emitted nothing.
 std::string fault_of(const std::string& type, const std::map<std::string, Value>& in) {
-  BlockHarness h(type);
+  BlockHarness h(standard_library(), type);
   Outputs out = h.fire(in);
   EXPECT_EQ(data_outputs(out), 0u) << type;
   return last_fault(h);

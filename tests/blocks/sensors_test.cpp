@@ -23,7 +23,7 @@ bool faulted(const BlockHarness& h, const std::string& code) {
 
 TEST(SensorGps, NotificationAndReadGiveThePosition) {
   FakeRobot robot;
-  BlockHarness h("sensor.gps");
+  BlockHarness h(standard_library(), "sensor.gps");
   ASSERT_TRUE(h.ok()) << format_diagnostics(h.diagnostics());
   h.set_services(&robot.hub);
   auto out = h.notify(kChannelGps, Value(), 0.2);
@@ -39,7 +39,7 @@ TEST(SensorGps, NotificationAndReadGiveThePosition) {
 TEST(SensorGps, DropoutIsAFaultNotAStaleFix) {
   FakeRobot robot;
   robot.gps.fix.reset();
-  BlockHarness h("sensor.gps");
+  BlockHarness h(standard_library(), "sensor.gps");
   h.set_services(&robot.hub);
   auto out = h.notify(kChannelGps, Value(), 0.2);
   EXPECT_FALSE(out.count("position"));
@@ -47,7 +47,7 @@ TEST(SensorGps, DropoutIsAFaultNotAStaleFix) {
 }
 
 TEST(SensorGps, NoServiceIsAFault) {
-  BlockHarness h("sensor.gps");
+  BlockHarness h(standard_library(), "sensor.gps");
   auto out = h.fire({{"read", Value(true)}});
   EXPECT_TRUE(out.empty() || !out.count("position"));
   EXPECT_TRUE(faulted(h, "service.missing"));
@@ -55,7 +55,7 @@ TEST(SensorGps, NoServiceIsAFault) {
 
 TEST(SensorCompass, GivesTheHeading) {
   FakeRobot robot;
-  BlockHarness h("sensor.compass");
+  BlockHarness h(standard_library(), "sensor.compass");
   h.set_services(&robot.hub);
   EXPECT_EQ(h.notify(kChannelCompass, Value(), 0.1)["heading"], Value(0.25));
 }
@@ -72,7 +72,7 @@ LaserScan scan_with(std::vector<double> ranges) {
 TEST(SensorLaser, ScanRecordAndRanges) {
   FakeRobot robot;
   robot.laser.latest = scan_with({8, 8, 2.5, 8, 8});
-  BlockHarness h("sensor.laser");
+  BlockHarness h(standard_library(), "sensor.laser");
   h.set_services(&robot.hub);
   auto out = h.notify(kChannelLaser, Value(), 0.25);
   ASSERT_TRUE(out.count("scan"));
@@ -85,7 +85,7 @@ TEST(SensorLaser, ScanRecordAndRanges) {
 
 TEST(SensorLaser, EmptyScanIsAFault) {
   FakeRobot robot;
-  BlockHarness h("sensor.laser");
+  BlockHarness h(standard_library(), "sensor.laser");
   h.set_services(&robot.hub);
   h.notify(kChannelLaser, Value(), 0.25);
   EXPECT_TRUE(faulted(h, "laser.no_scan"));
@@ -104,7 +104,8 @@ TEST(SensorLaserSector, ClosestWithinTheSectorOnly) {
   // Rays at -90, -45, 0, 45, 90 degrees. The closest overall (1.0 at -90) lies outside
   // the sector [-50, 50] degrees, so the answer is 3.0 at +45 degrees.
   LaserScan s = scan_with({1.0, 4.0, 5.0, 3.0, 8.0});
-  BlockHarness h("sensor.laser_sector", json{{"from", -50 * M_PI / 180}, {"to", 50 * M_PI / 180}});
+  BlockHarness h(standard_library(), "sensor.laser_sector",
+                 json{{"from", -50 * M_PI / 180}, {"to", 50 * M_PI / 180}});
   ASSERT_TRUE(h.ok()) << format_diagnostics(h.diagnostics());
   auto out = h.fire({{"scan", scan_value(s)}});
   EXPECT_EQ(out["range"], Value(3.0));
@@ -112,14 +113,14 @@ TEST(SensorLaserSector, ClosestWithinTheSectorOnly) {
 }
 
 TEST(SensorLaserSector, ToBeforeFromIsALoadError) {
-  BlockHarness h("sensor.laser_sector", json{{"from", 0.5}, {"to", -0.5}});
+  BlockHarness h(standard_library(), "sensor.laser_sector", json{{"from", 0.5}, {"to", -0.5}});
   EXPECT_FALSE(h.ok());
   EXPECT_TRUE(h.diagnostics().contains("E032"));
 }
 
 TEST(SensorLaserClosest, ClosestRayOfTheScan) {
   LaserScan s = scan_with({1.0, 4.0, 0.5, 3.0, 8.0});
-  BlockHarness h("sensor.laser_closest");
+  BlockHarness h(standard_library(), "sensor.laser_closest");
   auto out = h.fire({{"scan", scan_value(s)}});
   EXPECT_EQ(out["range"], Value(0.5));
   EXPECT_NEAR(out["angle"].as_number(), 0.0, 1e-12);  // ray 2 of 5 is straight ahead
@@ -128,7 +129,7 @@ TEST(SensorLaserClosest, ClosestRayOfTheScan) {
 
 TEST(SensorBumpers, PressAndReleaseNotifications) {
   FakeRobot robot;
-  BlockHarness h("sensor.bumpers");
+  BlockHarness h(standard_library(), "sensor.bumpers");
   h.set_services(&robot.hub);
   static const Type event = Type::record("bumper_event", {{"segment", Type::integer()}, {"pressed", Type::boolean()}});
   robot.bumpers.state[2] = true;
@@ -147,7 +148,8 @@ TEST(SensorOperator, AxesAndButtonsByName) {
   FakeRobot robot;
   robot.op.axes["forward"] = 0.75;
   robot.op.buttons["line"] = true;
-  BlockHarness h("sensor.operator", json{{"axes", {"forward", "turn"}}, {"buttons", {"line"}}});
+  BlockHarness h(standard_library(), "sensor.operator",
+                 json{{"axes", {"forward", "turn"}}, {"buttons", {"line"}}});
   ASSERT_TRUE(h.ok()) << format_diagnostics(h.diagnostics());
   h.set_services(&robot.hub);
   auto out = h.notify(kChannelOperator, Value(), 0.5);
@@ -158,7 +160,7 @@ TEST(SensorOperator, AxesAndButtonsByName) {
 
 TEST(ActuatorSetPower, AcceptedCommandReachesTheDrive) {
   FakeRobot robot;
-  BlockHarness h("actuator.set_power");
+  BlockHarness h(standard_library(), "actuator.set_power");
   h.set_services(&robot.hub);
   auto out = h.fire({{"left", Value(0.5)}, {"right", Value(-0.25)}});
   EXPECT_EQ(out["done"], Value(true));
@@ -168,7 +170,7 @@ TEST(ActuatorSetPower, AcceptedCommandReachesTheDrive) {
 
 TEST(ActuatorSetPower, OutOfRangeIsAFaultAndTheDriveHoldsStill) {
   FakeRobot robot;
-  BlockHarness h("actuator.set_power");
+  BlockHarness h(standard_library(), "actuator.set_power");
   h.set_services(&robot.hub);
   h.fire({{"left", Value(0.5)}, {"right", Value(0.5)}});
   auto out = h.fire({{"left", Value(1.5)}, {"right", Value(0.5)}});
@@ -181,7 +183,7 @@ TEST(ActuatorSetPower, OutOfRangeIsAFaultAndTheDriveHoldsStill) {
 TEST(ActuatorSetPower, DisabledDriveIsAFault) {
   FakeRobot robot;
   robot.drive.set_enabled(false);
-  BlockHarness h("actuator.set_power");
+  BlockHarness h(standard_library(), "actuator.set_power");
   h.set_services(&robot.hub);
   h.fire({{"left", Value(0.5)}, {"right", Value(0.5)}});
   EXPECT_TRUE(faulted(h, "drive.disabled"));
@@ -189,12 +191,12 @@ TEST(ActuatorSetPower, DisabledDriveIsAFault) {
 
 TEST(ActuatorStopAndEnable, AllStopThenEnable) {
   FakeRobot robot;
-  BlockHarness stop("actuator.stop");
+  BlockHarness stop(standard_library(), "actuator.stop");
   stop.set_services(&robot.hub);
   EXPECT_EQ(stop.fire({{"in", Value(true)}})["done"], Value(true));
   EXPECT_FALSE(robot.drive.enabled());
   EXPECT_EQ(robot.drive.stops, 1);
-  BlockHarness enable("actuator.enable");
+  BlockHarness enable(standard_library(), "actuator.enable");
   enable.set_services(&robot.hub);
   EXPECT_EQ(enable.fire({{"enable", Value(true)}})["done"], Value(true));
   EXPECT_TRUE(robot.drive.enabled());
@@ -202,7 +204,8 @@ TEST(ActuatorStopAndEnable, AllStopThenEnable) {
 
 TEST(CommsPublish, SendsOnTheTopic) {
   FakeRobot robot;
-  BlockHarness h("comms.publish", json{{"topic", "pose/leader"}}, standard_library(), {{"in", "pose"}});
+  BlockHarness h(standard_library(), "comms.publish", json{{"topic", "pose/leader"}},
+                 {{"in", "pose"}});
   ASSERT_TRUE(h.ok()) << format_diagnostics(h.diagnostics());
   h.set_services(&robot.hub);
   h.fire({{"in", Value::pose(1, 2, 0.5)}});
@@ -212,14 +215,15 @@ TEST(CommsPublish, SendsOnTheTopic) {
 }
 
 TEST(CommsReceive, EmitsWhatArrivesOnItsTopicOnly) {
-  BlockHarness h("comms.receive", json{{"topic", "pose/leader"}, {"type", "pose"}});
+  BlockHarness h(standard_library(), "comms.receive",
+                 json{{"topic", "pose/leader"}, {"type", "pose"}});
   ASSERT_TRUE(h.ok()) << format_diagnostics(h.diagnostics());
   EXPECT_EQ(h.notify(radio_channel("pose/leader"), Value::pose(3, 4, 0), 0.1)["out"], Value::pose(3, 4, 0));
   EXPECT_TRUE(h.notify(radio_channel("pose/other"), Value::pose(9, 9, 0), 0.2).empty());
 }
 
 TEST(CommsReceive, UnknownTypeIsALoadError) {
-  BlockHarness h("comms.receive", json{{"topic", "x"}, {"type", "poze"}});
+  BlockHarness h(standard_library(), "comms.receive", json{{"topic", "x"}, {"type", "poze"}});
   EXPECT_FALSE(h.ok());
   EXPECT_TRUE(h.diagnostics().contains("E037"));
 }

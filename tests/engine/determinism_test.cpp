@@ -32,7 +32,7 @@ uint64_t run(const std::vector<std::string>& creation_order, std::string* text =
   for (int i = 0; i < 4; ++i) {
     std::string from = "r" + std::to_string(i);
     std::string to = "r" + std::to_string((i + 1) % 4);
-    EXPECT_TRUE(runtime.connect(ids[from], "out", ids[to], "in"));
+    runtime.connect(ids[from], "out", ids[to], "in");
   }
   StringTrace trace;
   runtime.set_trace(&trace);

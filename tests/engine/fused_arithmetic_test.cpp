@@ -79,7 +79,7 @@ std::vector<std::string> run(bool traced,
   Time t = 0;
   for (const auto& [input, value] : posts) {
     t += kMillisecond;
-    EXPECT_TRUE(runtime.post_input(id, input, t, Value(value)));
+    runtime.post_input(id, input, t, Value(value));
   }
   runtime.run_until(t + kSecond);
   return log;

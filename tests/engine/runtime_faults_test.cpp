@@ -66,7 +66,7 @@ struct Session {
     runtime.start();
   }
   void send(double seconds, double x) {
-    ASSERT_TRUE(runtime.post_input(0, "x", from_seconds(seconds), Value(x)));
+    runtime.post_input(0, "x", from_seconds(seconds), Value(x));
     runtime.run_until(from_seconds(seconds));
   }
 };
