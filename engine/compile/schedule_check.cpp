@@ -92,12 +92,16 @@ void assert_consistent(const Schedule& s) {
                        "schedule: a fused run's input out of range");
       }
     }
-    uint32_t prev = 0;
-    for (size_t i = 0; i < s.updates[src].size(); ++i) {
-      const uint32_t b = s.updates[src][i];
+    // The source's own update first, then the others in schedule order (a deferred wire
+    // may reach blocks before the source).
+    const auto& updates = s.updates[src];
+    const size_t others = !updates.empty() && updates[0] == src ? 1 : 0;
+    for (size_t i = 0; i < updates.size(); ++i) {
+      const uint32_t b = updates[i];
       FORMICA_ASSERT(b < n && s.blocks[b].info->update, "schedule: an update without a block");
-      FORMICA_ASSERT(i == 0 || b > prev, "schedule: updates are not in schedule order");
-      prev = b;
+      FORMICA_ASSERT(i < others || b != src, "schedule: the source's update is not first");
+      FORMICA_ASSERT(i <= others || b > updates[i - 1],
+                     "schedule: updates are not in schedule order");
     }
   }
   for (const auto& [name, b] : s.inputs) {

@@ -164,18 +164,15 @@ int Runtime::checked_channel(int ch, const char* fn) const {
   return ch;
 }
 
-Instant Runtime::when(Time at, const char* fn, const InstanceState& inst,
-                      const std::string& what) const {
+void Runtime::time_error(Time at, const char* fn, const InstanceState& inst,
+                         const std::string& what) const {
   if (!started_) {
     throw std::logic_error(std::string(fn) + ": " + what + " of instance " + quoted(inst.name) +
                            " before start()");
   }
-  if (at < now_.t) {
-    throw std::invalid_argument(std::string(fn) + ": " + what + " of instance " +
-                                quoted(inst.name) + " at " + seconds_str(at) +
-                                ", in the past (now is " + seconds_str(now_.t) + ")");
-  }
-  return at > now_.t ? Instant{at, 0} : Instant{at, now_.microstep + 1};
+  throw std::invalid_argument(std::string(fn) + ": " + what + " of instance " + quoted(inst.name) +
+                              " at " + seconds_str(at) + ", in the past (now is " +
+                              seconds_str(now_.t) + ")");
 }
 
 void Runtime::connect(InstanceId from, std::string_view output, InstanceId to,
@@ -266,7 +263,7 @@ void Runtime::start() {
 }
 
 void Runtime::push(InstanceState& inst, uint32_t block, Instant at, Value&& payload, uint64_t tag) {
-  FORMICA_ASSERT(at > now_ || (at == now_ && waves_ == 0), "an event in the past");
+  FORMICA_ASSERT(at > now_, "an event at or before now: it would run out of order");
   FORMICA_ASSERT(block < inst.schedule->blocks.size(), "an event at a block out of range");
   FORMICA_ASSERT(inst.schedule->blocks[block].info->event, "an event at a block with no event");
   uint32_t slot;
@@ -298,6 +295,9 @@ int Runtime::channel(std::string_view name) {
 
 void Runtime::subscribe(InstanceState& inst, uint32_t block, std::string_view name) {
   int id = channel(name);
+  FORMICA_ASSERT(inst.index < subscriptions_.size() && block < inst.schedule->blocks.size() &&
+                     inst.schedule->blocks[block].info->event,
+                 "a subscription for a block out of range or without an event function");
   auto& subs = subscriptions_[inst.index];
   if (subs.size() <= static_cast<size_t>(id)) subs.resize(static_cast<size_t>(id) + 1);
   auto& blocks = subs[static_cast<size_t>(id)];
@@ -315,7 +315,9 @@ bool Runtime::subscribed(InstanceId id, int ch) const {
 void Runtime::notify(InstanceId id, int ch, Time at, const Value& payload) {
   InstanceState& inst = checked(id, "Runtime::notify");
   checked_channel(ch, "Runtime::notify");
-  Instant t = when(at, "Runtime::notify", inst, "a notification");
+  if (bad_time(at)) [[unlikely]]
+    time_error(at, "Runtime::notify", inst, "a notification");
+  const Instant t = when(at);
   if (!subscribed(id, ch)) return;
   for (uint32_t block : subscriptions_[id][static_cast<size_t>(ch)]) {
     push(inst, block, t, Value(payload), 0);
@@ -336,8 +338,9 @@ void Runtime::post(InstanceId id, uint32_t block, Time at, Value payload, uint64
                                 " has no event function: only a block made with on_event "
                                 "takes events");
   }
-  push(inst, block, when(at, "Runtime::post", inst, "an event at " + block_str(s, block)),
-       std::move(payload), tag);
+  if (bad_time(at)) [[unlikely]]
+    time_error(at, "Runtime::post", inst, "an event at " + block_str(s, block));
+  push(inst, block, when(at), std::move(payload), tag);
 }
 
 void Runtime::post_input(InstanceId id, std::string_view input, Time at, Value v) {
@@ -350,17 +353,24 @@ void Runtime::post_input(InstanceId id, std::string_view input, Time at, Value v
                                 " (inputs: " + names_of(s.inputs) + ")");
   }
   const Type& type = s.meta[static_cast<size_t>(block)].outputs.at(0).type;
-  if (!assignable(v.type(), type)) {
+  // A record made with the port's own type (the usual case) is one pointer compare.
+  const bool fits = v.is_record()
+                        ? v.as_record().type == type || assignable(v.as_record().type, type)
+                        : assignable(v.type(), type);
+  if (!fits) {
     throw std::invalid_argument("Runtime::post_input: input " + quoted(input) + " of instance " +
                                 quoted(inst.name) + " takes " + type.str() + ", not " + v.str() +
                                 " (" + v.type().str() + ")");
   }
-  Instant t = when(at, "Runtime::post_input", inst, "a message to input " + quoted(input));
-  push(inst, static_cast<uint32_t>(block), t, std::move(v), 0);
+  if (bad_time(at)) [[unlikely]]
+    time_error(at, "Runtime::post_input", inst, "a message to input " + quoted(input));
+  push(inst, static_cast<uint32_t>(block), when(at), std::move(v), 0);
 }
 
 void Runtime::forward_output(InstanceState& inst, uint32_t block, const Value& v) {
   // No instance sees another's output of the same microstep.
+  FORMICA_ASSERT(inst.index < routes_.size() && block < routes_[inst.index].size(),
+                 "an output forwarded from a block out of range");
   const Route& route = routes_[inst.index][block];
   for (const Link& link : route.links) {
     push(*instances_[link.to], link.block, Instant{inst.now.t, inst.now.microstep + 1}, Value(v),

@@ -110,9 +110,15 @@ class Runtime {
   };
   // The instance, or std::out_of_range naming `fn`.
   InstanceState& checked(InstanceId id, const char* fn) const;
-  // The instant an event posted from outside at `at` runs at, or std::invalid_argument
-  // naming `fn` and `what` if `at` is in the past; std::logic_error before start().
-  Instant when(Time at, const char* fn, const InstanceState& inst, const std::string& what) const;
+  // Whether an event from outside cannot be posted at `at`: before start(), or in the past.
+  bool bad_time(Time at) const { return !started_ || at < now_.t; }
+  // Throws what bad_time found, naming `fn`, the instance and `what`.
+  [[noreturn]] void time_error(Time at, const char* fn, const InstanceState& inst,
+                               const std::string& what) const;
+  // The instant an event posted from outside at `at` runs at (at now: the next microstep).
+  Instant when(Time at) const {
+    return at > now_.t ? Instant{at, 0} : Instant{at, now_.microstep + 1};
+  }
   int checked_channel(int channel, const char* fn) const;
   void push(InstanceState& inst, uint32_t block, Instant at, Value&& payload, uint64_t tag);
   void wave(InstanceState& inst, uint32_t source, const Value& payload, uint64_t tag);

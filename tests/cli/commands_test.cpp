@@ -62,6 +62,18 @@ TEST(CliRun, ParamsAndInputsFromTheCommandLine) {
   EXPECT_EQ(cli::run_diagram(options, out2, err2), 1);
   EXPECT_NE(err2.str().find("no input 'y'"), std::string::npos) << err2.str();
 
+  // What the runtime refuses (a time in the past, a value of the wrong type) is an error
+  // message and exit code 1, not an exception.
+  for (const char* bad : {"x=2@-1", "x=\"two\""}) {
+    options.inputs = {bad};
+    std::ostringstream o;
+    std::ostringstream e;
+    EXPECT_EQ(cli::run_diagram(options, o, e), 1) << bad;
+    EXPECT_NE(e.str().find("error: --input " + std::string(bad) + ": Runtime::post_input"),
+              std::string::npos)
+        << e.str();
+  }
+
   cli::RunOptions counter;
   counter.file = path("diagrams/examples/counter.diagram.json");
   counter.duration = 1.0;
