@@ -3,8 +3,12 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
+#include <fstream>
 #include <map>
 #include <set>
+#include <sstream>
+#include <stdexcept>
 
 #include "blocks/services.h"
 #include "engine/compile/compiler.h"
@@ -275,6 +279,11 @@ void ScenarioRunner::log(Time t, json event) {
 }
 
 void ScenarioRunner::publish(int from_robot, const std::string& topic, const Value& v) {
+  if (from_robot < 0 || static_cast<size_t>(from_robot) >= robots_.size()) {
+    throw std::out_of_range(
+        "ScenarioRunner::publish: topic '" + topic + "' from robot " + std::to_string(from_robot) +
+        ", which does not exist (the scenario has " + std::to_string(robots_.size()) + ")");
+  }
   // Every other robot's diagram hears it in the next microstep (Runtime::notify at now).
   int channel = runtime_->channel(radio_channel(topic));
   for (const auto& r : robots_) {
@@ -459,7 +468,15 @@ void ScenarioRunner::start() {
 }
 
 void ScenarioRunner::run(std::optional<Time> until) {
-  if (!ok_) return;
+  if (!ok_) {
+    throw std::logic_error("ScenarioRunner::run: scenario '" + spec_.name +
+                           "' did not build (see its diagnostics; check ok() first)");
+  }
+  if (until && *until < world_->now()) {
+    throw std::invalid_argument("ScenarioRunner::run: scenario '" + spec_.name + "' until " +
+                                std::to_string(to_seconds(*until)) + " s, before now (" +
+                                std::to_string(to_seconds(world_->now())) + " s)");
+  }
   start();
   Time end = until ? std::min(*until, spec_.duration) : spec_.duration;
   using clock = std::chrono::steady_clock;

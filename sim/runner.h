@@ -67,7 +67,8 @@ class ScenarioRunner {
   /// run() does this if you did not; calling it again does nothing.
   void start();
   /// Runs until the scenario's duration (or `until`, if given and earlier), or until
-  /// request_stop(). Call it again to go on.
+  /// request_stop(). Call it again to go on. Throws std::logic_error if the runner is not
+  /// ok(), std::invalid_argument if `until` is before the world's now().
   void run(std::optional<Time> until = std::nullopt);
   /// Asks run() to return after the physics step it is in; from any thread, or from a
   /// sink. A stopped run stays stopped: finish() it to give the summary of the run so far.
@@ -92,7 +93,7 @@ class ScenarioRunner {
   double world_seconds() const { return world_seconds_; }
   double diagram_seconds() const { return diagram_seconds_; }
 
-  // Used by the per-robot services.
+  // Used by the per-robot services. Throws std::out_of_range if `from_robot` is no robot.
   void publish(int from_robot, const std::string& topic, const Value& v);
 
  private:
