@@ -264,17 +264,8 @@ struct Bumpers {
     }
     c.emit(any, some);
     c.emit(pressed, Value::list(std::move(each)));
-    if (event && event->is_record()) {
-      // The payload's fields by name ({segment: int, pressed: bool}, blocks/services.h): it
-      // comes from the host, not through a port, so its type is known only here. A press or
-      // release is rare next to the waves of the other sensors.
-      const RecordValue& e = event->as_record();
-      int segment_at = e.type.field_index("segment");
-      int pressed_at = e.type.field_index("pressed");
-      if (segment_at < 0 || pressed_at < 0) return;
-      int64_t segment = e.fields[static_cast<size_t>(segment_at)].as_int();
-      c.emit(e.fields[static_cast<size_t>(pressed_at)].as_bool() ? press : release, segment);
-    }
+    if (!event) return;
+    if (auto e = BumperEvent::from(*event)) c.emit(e->pressed ? press : release, e->segment);
   }
 
   static BlockInfo info() {

@@ -78,6 +78,27 @@ class BumperService {
   virtual bool pressed(int segment) const = 0;
 };
 
+/// The payload of a press or release that the host posts on the bumper channel: the one
+/// place that knows its record's layout, for the host that writes it and the block that
+/// reads it.
+struct BumperEvent {
+  int64_t segment = 0;
+  bool pressed = false;
+
+  static const Type& type() {
+    static const Type t =
+        Type::record("bumper_event", {{"segment", Type::integer()}, {"pressed", Type::boolean()}});
+    return t;
+  }
+  Value to_value() const { return Value::record(type(), {Value(segment), Value(pressed)}); }
+  /// The event a payload holds, or nothing when it is not a bumper event.
+  static std::optional<BumperEvent> from(const Value& v) {
+    if (!v.is_record() || v.as_record().type != type()) return std::nullopt;
+    const auto& f = v.as_record().fields;
+    return BumperEvent{f[0].as_int(), f[1].as_bool()};
+  }
+};
+
 class RadioService {
  public:
   virtual ~RadioService() = default;

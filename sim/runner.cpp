@@ -20,12 +20,6 @@ namespace {
 
 using json = nlohmann::ordered_json;
 
-const Type& bumper_event_type() {
-  static const Type t =
-      Type::record("bumper_event", {{"segment", Type::integer()}, {"pressed", Type::boolean()}});
-  return t;
-}
-
 double seconds(Time t) {
   return to_seconds(t);
 }
@@ -372,7 +366,7 @@ void ScenarioRunner::drain_world() {
         if (r.instance != UINT32_MAX) {
           runtime_->notify(
               r.instance, channel_bumper_, e.t,
-              Value::record(bumper_event_type(), {Value(int64_t{e.segment}), Value(pressed)}));
+              BumperEvent{e.segment, pressed}.to_value());
         }
         log(e.t, json{{"kind", pressed ? "bumper_pressed" : "bumper_released"},
                       {"robot", name},
