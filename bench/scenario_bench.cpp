@@ -41,7 +41,7 @@ ScenarioSpec arena(int robots) {
   // FORMICA_BENCH_PROFILE=1 times the world's phases (a few clock reads per step).
   spec.world.profile = std::getenv("FORMICA_BENCH_PROFILE") != nullptr;
   spec.duration = 100000 * kSecond;  // far beyond any benchmark run
-  double spacing = 3.0;  // m between robots in the start grid
+  double spacing = 3.0;              // m between robots in the start grid
   int side = static_cast<int>(std::ceil(std::sqrt(static_cast<double>(robots))));
   double half = spacing * side / 2.0 + 1.5;
   auto wall = [&](const char* name, double x, double z, double length, double width) {

@@ -7,8 +7,8 @@
 #include <string>
 #include <string_view>
 
-#include "engine/core/geometry.h"
 #include "engine/block/block.h"
+#include "engine/core/geometry.h"
 
 namespace formica::blocks {
 

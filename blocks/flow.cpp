@@ -5,8 +5,8 @@
 
 #include "blocks/library.h"
 #include "engine/block/block.h"
-#include "engine/expr/expr.h"
 #include "engine/core/ids.h"
+#include "engine/expr/expr.h"
 
 namespace formica {
 

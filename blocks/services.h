@@ -23,8 +23,10 @@ inline constexpr const char* kChannelCompass = "compass";  // payload: number he
 inline constexpr const char* kChannelLaser = "laser";      // payload: nothing; read the scan
 inline constexpr const char* kChannelBumper = "bumper";    // payload: {segment: int, pressed: bool}
 /// Radio messages arrive on "radio:<topic>"; payload: the value published.
-inline std::string radio_channel(const std::string& topic) { return "radio:" + topic; }
-inline constexpr const char* kChannelOperator = "operator";  // payload: nothing; read axes
+inline std::string radio_channel(const std::string& topic) {
+  return "radio:" + topic;
+}
+inline constexpr const char* kChannelOperator = "operator";       // payload: nothing; read axes
 inline constexpr const char* kChannelDriveFault = "drive_fault";  // payload: string
 
 /// Result of a drive command, as MRDS answers SetDrivePower.
@@ -58,9 +60,9 @@ class CompassService {
 
 struct LaserScan {
   Time stamp = 0;
-  double first_angle = 0;  // rad, relative to the robot's heading; positive towards +X side
-  double angle_step = 0;   // rad between consecutive rays
-  double max_range = 8.0;  // m; a miss reads exactly this
+  double first_angle = 0;      // rad, relative to the robot's heading; positive towards +X side
+  double angle_step = 0;       // rad between consecutive rays
+  double max_range = 8.0;      // m; a miss reads exactly this
   std::vector<double> ranges;  // m
 };
 

@@ -28,7 +28,8 @@ int main(int argc, char** argv) {
   double scenario_duration = -1;
   int64_t seed = -1;
   run_cmd->add_option("--out,-o", out_dir, "scenarios: where to write the outputs");
-  run_cmd->add_option("--seed", seed, "scenarios: override the seed")->check(CLI::NonNegativeNumber);
+  run_cmd->add_option("--seed", seed, "scenarios: override the seed")
+      ->check(CLI::NonNegativeNumber);
 
   std::vector<std::string> case_files;
   auto* test = app.add_subcommand("test", "Run table-driven diagram cases (formica-cases/1)");

@@ -25,7 +25,7 @@ struct ObstacleDef {
   double width = 1;
   double height = 1;
   double radius = 0.5;   // cylinder
-  Pose pose;            // centre of the base; heading turns a box
+  Pose pose;             // centre of the base; heading turns a box
   double elevation = 0;  // base above the ground (m); a floating static beam, say
   bool movable = false;
   double mass = 20;       // kg, movable only

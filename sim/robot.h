@@ -50,9 +50,9 @@ struct ChassisDef {
   double friction = 0.3;       // chassis against obstacles and other robots
   double wheel_radius = 0.0975;
   double wheel_separation = pioneer3dx::kWheelSeparation;  // the paper
-  double wheel_width = 0.047;        // inertia only: the wheel touches the ground as a sphere
-  double wheel_mass = 0.5;           // kg each
-  double wheel_friction = 1.0;       // rubber on the ground
+  double wheel_width = 0.047;   // inertia only: the wheel touches the ground as a sphere
+  double wheel_mass = 0.5;      // kg each
+  double wheel_friction = 1.0;  // rubber on the ground
   double caster_radius = 0.04;
   double caster_forward = -0.20;  // m, behind the axle
 };

@@ -53,7 +53,7 @@ struct RunHeader {
 struct TrajectoryRow {
   Time t = 0;
   int robot = 0;  // index into RunHeader::robots
-  Pose pose;     // true pose of the axle middle
+  Pose pose;      // true pose of the axle middle
   WheelPair powers;
   std::string formation;  // root output `formation`, empty until it says one
   double target_x = NAN;

@@ -364,9 +364,8 @@ void ScenarioRunner::drain_world() {
       case WorldEventKind::BumperReleased: {
         bool pressed = e.kind == WorldEventKind::BumperPressed;
         if (r.instance != UINT32_MAX) {
-          runtime_->notify(
-              r.instance, channel_bumper_, e.t,
-              BumperEvent{e.segment, pressed}.to_value());
+          runtime_->notify(r.instance, channel_bumper_, e.t,
+                           BumperEvent{e.segment, pressed}.to_value());
         }
         log(e.t, json{{"kind", pressed ? "bumper_pressed" : "bumper_released"},
                       {"robot", name},

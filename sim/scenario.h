@@ -55,7 +55,7 @@ struct ScenarioEvent {
   Time at = 0;
   EventKind kind = EventKind::RemoveObstacle;
   std::string target;  // robot or obstacle name
-  Pose pose;          // move_obstacle
+  Pose pose;           // move_obstacle
   SourceLoc loc;
 };
 

@@ -292,12 +292,14 @@ class BlockInfo {
   template <class T>
   void check_handle(const char* what, uint16_t index, size_t position, const std::string& name,
                     const Type& t) const {
-    if (index != position) handle_error(what, name, "has the handle index " + std::to_string(index) +
-                                                        " but is declared at position " +
-                                                        std::to_string(position));
+    if (index != position)
+      handle_error(what, name,
+                   "has the handle index " + std::to_string(index) +
+                       " but is declared at position " + std::to_string(position));
     if (!Slot<T>::carries(t))
-      handle_error(what, name, std::string("is declared ") + t.str() + " but its handle reads " +
-                                   handle_type_name<T>());
+      handle_error(
+          what, name,
+          std::string("is declared ") + t.str() + " but its handle reads " + handle_type_name<T>());
   }
   [[noreturn]] void handle_error(const char* what, const std::string& name,
                                  const std::string& problem) const;

@@ -170,7 +170,7 @@ class FireContext {
 
  private:
   friend class Runtime;
-  friend class BlockInfo;  // fire_number_kernel reads its two inputs by position
+  friend class BlockInfo;    // fire_number_kernel reads its two inputs by position
   friend struct BlockProbe;  // tests/engine: a descriptor's fire code run by hand
 
   // Positions: the engine's own view, which blocks reach only through handles.
@@ -219,7 +219,7 @@ class FireContext {
   bool output_used(int o) const;
   const Value& param(int i) const { return inst_->schedule->params[block_->param_begin + i]; }
   [[noreturn, gnu::cold]] void type_mismatch(const char* what, const std::type_info* declared,
-                                              const std::type_info& asked) const;
+                                             const std::type_info& asked) const;
 
   // The wave loop makes one context per wave and moves it from block to block: everything
   // but the block is the same for the whole wave.

@@ -356,7 +356,8 @@ int SetupContext::size(OutputArray) const {
   return output_count() - static_cast<int>(node_.info->outputs.size());
 }
 void SetupContext::set_output_type(OutputArray a, int i, Type t) {
-  if (i < 0 || i >= size(a)) descriptor_error(node_.info->type, "setup types an output array item past its end");
+  if (i < 0 || i >= size(a))
+    descriptor_error(node_.info->type, "setup types an output array item past its end");
   set_output_type(first_dynamic_output(*node_.info) + i, std::move(t));
 }
 int SetupContext::variable_index(std::string_view name) const {
@@ -391,10 +392,10 @@ Diagnostics& SetupContext::diagnostics() {
 void SetupContext::set_config_ptr(std::shared_ptr<const void> p, const std::type_info& type) {
   const std::type_info* declared = node_.info->config_type;
   if (!declared || *declared != type) {
-    descriptor_error(node_.info->type, std::string("setup builds a config of type ") + type.name() +
-                                           (declared ? std::string(" but the descriptor declares ") +
-                                                           declared->name()
-                                                     : std::string(" but declares none (config<T>())")));
+    descriptor_error(node_.info->type,
+                     std::string("setup builds a config of type ") + type.name() +
+                         (declared ? std::string(" but the descriptor declares ") + declared->name()
+                                   : std::string(" but declares none (config<T>())")));
   }
   node_.config = std::move(p);
 }

@@ -9,9 +9,9 @@
 #include <vector>
 
 #include "engine/block/block_info.h"
+#include "engine/compile/schedule.h"
 #include "engine/core/diagnostics.h"
 #include "engine/load/diagram_spec.h"
-#include "engine/compile/schedule.h"
 
 namespace formica {
 

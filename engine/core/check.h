@@ -13,8 +13,8 @@ namespace formica {
 }  // namespace formica
 
 #if defined(FORMICA_CHECKED) && FORMICA_CHECKED
-#define FORMICA_ASSERT(condition, message)                                                   \
-  ((condition) ? static_cast<void>(0)                                                        \
+#define FORMICA_ASSERT(condition, message) \
+  ((condition) ? static_cast<void>(0)      \
                : ::formica::assertion_failed(#condition, message, __FILE__, __LINE__))
 #else
 #define FORMICA_ASSERT(condition, message) static_cast<void>(0)

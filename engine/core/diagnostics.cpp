@@ -16,15 +16,15 @@ Diagnostic& Diagnostics::add(std::string_view code, SourceLoc loc, std::string m
                              std::string hint, std::string block) {
   const DiagnosticCode* entry = find_diagnostic_code(code);
   if (!entry) throw std::logic_error("unregistered diagnostic code " + std::string(code));
-  Diagnostic d{entry->severity, std::string(code), std::move(loc), std::move(block),
-               std::move(message), std::move(hint)};
+  Diagnostic d{entry->severity,  std::string(code),  std::move(loc),
+               std::move(block), std::move(message), std::move(hint)};
   if (d.severity == Severity::Error) ++errors_;
   if (items_.size() >= kMaxItems) {
     static Diagnostic sink;
     if (!truncated_) {
       truncated_ = true;
-      items_.push_back(Diagnostic{Severity::Note, "N001", {}, {},
-                                  "too many diagnostics; the rest are not shown", {}});
+      items_.push_back(Diagnostic{
+          Severity::Note, "N001", {}, {}, "too many diagnostics; the rest are not shown", {}});
     }
     sink = std::move(d);
     return sink;
@@ -58,7 +58,9 @@ std::string format_diagnostic(const Diagnostic& d) {
     if (d.loc.line > 0) s += ":" + std::to_string(d.loc.line) + ":" + std::to_string(d.loc.column);
     s += ": ";
   }
-  s += d.severity == Severity::Error ? "error" : d.severity == Severity::Warning ? "warning" : "note";
+  s += d.severity == Severity::Error     ? "error"
+       : d.severity == Severity::Warning ? "warning"
+                                         : "note";
   s += "[" + d.code + "]: " + d.message + "\n";
   if (!d.block.empty()) s += "  block: " + d.block + "\n";
   if (!d.loc.pointer.empty()) s += "  at: " + d.loc.pointer + "\n";
@@ -78,7 +80,8 @@ namespace {
 // neighbouring letters each count one ("cuont" is one edit from "count"). Case is ignored.
 size_t edit_distance(std::string_view a, std::string_view b) {
   auto same = [](char x, char y) {
-    return std::tolower(static_cast<unsigned char>(x)) == std::tolower(static_cast<unsigned char>(y));
+    return std::tolower(static_cast<unsigned char>(x)) ==
+           std::tolower(static_cast<unsigned char>(y));
   };
   std::vector<std::vector<size_t>> d(a.size() + 1, std::vector<size_t>(b.size() + 1));
   for (size_t i = 0; i <= a.size(); ++i) d[i][0] = i;

@@ -4,7 +4,9 @@
 
 namespace formica {
 
-Type::Node::~Node() { delete element; }
+Type::Node::~Node() {
+  delete element;
+}
 
 Type Type::list(const Type& element) {
   Type t(Kind::List);
@@ -66,12 +68,18 @@ int Type::field_index(std::string_view name) const {
 
 std::string Type::str() const {
   switch (kind_) {
-    case Kind::Any: return "any";
-    case Kind::Bool: return "bool";
-    case Kind::Int: return "int";
-    case Kind::Number: return "number";
-    case Kind::String: return "string";
-    case Kind::List: return "list<" + element().str() + ">";
+    case Kind::Any:
+      return "any";
+    case Kind::Bool:
+      return "bool";
+    case Kind::Int:
+      return "int";
+    case Kind::Number:
+      return "number";
+    case Kind::String:
+      return "string";
+    case Kind::List:
+      return "list<" + element().str() + ">";
     case Kind::Record: {
       std::string s = node_->name + "{";
       for (size_t i = 0; i < node_->fields.size(); ++i) {

@@ -7,16 +7,22 @@ namespace formica {
 
 Type Value::type() const {
   switch (tag_) {
-    case Tag::Bool: return Type::boolean();
-    case Tag::Int: return Type::integer();
-    case Tag::Number: return Type::number();
-    case Tag::String: return Type::string();
+    case Tag::Bool:
+      return Type::boolean();
+    case Tag::Int:
+      return Type::integer();
+    case Tag::Number:
+      return Type::number();
+    case Tag::String:
+      return Type::string();
     case Tag::List: {
       const auto& items = as_list();
       return Type::list(items.empty() ? Type::any() : items.front().type());
     }
-    case Tag::Record: return as_record().type;
-    default: return Type::any();
+    case Tag::Record:
+      return as_record().type;
+    default:
+      return Type::any();
   }
 }
 
@@ -47,11 +53,16 @@ std::string quote(const std::string& s) {
 
 std::string Value::str() const {
   switch (tag_) {
-    case Tag::Nothing: return "nothing";
-    case Tag::Bool: return as_bool() ? "true" : "false";
-    case Tag::Int: return std::to_string(as_int());
-    case Tag::Number: return number_str(d_);
-    case Tag::String: return quote(as_string());
+    case Tag::Nothing:
+      return "nothing";
+    case Tag::Bool:
+      return as_bool() ? "true" : "false";
+    case Tag::Int:
+      return std::to_string(as_int());
+    case Tag::Number:
+      return number_str(d_);
+    case Tag::String:
+      return quote(as_string());
     case Tag::List: {
       std::string s = "[";
       const auto& items = as_list();
@@ -79,12 +90,18 @@ bool Value::operator==(const Value& other) const {
   }
   if (tag_ != other.tag_) return false;
   switch (tag_) {
-    case Tag::Nothing: return true;
-    case Tag::Bool: return as_bool() == other.as_bool();
-    case Tag::String: return as_string() == other.as_string();
-    case Tag::List: return as_list() == other.as_list();
-    case Tag::Record: return as_record().fields == other.as_record().fields;
-    default: return false;
+    case Tag::Nothing:
+      return true;
+    case Tag::Bool:
+      return as_bool() == other.as_bool();
+    case Tag::String:
+      return as_string() == other.as_string();
+    case Tag::List:
+      return as_list() == other.as_list();
+    case Tag::Record:
+      return as_record().fields == other.as_record().fields;
+    default:
+      return false;
   }
 }
 
@@ -100,7 +117,8 @@ bool Value::finite_slow() const {
         if (!v.finite()) return false;
       }
       return true;
-    default: return true;
+    default:
+      return true;
   }
 }
 

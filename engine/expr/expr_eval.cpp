@@ -137,8 +137,8 @@ bool Program::run(const Value& value, const Value* state, Value& out, Fault& fau
   int sp = 0;  // next free scalar slot
   struct NoObjects {};
   // Only programs that touch strings, lists or records pay for constructing Values.
-  [[maybe_unused]] std::conditional_t<(kObjects > 0), std::array<Value, static_cast<size_t>(kObjects)>,
-                                      NoObjects>
+  [[maybe_unused]] std::conditional_t<(kObjects > 0),
+                                      std::array<Value, static_cast<size_t>(kObjects)>, NoObjects>
       o;
   [[maybe_unused]] int op = 0;  // next free object slot
   const Instr* code = code_.data();

@@ -56,7 +56,8 @@ std::vector<CaseResult> run_case_file(const std::string& path, const BlockRegist
   if (!doc) return results;
   const json& root = doc->root;
   if (!root.is_object() || root.value("format", "") != "formica-cases/1") {
-    diags.add("E003", doc->loc(""), "not a case file", "start it with \"format\": \"formica-cases/1\"");
+    diags.add("E003", doc->loc(""), "not a case file",
+              "start it with \"format\": \"formica-cases/1\"");
     return results;
   }
   std::optional<DiagramSpec> spec;
@@ -128,7 +129,8 @@ std::vector<CaseResult> run_case_file(const std::string& path, const BlockRegist
           if (std::string_view(key) == "expect") {
             expected[output].push_back(value_from_json(v).value_or(Value()));
           } else {
-            for (const auto& e : v) expected[output].push_back(value_from_json(e).value_or(Value()));
+            for (const auto& e : v)
+              expected[output].push_back(value_from_json(e).value_or(Value()));
           }
         }
       }
@@ -148,8 +150,7 @@ std::vector<CaseResult> run_case_file(const std::string& path, const BlockRegist
       for (const auto& [output, got] : sent) {
         if (!expected.count(output) && !got.empty()) {
           result.failures.push_back(where + ": output '" + output + "' sent " + got.front().str() +
-                                    (got.size() > 1 ? " (and more)" : "") +
-                                    ", expected nothing");
+                                    (got.size() > 1 ? " (and more)" : "") + ", expected nothing");
         }
       }
     }

@@ -16,8 +16,8 @@
 #include <vector>
 
 #include "engine/block/block_info.h"
-#include "engine/core/diagnostics.h"
 #include "engine/block/fire_context.h"
+#include "engine/core/diagnostics.h"
 #include "engine/run/runtime.h"
 
 namespace formica {

@@ -55,7 +55,8 @@ bool FireContext::inputs_finite(std::string_view code) {
   for (int i = 0; i < input_count(); ++i) {
     if (has(i) && !in(i).finite()) {
       const auto& ports = inst_->schedule->meta[index_].inputs;
-      fault(code, "input '" + ports[static_cast<size_t>(i)].name + "' is not finite: " + in(i).str());
+      fault(code,
+            "input '" + ports[static_cast<size_t>(i)].name + "' is not finite: " + in(i).str());
       return false;
     }
   }

@@ -33,7 +33,9 @@ void TextTrace::record(const TraceRecord& r) {
   ++records_;
 }
 
-void StringTrace::record(const TraceRecord& r) { text_ += format_trace_record(r); }
+void StringTrace::record(const TraceRecord& r) {
+  text_ += format_trace_record(r);
+}
 
 uint64_t StringTrace::hash() const {
   uint64_t h = 1469598103934665603ull;

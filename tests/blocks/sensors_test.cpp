@@ -131,7 +131,8 @@ TEST(SensorBumpers, PressAndReleaseNotifications) {
   FakeRobot robot;
   BlockHarness h(standard_library(), "sensor.bumpers");
   h.set_services(&robot.hub);
-  static const Type event = Type::record("bumper_event", {{"segment", Type::integer()}, {"pressed", Type::boolean()}});
+  static const Type event =
+      Type::record("bumper_event", {{"segment", Type::integer()}, {"pressed", Type::boolean()}});
   robot.bumpers.state[2] = true;
   auto out = h.notify(kChannelBumper, Value::record(event, {Value(int64_t{2}), Value(true)}), 1.0);
   EXPECT_EQ(out["any"], Value(true));
@@ -218,7 +219,8 @@ TEST(CommsReceive, EmitsWhatArrivesOnItsTopicOnly) {
   BlockHarness h(standard_library(), "comms.receive",
                  json{{"topic", "pose/leader"}, {"type", "pose"}});
   ASSERT_TRUE(h.ok()) << format_diagnostics(h.diagnostics());
-  EXPECT_EQ(h.notify(radio_channel("pose/leader"), Value::pose(3, 4, 0), 0.1)["out"], Value::pose(3, 4, 0));
+  EXPECT_EQ(h.notify(radio_channel("pose/leader"), Value::pose(3, 4, 0), 0.1)["out"],
+            Value::pose(3, 4, 0));
   EXPECT_TRUE(h.notify(radio_channel("pose/other"), Value::pose(9, 9, 0), 0.2).empty());
 }
 

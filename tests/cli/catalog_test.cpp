@@ -27,8 +27,10 @@ TEST(Catalog, BlocksDocIsUpToDate) {
 }
 
 TEST(Catalog, DiagnosticsDocIsUpToDate) {
-  EXPECT_EQ(read(formica::testing::source_dir() / "docs" / "diagnostics.md"), cli::diagnostics_markdown())
-      << "docs/diagnostics.md is stale: run build/cli/formica diagnostics --markdown > docs/diagnostics.md";
+  EXPECT_EQ(read(formica::testing::source_dir() / "docs" / "diagnostics.md"),
+            cli::diagnostics_markdown())
+      << "docs/diagnostics.md is stale: run build/cli/formica diagnostics --markdown > "
+         "docs/diagnostics.md";
 }
 
 TEST(Catalog, EveryBlockPortAndParameterIsDocumented) {
@@ -43,7 +45,8 @@ TEST(Catalog, EveryBlockPortAndParameterIsDocumented) {
 TEST(Catalog, EveryFamilyIsThere) {
   std::set<std::string> families;
   for (const auto& b : standard_library().all()) families.insert(b.family);
-  for (const char* f : {"flow", "math", "logic", "drive", "formation", "control", "sensor", "actuator", "comms"}) {
+  for (const char* f :
+       {"flow", "math", "logic", "drive", "formation", "control", "sensor", "actuator", "comms"}) {
     EXPECT_TRUE(families.count(f)) << f;
   }
 }

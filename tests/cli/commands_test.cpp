@@ -1,20 +1,24 @@
 // The formica command: check reports every diagnostic and exits 1 on errors; run prints
 // what a diagram's outputs produced; test runs case files.
+#include "cli/commands.h"
+
 #include <gtest/gtest.h>
 
 #include <sstream>
 
-#include "cli/commands.h"
 #include "support/paths.h"
 
 namespace formica {
 namespace {
 
-std::string path(const std::string& rel) { return (formica::testing::source_dir() / rel).string(); }
+std::string path(const std::string& rel) {
+  return (formica::testing::source_dir() / rel).string();
+}
 
 TEST(CliCheck, GoodFilesPass) {
   std::ostringstream out;
-  EXPECT_EQ(cli::check({path("diagrams/examples/counter.diagram.json"), path("diagrams/examples/wander.diagram.json")},
+  EXPECT_EQ(cli::check({path("diagrams/examples/counter.diagram.json"),
+                        path("diagrams/examples/wander.diagram.json")},
                        false, out),
             0)
       << out.str();

@@ -16,8 +16,9 @@ std::shared_ptr<const Schedule> relay() {
   // of instances makes cross-instance ordering visible in the trace.
   static std::shared_ptr<const Schedule> schedule = [] {
     Diagnostics diags;
-    auto s = compile_file((formica::testing::data_dir() / "determinism" / "relay.diagram.json").string(),
-                          standard_library(), diags);
+    auto s =
+        compile_file((formica::testing::data_dir() / "determinism" / "relay.diagram.json").string(),
+                     standard_library(), diags);
     EXPECT_TRUE(s) << format_diagnostics(diags);
     return s;
   }();
@@ -65,7 +66,8 @@ TEST(Determinism, MessagesArriveInTheNextMicrostep) {
   std::string text;
   run({"r0", "r1", "r2", "r3"}, &text);
   // r0 receives at (0.05 s, 0) and sends 0.05 s later; r1 receives at microstep 1 of that instant.
-  EXPECT_NE(text.find("\t100000000\t1\tr1\tinputs.in.out\t"), std::string::npos) << text.substr(0, 2000);
+  EXPECT_NE(text.find("\t100000000\t1\tr1\tinputs.in.out\t"), std::string::npos)
+      << text.substr(0, 2000);
 }
 
 }  // namespace

@@ -14,7 +14,8 @@ TEST(DidYouMean, SwappedLettersAreOneEdit) {
 
 TEST(DidYouMean, UnrelatedNamesGetTheListInstead) {
   EXPECT_EQ(closest_name("banana", {"count", "total"}), "");
-  EXPECT_EQ(did_you_mean("banana", {"count", "total"}, "a variable"), "expected a variable: count, total");
+  EXPECT_EQ(did_you_mean("banana", {"count", "total"}, "a variable"),
+            "expected a variable: count, total");
   EXPECT_EQ(did_you_mean("cuont", {"count", "total"}), "did you mean 'count'?");
 }
 

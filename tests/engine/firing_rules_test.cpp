@@ -26,7 +26,8 @@ TEST_P(FiringRules, CasesPass) {
 
 std::vector<std::string> case_files() {
   std::vector<std::string> names;
-  for (const auto& p : formica::testing::files_in(formica::testing::data_dir() / "rules", ".cases.json")) {
+  for (const auto& p :
+       formica::testing::files_in(formica::testing::data_dir() / "rules", ".cases.json")) {
     names.push_back(p.filename().string());
   }
   return names;
@@ -50,7 +51,8 @@ TEST(FiringRulesRunner, ReportsAMismatch) {
   ASSERT_EQ(results.size(), 2u);
   EXPECT_FALSE(results[0].passed);
   ASSERT_FALSE(results[0].failures.empty());
-  EXPECT_NE(results[0].failures[0].find("expected [3]"), std::string::npos) << results[0].failures[0];
+  EXPECT_NE(results[0].failures[0].find("expected [3]"), std::string::npos)
+      << results[0].failures[0];
   EXPECT_FALSE(results[1].passed) << "an unexpected output must fail the step";
 }
 

@@ -9,7 +9,9 @@
 namespace formica {
 namespace {
 
-std::string sub(const char* name) { return (formica::testing::data_dir() / "sub" / name).string(); }
+std::string sub(const char* name) {
+  return (formica::testing::data_dir() / "sub" / name).string();
+}
 
 TEST(Subdiagram, FlattensWithoutBoundaryBlocks) {
   Diagnostics diags;

@@ -30,7 +30,9 @@ using json = nlohmann::ordered_json;
 // Scenarios may say "settle_after_switch" in "expect"; this is used when they do not.
 constexpr double kSettleAfterSwitch = 8.0;
 
-fs::path scenario_dir() { return formica::testing::source_dir() / "diagrams" / "scenarios"; }
+fs::path scenario_dir() {
+  return formica::testing::source_dir() / "diagrams" / "scenarios";
+}
 
 // One finished run, kept so that each scenario runs once however many tests read it.
 struct Run {
@@ -168,7 +170,9 @@ ErrorStats true_square_error(const Run& run) {
   int leader = run.robot(run.spec.operator_robot);
   std::map<int, int> robot_of_slot;
   for (size_t i = 0; i < run.spec.robots.size(); ++i) {
-    int slot = static_cast<int>(i) == leader ? 0 : static_cast<int>(run.param(static_cast<int>(i), "slot", -1));
+    int slot = static_cast<int>(i) == leader
+                   ? 0
+                   : static_cast<int>(run.param(static_cast<int>(i), "slot", -1));
     if (slot >= 0) robot_of_slot[slot] = static_cast<int>(i);
   }
   std::map<Time, std::map<int, const TrajectoryRow*>> at;
@@ -257,8 +261,8 @@ TEST_P(PaperScenarioExpect, MeetsItsExpectations) {
   }
 }
 
-INSTANTIATE_TEST_SUITE_P(PaperScenarioFiles, PaperScenarioExpect, ::testing::ValuesIn(scenarios_with_expectations()),
-                         test_name);
+INSTANTIATE_TEST_SUITE_P(PaperScenarioFiles, PaperScenarioExpect,
+                         ::testing::ValuesIn(scenarios_with_expectations()), test_name);
 
 TEST(PaperScenario, EveryScenarioDeclaresExpectations) {
   std::set<std::string> have;
@@ -355,7 +359,8 @@ TEST(PaperScenario, OperatorButtonsSwitchTheFormationToo) {
   std::vector<std::pair<double, std::string>> after;
   for (const auto* e : run->events_of("formation")) {
     double t = to_seconds(e->t);
-    if (e->json.value("robot", "") == "leader" && t >= 42.0) after.emplace_back(t, e->json["formation"]);
+    if (e->json.value("robot", "") == "leader" && t >= 42.0)
+      after.emplace_back(t, e->json["formation"]);
   }
   ASSERT_EQ(after.size(), 3u);
   EXPECT_NEAR(after[0].first, 42.0, 0.15);
@@ -424,7 +429,8 @@ TEST(PaperScenario, FailureReattachesToTheDeadRobotsMaster) {
     if (t < killed + 6) continue;
     EXPECT_LT(f3[i]->formation_error, 0.2) << "t = " << t;
     const Pose& l = lrows[i]->pose;
-    EXPECT_NEAR(std::hypot(f3[i]->pose.x - l.x, f3[i]->pose.z - l.z), 1.2 * std::sqrt(2.0), 0.25) << "t = " << t;
+    EXPECT_NEAR(std::hypot(f3[i]->pose.x - l.x, f3[i]->pose.z - l.z), 1.2 * std::sqrt(2.0), 0.25)
+        << "t = " << t;
     EXPECT_GT(std::hypot(f3[i]->pose.x - wreck.x, f3[i]->pose.z - wreck.z), 1.0);
   }
   EXPECT_EQ(run->summary["collisions"].get<int>(), 0);

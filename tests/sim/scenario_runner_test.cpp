@@ -24,7 +24,8 @@ std::string scenario(const char* name) {
 }
 
 TEST(BadScenario, EachFileGivesItsCode) {
-  auto files = formica::testing::files_in(formica::testing::data_dir() / "bad-scenarios", ".scenario.json");
+  auto files =
+      formica::testing::files_in(formica::testing::data_dir() / "bad-scenarios", ".scenario.json");
   ASSERT_GE(files.size(), 10u);
   for (const auto& file : files) {
     std::string code = file.filename().string().substr(0, 4);
@@ -47,7 +48,10 @@ TEST(BadScenario, EachFileGivesItsCode) {
 
 TEST(BadScenario, UnknownEventSuggestsTheRightOne) {
   Diagnostics diags;
-  load_scenario_file((formica::testing::data_dir() / "bad-scenarios" / "E105-unknown-event.scenario.json").string(), diags);
+  load_scenario_file(
+      (formica::testing::data_dir() / "bad-scenarios" / "E105-unknown-event.scenario.json")
+          .string(),
+      diags);
   ASSERT_TRUE(diags.contains("E105"));
   for (const auto& d : diags.items()) {
     if (d.code == "E105") {

@@ -7,8 +7,12 @@
 
 namespace formica::testing {
 
-inline std::filesystem::path source_dir() { return FORMICA_SOURCE_DIR; }
-inline std::filesystem::path data_dir() { return source_dir() / "tests" / "data"; }
+inline std::filesystem::path source_dir() {
+  return FORMICA_SOURCE_DIR;
+}
+inline std::filesystem::path data_dir() {
+  return source_dir() / "tests" / "data";
+}
 
 /// Files in a folder whose names end with `suffix`, sorted.
 inline std::vector<std::filesystem::path> files_in(const std::filesystem::path& dir,
