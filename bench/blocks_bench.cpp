@@ -95,14 +95,19 @@ Value state_value(const Inputs& in) {
                        {Value::pose(in.xm, in.zm, in.am), Value::pose(in.xs, in.zs, in.hs)});
 }
 
-void BM_FollowerLawDiagram(benchmark::State& state) {
+// The compiled diagram, or null after marking the benchmark skipped with its diagnostics.
+std::shared_ptr<const Schedule> compile_or_skip(benchmark::State& state, const char* text,
+                                                const char* file) {
   Diagnostics diags;
-  auto spec = load_diagram_text(kFollowerLaw, "follower_law.diagram.json", diags);
+  auto spec = load_diagram_text(text, file, diags);
   auto schedule = spec ? compile(*spec, standard_library(), diags) : nullptr;
-  if (!schedule) {
-    state.SkipWithError(format_diagnostics(diags).c_str());
-    return;
-  }
+  if (!schedule) state.SkipWithError(format_diagnostics(diags).c_str());
+  return schedule;
+}
+
+void BM_FollowerLawDiagram(benchmark::State& state) {
+  auto schedule = compile_or_skip(state, kFollowerLaw, "follower_law.diagram.json");
+  if (!schedule) return;
   Runtime runtime;
   InstanceId id = runtime.add(schedule, "follower");
   Powers got{NAN, NAN};
@@ -230,13 +235,8 @@ const char* kFireHeavy = R"({
 })";
 
 void BM_FireHeavyDiagram(benchmark::State& state) {
-  Diagnostics diags;
-  auto spec = load_diagram_text(kFireHeavy, "fire_heavy.diagram.json", diags);
-  auto schedule = spec ? compile(*spec, standard_library(), diags) : nullptr;
-  if (!schedule) {
-    state.SkipWithError(format_diagnostics(diags).c_str());
-    return;
-  }
+  auto schedule = compile_or_skip(state, kFireHeavy, "fire_heavy.diagram.json");
+  if (!schedule) return;
   Runtime runtime;
   InstanceId id = runtime.add(schedule, "follower");
   double speed = 0;

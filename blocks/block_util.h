@@ -1,5 +1,5 @@
 // Small helpers shared by the block families: finiteness checks (no block passes NaN or
-// infinity on silently), reading records, elapsed time, and parameter checks at setup.
+// infinity on silently), elapsed time, and parameter checks at setup.
 #pragma once
 
 #include <cmath>
@@ -8,7 +8,6 @@
 #include <string_view>
 
 #include "engine/block/block.h"
-#include "engine/core/geometry.h"
 
 namespace formica::blocks {
 
@@ -53,17 +52,6 @@ inline bool emit_finite(FireContext& c, Out<double> output, double v, std::strin
 /// check all of them before emitting any.
 inline void fault_result(FireContext& c, std::string_view code) {
   c.fault(code, "result is not finite: the inputs are too large");
-}
-
-/// A vec2 or pose value that is not behind a handle (an item of a list, a record's field).
-inline geometry::Vec2 vec2_of(const Value& v) {
-  return Slot<geometry::Vec2>::read(v);
-}
-inline geometry::Pose pose_of(const Value& v) {
-  return Slot<geometry::Pose>::read(v);
-}
-inline Value value_of(geometry::Vec2 v) {
-  return Slot<geometry::Vec2>::write(v);
 }
 
 /// Elapsed seconds since `then`, in the block's current wave.

@@ -299,7 +299,7 @@ class BlockInfo {
     if (!Slot<T>::carries(t))
       handle_error(
           what, name,
-          std::string("is declared ") + t.str() + " but its handle reads " + handle_type_name<T>());
+          std::string("is declared ") + t.str() + " but its handle reads " + Slot<T>::name);
   }
   [[noreturn]] void handle_error(const char* what, const std::string& name,
                                  const std::string& problem) const;

@@ -16,6 +16,7 @@
 // build.
 #pragma once
 
+#include <concepts>
 #include <cstdint>
 #include <string>
 #include <type_traits>
@@ -46,42 +47,49 @@ struct InputArray {};
 /// operator's axes). They follow the static outputs, `error` included.
 struct OutputArray {};
 
-/// How a handle's C++ type reads from and writes to a Value, and which declared types it
-/// may stand for. `Value` itself stands for any type: the block reads the value as it is.
+/// How a handle's C++ type reads from and writes to a Value, which declared types it may
+/// stand for, and its name in descriptor errors. `Value` itself stands for any type: the block
+/// reads the value as it is.
 template <class T>
 struct Slot;
 
 template <>
 struct Slot<double> {
+  static constexpr const char* name = "double";
   static double read(const Value& v) { return v.as_number(); }
   static bool carries(const Type& t) { return t.kind() == Kind::Number; }
   static Type type() { return Type::number(); }
 };
 template <>
 struct Slot<int64_t> {
+  static constexpr const char* name = "int64_t";
   static int64_t read(const Value& v) { return v.as_int(); }
   static bool carries(const Type& t) { return t.kind() == Kind::Int; }
   static Type type() { return Type::integer(); }
 };
 template <>
 struct Slot<bool> {
+  static constexpr const char* name = "bool";
   static bool read(const Value& v) { return v.as_bool(); }
   static bool carries(const Type& t) { return t.kind() == Kind::Bool; }
   static Type type() { return Type::boolean(); }
 };
 template <>
 struct Slot<std::string> {
+  static constexpr const char* name = "std::string";
   static const std::string& read(const Value& v) { return v.as_string(); }
   static bool carries(const Type& t) { return t.kind() == Kind::String; }
   static Type type() { return Type::string(); }
 };
 template <>
 struct Slot<ValueList> {
+  static constexpr const char* name = "ValueList";
   static const ValueList& read(const Value& v) { return v.as_list(); }
   static bool carries(const Type& t) { return t.kind() == Kind::List; }
 };
 template <>
 struct Slot<geometry::Vec2> {
+  static constexpr const char* name = "Vec2";
   static geometry::Vec2 read(const Value& v) {
     const auto& f = v.as_record().fields;
     return {f[0].as_number(), f[1].as_number()};
@@ -92,6 +100,7 @@ struct Slot<geometry::Vec2> {
 };
 template <>
 struct Slot<geometry::Pose> {
+  static constexpr const char* name = "Pose";
   static geometry::Pose read(const Value& v) {
     const auto& f = v.as_record().fields;
     return {f[0].as_number(), f[1].as_number(), f[2].as_number()};
@@ -102,6 +111,7 @@ struct Slot<geometry::Pose> {
 };
 template <>
 struct Slot<Value> {
+  static constexpr const char* name = "Value";
   static const Value& read(const Value& v) { return v; }
   static bool carries(const Type&) { return true; }
   static Type type() { return Type::any(); }
@@ -111,21 +121,8 @@ struct Slot<Value> {
 template <class T>
 concept HandleType = requires(const Value& v, const Type& t) {
   Slot<T>::read(v);
+  { Slot<T>::name } -> std::convertible_to<const char*>;
   { Slot<T>::carries(t) } -> std::same_as<bool>;
 };
-
-/// The C++ type's name in descriptor errors.
-template <class T>
-constexpr const char* handle_type_name() {
-  if constexpr (std::is_same_v<T, double>) return "double";
-  if constexpr (std::is_same_v<T, int64_t>) return "int64_t";
-  if constexpr (std::is_same_v<T, bool>) return "bool";
-  if constexpr (std::is_same_v<T, std::string>) return "std::string";
-  if constexpr (std::is_same_v<T, ValueList>) return "ValueList";
-  if constexpr (std::is_same_v<T, geometry::Vec2>) return "Vec2";
-  if constexpr (std::is_same_v<T, geometry::Pose>) return "Pose";
-  if constexpr (std::is_same_v<T, Value>) return "Value";
-  return "?";
-}
 
 }  // namespace formica

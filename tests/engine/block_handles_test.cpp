@@ -123,6 +123,15 @@ std::shared_ptr<const Schedule> probe_diagram(const BlockRegistry& r, const std:
   return spec ? compile(*spec, r, diags) : nullptr;
 }
 
+// Posts one message to the probe and runs its wave: the descriptor error it raised.
+std::string error_of_one_wave(const std::shared_ptr<const Schedule>& schedule) {
+  Runtime runtime;
+  InstanceId id = runtime.add(schedule, "probe");
+  runtime.start();
+  runtime.post_input(id, "x", kMillisecond, Value(1.0));
+  return descriptor_error_of([&] { runtime.run_until(2 * kMillisecond); });
+}
+
 BlockInfo probe_info(std::string type) {
   return BlockInfo(std::move(type), "probe")
       .input(Probe::x, "x", "number")
@@ -156,11 +165,7 @@ TEST(BlockHandles, StateReadAsAnotherTypeThrowsNamingTheBlock) {
   }));
   auto schedule = probe_diagram(r, "test.wrong_state");
   ASSERT_NE(schedule, nullptr);
-  Runtime runtime;
-  InstanceId id = runtime.add(schedule, "probe");
-  runtime.start();
-  runtime.post_input(id, "x", kMillisecond, Value(1.0));
-  std::string message = descriptor_error_of([&] { runtime.run_until(2 * kMillisecond); });
+  std::string message = error_of_one_wave(schedule);
   EXPECT_NE(message.find("block test.wrong_state"), std::string::npos) << message;
   EXPECT_NE(message.find("state"), std::string::npos) << message;
   EXPECT_NE(message.find("block 'p'"), std::string::npos) << message;
@@ -173,11 +178,7 @@ TEST(BlockHandles, StateReadWithoutADeclaredStateThrows) {
   }));
   auto schedule = probe_diagram(r, "test.no_state");
   ASSERT_NE(schedule, nullptr);
-  Runtime runtime;
-  InstanceId id = runtime.add(schedule, "probe");
-  runtime.start();
-  runtime.post_input(id, "x", kMillisecond, Value(1.0));
-  std::string message = descriptor_error_of([&] { runtime.run_until(2 * kMillisecond); });
+  std::string message = error_of_one_wave(schedule);
   EXPECT_NE(message.find("declares none"), std::string::npos) << message;
 }
 
@@ -206,11 +207,7 @@ TEST(BlockHandles, ConfigReadAsAnotherTypeThrows) {
             .on_fire([](FireContext& c) { c.emit(Probe::out, c.config<Other>().d); }));
   auto schedule = probe_diagram(r, "test.config_read");
   ASSERT_NE(schedule, nullptr);
-  Runtime runtime;
-  InstanceId id = runtime.add(schedule, "probe");
-  runtime.start();
-  runtime.post_input(id, "x", kMillisecond, Value(1.0));
-  std::string message = descriptor_error_of([&] { runtime.run_until(2 * kMillisecond); });
+  std::string message = error_of_one_wave(schedule);
   EXPECT_NE(message.find("config"), std::string::npos) << message;
   EXPECT_NE(message.find("block test.config_read"), std::string::npos) << message;
 }
