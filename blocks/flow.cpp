@@ -44,34 +44,31 @@ struct CalculateConfig {
   expr::Program program;
 };
 
-expr::Scope scope_for(SetupContext& s, const Type& value_type) {
-  expr::Scope scope;
-  scope.value_type = value_type;
-  scope.state = s.variables();
-  return scope;
-}
-
 struct Calculate {
   static constexpr In<Value> in{0};
   static constexpr Out<Value> out{0};
   static constexpr Param<std::string> expression{0};
   static BlockInfo info() {
     return BlockInfo("flow.calculate",
-                     "Evaluates an expression over the message (value, its fields) and state.X")
+                     "Evaluates an expression over the message (value, its fields), the "
+                     "diagram's variables (state.X) and parameters (param.X)")
         .input(in, "in", Type::any(), "the message; `value` in the expression")
         .output(out, "out", Type::any(), "the result, typed when the diagram loads")
         .param(expression, "expression", Type::string(), Value(), "",
-               "e.g. \"value.x * 2 + state.offset\"")
+               "e.g. \"value.x * param.gain + state.offset\", or a record: \"{d: hypot(x, z), "
+               "e: atan2(x, z)}\"")
+        .expression()
         .config<CalculateConfig>()
         .on_setup([](SetupContext& s) {
-          // Unwired, it never fires (W026) and `value` has no type: check only the syntax, not
-          // types that would fail for want of a wire.
+          const expr::Scope scope = s.expression_scope(s.input_type(in));
+          // Unwired, it never fires (W026) and `value` has no type: check only the syntax and
+          // the parameters, not types that would fail for want of a wire.
           if (!s.connected(in)) {
             return expr::check_syntax(s[expression], s.diagnostics(), s.param_loc(expression),
-                                      s.path());
+                                      s.path(), &scope);
           }
-          auto program = expr::compile(s[expression], scope_for(s, s.input_type(in)),
-                                       s.diagnostics(), s.param_loc(expression), s.path());
+          auto program = expr::compile(s[expression], scope, s.diagnostics(),
+                                       s.param_loc(expression), s.path());
           if (!program) return false;
           s.set_output_type(out, program->type());
           s.set_config(CalculateConfig{std::move(*program)});
@@ -115,6 +112,7 @@ struct If {
         .param(condition, "condition", Type::any(), Value(), "",
                "a bool expression (outputs `then`, `else`), or a list of them (outputs "
                "`case1`..`caseN`, `else`), tested in order")
+        .expression()
         .config<IfConfig>()
         .on_ports([](PortsContext& p) {
           const Value& v = p[condition];
@@ -142,13 +140,15 @@ struct If {
         .on_setup([](SetupContext& s) {
           IfConfig config;
           bool ok = true;
+          const expr::Scope scope = s.expression_scope(s.input_type(in));
           for (const auto& text : condition_texts(s[condition])) {
             if (!s.connected(in)) {  // as in flow.calculate: it never fires, so check the syntax
-              ok &= expr::check_syntax(text, s.diagnostics(), s.param_loc(condition), s.path());
+              ok &= expr::check_syntax(text, s.diagnostics(), s.param_loc(condition), s.path(),
+                                       &scope);
               continue;
             }
-            auto program = expr::compile(text, scope_for(s, s.input_type(in)), s.diagnostics(),
-                                         s.param_loc(condition), s.path());
+            auto program =
+                expr::compile(text, scope, s.diagnostics(), s.param_loc(condition), s.path());
             if (!program) {
               ok = false;
               continue;

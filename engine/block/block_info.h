@@ -57,6 +57,9 @@ struct ParamInfo {
   double max = std::numeric_limits<double>::infinity();
   bool min_exclusive = false;
   bool max_exclusive = false;
+  // An expression (a string, or a list of them): it may read `param.X`, and catalogs and
+  // editors show it as one.
+  bool expression = false;
   bool required() const { return default_value.is_nothing(); }
   bool has_range() const {
     return min != -std::numeric_limits<double>::infinity() ||
@@ -182,6 +185,11 @@ class BlockInfo {
     p.max = hi;
     p.min_exclusive = lo_exclusive;
     p.max_exclusive = hi_exclusive;
+    return *this;
+  }
+  /// The last parameter added holds an expression, or a list of them (see ParamInfo).
+  BlockInfo& expression() {
+    params.back().expression = true;
     return *this;
   }
   BlockInfo& positive() { return range(0, std::numeric_limits<double>::infinity(), true); }

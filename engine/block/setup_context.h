@@ -13,6 +13,7 @@
 #include "engine/block/block_info.h"
 #include "engine/block/handles.h"
 #include "engine/core/diagnostics.h"
+#include "engine/expr/expr.h"
 
 namespace formica {
 
@@ -92,6 +93,9 @@ class SetupContext {
   std::vector<std::pair<std::string, Type>> variables() const;
   /// Global index of a local variable (what update functions write).
   uint32_t variable_global(int local) const;
+  /// What an expression at this block may read: `value` of the given type, the diagram's
+  /// variables (state.X) and its parameters with this use's values (param.X).
+  expr::Scope expression_scope(const Type& value_type) const;
 
   /// The block's immutable configuration; T must be the type the descriptor declares.
   template <class T>

@@ -139,6 +139,7 @@ struct Level {
   std::string prefix;
   uint32_t var_base = 0;
   std::vector<std::pair<std::string, Type>> vars;
+  std::vector<expr::ScopeParam> params;  // with the values of this use of the diagram
 };
 
 // A diagram's inputs and outputs as nodes: those of the diagram being flattened, or of a
@@ -218,6 +219,7 @@ class Compiler {
   static const WireEnd kToEnd;
   PortRef resolve_end(const FlattenScope& scope, const WireSpec& w, const WireEnd& end);
   void add_wire(const FlattenScope& scope, const WireSpec& w);
+  void mark_params_read(FlattenScope& scope, const Value& expression);
   void report_unused_params(const FlattenScope& scope);
   std::optional<Value> resolve_param(const ParamSpec& p, const DiagramSpec& spec,
                                      const std::vector<Value>& param_values,
@@ -380,6 +382,10 @@ std::vector<std::pair<std::string, Type>> SetupContext::variables() const {
 }
 uint32_t SetupContext::variable_global(int local) const {
   return compiler_.level(node_).var_base + static_cast<uint32_t>(local);
+}
+expr::Scope SetupContext::expression_scope(const Type& value_type) const {
+  const Level& level = compiler_.level(node_);
+  return expr::Scope{.value_type = value_type, .state = level.vars, .params = level.params};
 }
 void SetupContext::error(std::string_view code, std::string message, std::string hint,
                          const SourceLoc* at) {
@@ -667,6 +673,7 @@ bool Compiler::set_block_params(FlattenScope& scope, const BlockSpec& b, Compile
       continue;
     }
     auto v = resolve_param(p, scope.spec, scope.param_values, scope.used, n.path);
+    if (v && info.params[k].expression) mark_params_read(scope, *v);
     n.param_locs[k] = p.loc;
     n.given[k] = true;  // when it is not valid, reported; not also reported missing
     if (v &&
@@ -834,15 +841,33 @@ void Compiler::add_wire(const FlattenScope& scope, const WireSpec& w) {
   if (to.node >= 0) nodes_[to.node].broken_wire = true;
 }
 
+// The diagram parameters an expression reads (`param.X`) are used, whether or not its
+// block is ever set up: an unknown name is the block's error, reported when it compiles.
+void Compiler::mark_params_read(FlattenScope& scope, const Value& expression) {
+  auto mark = [&](const Value& text) {
+    if (!text.is_string()) return;
+    for (const auto& name : expr::params_read(text.as_string())) {
+      const DeclSpec* d = scope.spec.find_param(name);
+      if (d) scope.used[static_cast<size_t>(d - scope.spec.params.data())] = true;
+    }
+  };
+  if (expression.is_list()) {
+    for (const auto& e : expression.as_list()) mark(e);
+  } else {
+    mark(expression);
+  }
+}
+
 void Compiler::report_unused_params(const FlattenScope& scope) {
   const DiagramSpec& spec = scope.spec;
   for (size_t i = 0; i < spec.params.size(); ++i) {
     if (!scope.used[i]) {
-      diags_.add(
-          "W036", spec.params[i].loc,
-          "parameter '" + spec.params[i].name + "' of diagram '" +
-              (spec.name.empty() ? spec.file : spec.name) + "' is never used",
-          "reference it as \"$" + spec.params[i].name + "\" in a block's params, or remove it");
+      diags_.add("W036", spec.params[i].loc,
+                 "parameter '" + spec.params[i].name + "' of diagram '" +
+                     (spec.name.empty() ? spec.file : spec.name) + "' is never used",
+                 "reference it as \"$" + spec.params[i].name +
+                     "\" in a block's params or as param." + spec.params[i].name +
+                     " in an expression, or remove it");
     }
   }
 }
@@ -852,6 +877,10 @@ DiagramInterface Compiler::flatten(const DiagramSpec& spec, const std::string& p
                                    std::vector<std::string>& stack) {
   FlattenScope scope{spec, prefix, param_values, root, add_level(spec, prefix)};
   scope.used.assign(spec.params.size(), false);
+  for (size_t i = 0; i < spec.params.size(); ++i) {
+    levels_[scope.level].params.push_back(
+        {spec.params[i].name, spec.params[i].type, param_values[i]});
+  }
   // Sub-diagrams add more, but most diagrams have none.
   if (root) nodes_.reserve(spec.inputs.size() + spec.outputs.size() + spec.blocks.size());
   add_interface(scope);

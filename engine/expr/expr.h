@@ -1,10 +1,13 @@
 // The expression language of the Calculate, If and Switch blocks: VPL's C#-like syntax
 // (`=` and `==` compare, AND OR NOT, `^` is XOR, `+` joins strings, casts, `16000f`,
-// `@"verbatim"`), plus the maths functions VPL lacked (sqrt, atan2, wrap_angle, ...).
+// `@"verbatim"`), plus the maths functions VPL lacked (sqrt, atan2, wrap_angle, ...), the
+// diagram's parameters (`param.gain`) and record literals (`{d: hypot(x, z), e: 0.5}`).
 //
 // An expression is typed once, when the diagram loads, and compiled to a flat typed
-// bytecode. Evaluating it looks up no names and, for bool/int/number expressions,
-// allocates nothing: a scalar expression such as `a * 2 + b` costs tens of nanoseconds.
+// bytecode. Parameters and every operation on constants only are folded then, so
+// `value * param.gain / 2` costs one multiplication. Evaluating it looks up no names and, for
+// bool/int/number expressions, allocates nothing: a scalar expression such as `a * 2 + b` costs
+// tens of nanoseconds.
 //
 //   expr::Scope scope{Type::pose()};
 //   auto program = expr::compile("hypot(x, z) > 1", scope, diags, loc);
@@ -25,11 +28,20 @@
 
 namespace formica::expr {
 
+/// A diagram parameter as an expression sees it: `param.gain`. Its value is the one of this
+/// use of the diagram, so the expression folds it to a constant when it compiles.
+struct ScopeParam {
+  std::string name;
+  Type type;
+  Value value;  // nothing when the declaration is invalid (reported where it is written)
+};
+
 /// What names mean, at compile time.
 struct Scope {
   Type value_type = Type::any();  // type of `value`, the incoming message
   // Fields of a record `value` are also visible by bare name (VPL: `left` for value.left).
   std::vector<std::pair<std::string, Type>> state;  // state.X: the diagram's variables, by index
+  std::vector<ScopeParam> params;                   // param.X: the diagram's parameters
 };
 
 /// Why an evaluation produced no value. Codes: "math.div_zero", "math.domain",
@@ -82,7 +94,8 @@ class Program {
 
   Type type_;
   std::vector<detail::Instr> code_;
-  std::vector<Value> constants_;  // string literals
+  std::vector<Value> constants_;  // strings, lists and records known at compile time
+  std::vector<Type> records_;     // the types of record literals, for MakeRecord
   std::vector<int32_t> paths_;    // field indices of path loads (value.a.b, state.x.y)
   std::vector<int> state_reads_;
   bool uses_objects_ = false;  // false: every intermediate is a scalar, no Value is made
@@ -104,9 +117,16 @@ std::optional<Program> compile(std::string_view text, const Scope& scope, Diagno
                                const SourceLoc& loc, const std::string& block = {});
 
 /// Parses without resolving names or types (for imported VPL, whose names refer to .NET
-/// types Formica does not know). Returns false after adding E050 or E056.
+/// types Formica does not know, and for a block that never fires). Returns false after
+/// adding E050 or E056. With a scope, `param.X` names are checked too (E051): they do not
+/// depend on what arrives.
 bool check_syntax(std::string_view text, Diagnostics& diags, const SourceLoc& loc,
-                  const std::string& block = {});
+                  const std::string& block = {}, const Scope* params = nullptr);
+
+/// The names X of every `param.X` in `text`, in order of appearance, without duplicates;
+/// empty when it does not parse. The compiler uses it to know which diagram parameters the
+/// expressions of a diagram read (W036), before any block is set up.
+std::vector<std::string> params_read(std::string_view text);
 
 /// The functions an expression may call, for catalogs and editors: "sqrt(x)", "atan2(y, x)".
 const std::vector<std::string>& function_signatures();

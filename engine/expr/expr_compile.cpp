@@ -91,15 +91,22 @@ class Checker {
     switch (n.kind) {
       case NodeKind::Int:
         n.type = Type::integer();
+        set_const(n, Value(n.int_value));
         break;
       case NodeKind::Number:
         n.type = Type::number();
+        set_const(n, Value(n.number));
         break;
       case NodeKind::Bool:
         n.type = Type::boolean();
+        set_const(n, Value(n.int_value != 0));
         break;
       case NodeKind::String:
         n.type = Type::string();
+        set_const(n, Value(n.text));
+        break;
+      case NodeKind::Record:
+        record(i);
         break;
       case NodeKind::Null:
         bad(i, "E052", "Formica has no null",
@@ -134,7 +141,59 @@ class Checker {
 
   std::vector<int> state_reads;
 
+  /// Checks only the `param.X` names of a tree that is not typed (check_syntax).
+  void check_param_names() {
+    for (size_t i = 0; i < n_.size(); ++i) {
+      if (is_param_member(static_cast<int>(i))) param(static_cast<int>(i));
+    }
+  }
+
  private:
+  static void set_const(Node& n, Value v) {
+    n.is_const = true;
+    n.constant = std::move(v);
+  }
+  bool is_param_member(int i) const {
+    const Node& n = n_[i];
+    return n.kind == NodeKind::Member && n_[n.a].kind == NodeKind::Name && n_[n.a].text == "param";
+  }
+
+  std::vector<std::string> param_names() const {
+    std::vector<std::string> names;
+    for (const auto& p : scope_.params) names.push_back(p.name);
+    return names;
+  }
+
+  // `param.X`: the value of this use of the diagram, a constant from here on.
+  void param(int i) {
+    Node& n = n_[i];
+    for (const auto& p : scope_.params) {
+      if (p.name != n.text) continue;
+      if (p.value.is_nothing()) {  // an invalid declaration, reported where it is written
+        n.bad = true;
+        return;
+      }
+      n.type = p.type;
+      set_const(n, p.value);
+      return;
+    }
+    bad(i, "E051", "unknown parameter 'param." + n.text + "'",
+        scope_.params.empty() ? std::string("the diagram declares no parameters")
+                              : did_you_mean(n.text, param_names(), "a declared parameter"));
+  }
+
+  void record(int i) {
+    for (int arg : n_[i].args) check(arg);
+    Node& n = n_[i];
+    std::vector<std::pair<std::string, Type>> fields;
+    for (size_t k = 0; k < n.args.size(); ++k) {
+      const Node& a = n_[n.args[k]];
+      if (a.bad) n.bad = true;
+      fields.emplace_back(n.names[k], a.type);
+    }
+    if (!n.bad) n.type = Type::record("", fields);
+  }
+
   void bad(int i, std::string_view code, std::string message, std::string hint = {}) {
     rep_.error(code, n_[i].pos, std::move(message), std::move(hint));
     n_[i].bad = true;
@@ -161,6 +220,16 @@ class Checker {
           "read one variable: state.X" + variables_hint());
       return;
     }
+    if (n.text == "param") {
+      std::vector<std::string> names = param_names();
+      std::string list;
+      for (size_t k = 0; k < names.size() && k < 20; ++k) list += (k ? ", " : "") + names[k];
+      bad(i, "E051", "'param' is not a value by itself",
+          "read one parameter: param.X" + (names.empty()
+                                               ? std::string("; the diagram declares no parameters")
+                                               : "; parameters: " + list));
+      return;
+    }
     int field = vt.field_index(n.text);
     if (field >= 0) {
       n.type = *vt.fields()[field].type;
@@ -185,8 +254,11 @@ class Checker {
       hint = "did you mean '" + best + "'?";
     } else if (std::string var = closest_name(n.text, variables); !var.empty()) {
       hint = "did you mean 'state." + var + "'?";
+    } else if (std::string p = closest_name(n.text, param_names()); !p.empty()) {
+      hint = "did you mean 'param." + p + "'?";
     } else {
       for (const auto& var : variables) visible.push_back("state." + var);
+      for (const auto& p : scope_.params) visible.push_back("param." + p.name);
       hint = did_you_mean(n.text, visible, "one of");
     }
     bad(i, "E051", "unknown name '" + n.text + "'", hint);
@@ -203,6 +275,7 @@ class Checker {
 
   void member(int i) {
     int obj = n_[i].a;
+    if (is_param_member(i)) return param(i);
     if (n_[obj].kind == NodeKind::Name && n_[obj].text == "state") {
       Node& n = n_[i];
       for (size_t k = 0; k < scope_.state.size(); ++k) {
@@ -233,9 +306,14 @@ class Checker {
         int field = t.field_index(n.text);
         if (field < 0) {
           std::vector<std::string> names;
-          for (const auto& f : t.fields()) names.push_back(f.name);
-          bad(i, "E055", show(t) + " has no field '" + n.text + "'",
-              did_you_mean(n.text, names, "one of"));
+          std::string list;
+          for (const auto& f : t.fields()) {
+            list += (names.empty() ? "" : ", ") + f.name;
+            names.push_back(f.name);
+          }
+          std::string best = closest_name(n.text, names);
+          bad(i, "E055", show(t) + " has no field '" + n.text + "' (its fields: " + list + ")",
+              best.empty() ? std::string() : "did you mean '" + best + "'?");
           return;
         }
         n.type = *t.fields()[field].type;
@@ -539,8 +617,8 @@ struct Compiler {
   void push_result(const Type& t) { is_scalar(t) ? scalar(1) : object(1); }
 
   void emit_number(int i) {
-    if (n[i].kind == NodeKind::Int) {  // `a * 2`: convert the literal now, not at run time
-      prog.code_[emit(Op::PushN)].d = static_cast<double>(n[i].int_value);
+    if (n[i].is_const && n[i].type.kind() == Kind::Int) {  // `a * 2`: convert it now
+      prog.code_[emit(Op::PushN)].d = static_cast<double>(n[i].constant.as_int());
       scalar(1);
       return;
     }
@@ -587,9 +665,32 @@ struct Compiler {
     if (is_scalar(n[i].type)) box(n[i].type);
   }
 
+  void push_constant(const Value& v, const Type& t) {
+    switch (t.kind()) {
+      case Kind::Int:
+        prog.code_[emit(Op::PushI)].i = v.as_int();
+        scalar(1);
+        return;
+      case Kind::Bool:
+        prog.code_[emit(Op::PushI)].i = v.as_bool();
+        scalar(1);
+        return;
+      case Kind::Number:
+        prog.code_[emit(Op::PushN)].d = v.as_number();
+        scalar(1);
+        return;
+      default:
+        emit(Op::PushO, static_cast<int32_t>(prog.constants_.size()));
+        prog.constants_.push_back(v);
+        object(1);
+        return;
+    }
+  }
+
   void gen(int i) {
     const Node& nd = n[i];
     const Type& t = nd.type;
+    if (nd.is_const) return push_constant(nd.constant, t);
     if (nd.root >= -1) {  // value, a bare field, state.X or a chain of fields of those
       int at = emit(by_kind(Op::LoadI, t), static_cast<int32_t>(prog.paths_.size()));
       prog.code_[at].b = static_cast<int32_t>(nd.path.size());
@@ -600,20 +701,14 @@ struct Compiler {
       return;
     }
     switch (nd.kind) {
-      case NodeKind::Int:
-      case NodeKind::Bool:
-        prog.code_[emit(Op::PushI)].i = nd.int_value;
-        scalar(1);
+      case NodeKind::Record: {  // the fields as objects, then one record of them
+        for (int arg : nd.args) emit_object(arg);
+        int at = emit(Op::MakeRecord, static_cast<int32_t>(prog.records_.size()));
+        prog.code_[at].b = static_cast<int32_t>(nd.args.size());
+        prog.records_.push_back(t);
+        object(1 - static_cast<int>(nd.args.size()));
         return;
-      case NodeKind::Number:
-        prog.code_[emit(Op::PushN)].d = nd.number;
-        scalar(1);
-        return;
-      case NodeKind::String:
-        emit(Op::PushO, static_cast<int32_t>(prog.constants_.size()));
-        prog.constants_.emplace_back(nd.text);
-        object(1);
-        return;
+      }
       case NodeKind::Member: {
         const Type& ot = n[nd.a].type;
         gen(nd.a);
@@ -668,7 +763,8 @@ struct Compiler {
         return;
       }
       default:
-        return;  // Null and Name never get here: the checker rejects or resolves them
+        return;  // literals are constants; Null and Name never get here: the checker
+                 // rejects or resolves them
     }
   }
 
@@ -782,7 +878,62 @@ struct Compiler {
   }
 };
 
+// Replaces every subtree whose operands are all constants (literals, parameters) by its
+// value, computed now by the same bytecode that would compute it at run time, so a folded
+// result is bit for bit the one the run would have made. A subtree that faults (1 / 0) is
+// left for the run to report if it is ever reached: `param.d == 0 ? 0 : 1 / param.d` must
+// still compile when d is 0.
+void fold(std::vector<Node>& n, int i) {
+  if (n[i].is_const || n[i].root >= -1) return;
+  std::vector<int> operands = n[i].args;  // a call's `a` is the function's name
+  for (int k : {n[i].kind == NodeKind::Call ? -1 : n[i].a, n[i].b, n[i].c}) {
+    if (k >= 0) operands.push_back(k);
+  }
+  bool all_const = !operands.empty();
+  for (int k : operands) {
+    fold(n, k);
+    all_const = all_const && n[k].is_const;
+  }
+  if (!all_const) return;
+  Compiler compiler(n);
+  compiler.gen(i);
+  Program program = compiler.finish(n[i].type, {});
+  Value out;
+  Fault fault;
+  if (program.eval(Value(), nullptr, out, fault)) {
+    n[i].is_const = true;
+    n[i].constant = std::move(out);
+  }
+}
+
 }  // namespace detail
+
+bool check_syntax(std::string_view text, Diagnostics& diags, const SourceLoc& loc,
+                  const std::string& block, const Scope* params) {
+  detail::Reporter rep(text, diags, loc, block);
+  std::vector<detail::Node> nodes;
+  if (detail::parse_text(text, rep, nodes) < 0) return false;
+  if (params) detail::Checker(nodes, text, *params, rep).check_param_names();
+  return rep.errors() == 0;
+}
+
+std::vector<std::string> params_read(std::string_view text) {
+  Diagnostics ignored;
+  const SourceLoc nowhere;
+  const std::string no_block;
+  detail::Reporter rep(text, ignored, nowhere, no_block);
+  std::vector<detail::Node> nodes;
+  std::vector<std::string> names;
+  if (detail::parse_text(text, rep, nodes) < 0) return names;
+  for (const auto& n : nodes) {
+    if (n.kind == detail::NodeKind::Member && nodes[n.a].kind == detail::NodeKind::Name &&
+        nodes[n.a].text == "param" &&
+        std::find(names.begin(), names.end(), n.text) == names.end()) {
+      names.push_back(n.text);
+    }
+  }
+  return names;
+}
 
 std::optional<Program> compile(std::string_view text, const Scope& scope, Diagnostics& diags,
                                const SourceLoc& loc, const std::string& block) {
@@ -793,6 +944,7 @@ std::optional<Program> compile(std::string_view text, const Scope& scope, Diagno
   detail::Checker checker(nodes, text, scope, rep);
   checker.check(root);
   if (rep.errors() > 0 || nodes[root].bad) return std::nullopt;
+  detail::fold(nodes, root);
 
   detail::Compiler compiler(nodes);
   compiler.gen(root);

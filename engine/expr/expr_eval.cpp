@@ -486,6 +486,13 @@ bool Program::run(const Value& value, const Value* state, Value& out, Fault& fau
       case Op::BoxB:
         if constexpr (kObjects > 0) o[op++] = Value(s[--sp].i != 0);
         break;
+      case Op::MakeRecord:
+        if constexpr (kObjects > 0) {
+          std::vector<Value> fields(static_cast<size_t>(in.b));
+          for (int k = in.b - 1; k >= 0; --k) fields[static_cast<size_t>(k)] = std::move(o[--op]);
+          o[op++] = Value::record(records_[static_cast<size_t>(in.a)], std::move(fields));
+        }
+        break;
     }
   }
 
@@ -536,6 +543,9 @@ std::string Program::dump() const {
       case Op::LoadO:
         s += in.c < 0 ? " value" : " state[" + std::to_string(in.c) + "]";
         for (int k = 0; k < in.b; ++k) s += "." + std::to_string(paths_[in.a + k]);
+        break;
+      case Op::MakeRecord:
+        s += " " + records_[static_cast<size_t>(in.a)].str();
         break;
       case Op::FieldI:
       case Op::FieldN:

@@ -9,6 +9,7 @@
 
 #include "engine/core/diagnostics.h"
 #include "engine/core/types.h"
+#include "engine/core/value.h"
 
 namespace formica::expr::detail {
 
@@ -34,7 +35,8 @@ namespace formica::expr::detail {
   X(AbsI) X(MinI) X(MaxI) X(ClampI) X(SignI)                                                \
   X(AbsN) X(MinN) X(MaxN) X(ClampN) X(SignN)                                                \
   X(StrI) X(StrN) X(StrB) X(StrO) X(Concat) /* string joining */                            \
-  X(BoxI) X(BoxN) X(BoxB)                 /* scalar to object, for == with any */
+  X(BoxI) X(BoxN) X(BoxB)                 /* scalar to object, for == with any */          \
+  X(MakeRecord)                           /* b objects into a record of type records_[a] */
 // clang-format on
 
 enum class Op : uint16_t {
@@ -68,7 +70,7 @@ class Reporter {
 // clang-format off
 enum class Tok : uint8_t {
   End, Int, Number, String, Ident, True, False, Null,
-  LParen, RParen, LBracket, RBracket, Dot, Comma, Question, Colon,
+  LParen, RParen, LBracket, RBracket, LBrace, RBrace, Dot, Comma, Question, Colon,
   OrOr, AndAnd, Or, Xor, And, Eq, Ne, Lt, Le, Gt, Ge,
   Plus, Minus, Star, Slash, Percent, Not,
 };
@@ -78,6 +80,7 @@ enum class Tok : uint8_t {
 // clang-format off
 enum class NodeKind : uint8_t {
   Int, Number, Bool, String, Null, Name, Member, Index, Call, Unary, Binary, Ternary, Cast,
+  Record,  // {name: args[0], ...}: field names in `names`
 };
 // clang-format on
 enum class CastTo : uint8_t { Int, Number, Bool };
@@ -91,6 +94,7 @@ struct Node {
   int len = 0;    // length of that token, for spelling operators as written (AND, =)
   int a = -1, b = -1, c = -1;
   std::vector<int> args;
+  std::vector<std::string> names;  // a record literal's field names
   int64_t int_value = 0;
   double number = 0;
   std::string text;
@@ -101,6 +105,9 @@ struct Node {
   bool bad = false;
   int root = -2;  // -1: a path from `value`; >= 0: from state[root]; -2: not a path
   std::vector<int32_t> path;
+  // Known at compile time: a literal, a parameter, or an operation on those (folded).
+  bool is_const = false;
+  Value constant;
 };
 
 /// Lexes and parses `text` into `nodes`; returns the root, or -1 after reporting E050/E056.

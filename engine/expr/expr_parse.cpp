@@ -114,13 +114,13 @@ class Lexer {
       Tok kind;
     };
     static constexpr Punct kPunct[] = {
-        {"||", Tok::OrOr},    {"&&", Tok::AndAnd},  {"==", Tok::Eq},    {"!=", Tok::Ne},
-        {"<=", Tok::Le},      {">=", Tok::Ge},      {"(", Tok::LParen}, {")", Tok::RParen},
-        {"[", Tok::LBracket}, {"]", Tok::RBracket}, {".", Tok::Dot},    {",", Tok::Comma},
-        {"?", Tok::Question}, {":", Tok::Colon},    {"|", Tok::Or},     {"^", Tok::Xor},
-        {"&", Tok::And},      {"=", Tok::Eq},       {"!", Tok::Not},    {"<", Tok::Lt},
-        {">", Tok::Gt},       {"+", Tok::Plus},     {"-", Tok::Minus},  {"*", Tok::Star},
-        {"/", Tok::Slash},    {"%", Tok::Percent}};
+        {"||", Tok::OrOr},    {"&&", Tok::AndAnd},  {"==", Tok::Eq},      {"!=", Tok::Ne},
+        {"<=", Tok::Le},      {">=", Tok::Ge},      {"(", Tok::LParen},   {")", Tok::RParen},
+        {"[", Tok::LBracket}, {"]", Tok::RBracket}, {"{", Tok::LBrace},   {"}", Tok::RBrace},
+        {".", Tok::Dot},      {",", Tok::Comma},    {"?", Tok::Question}, {":", Tok::Colon},
+        {"|", Tok::Or},       {"^", Tok::Xor},      {"&", Tok::And},      {"=", Tok::Eq},
+        {"!", Tok::Not},      {"<", Tok::Lt},       {">", Tok::Gt},       {"+", Tok::Plus},
+        {"-", Tok::Minus},    {"*", Tok::Star},     {"/", Tok::Slash},    {"%", Tok::Percent}};
     for (const auto& p : kPunct) {
       if (s_.substr(i_, p.text.size()) == p.text) {
         i_ += p.text.size();
@@ -485,7 +485,8 @@ class Parser {
 
   static bool starts_operand(Tok t) {
     return t == Tok::Ident || t == Tok::Int || t == Tok::Number || t == Tok::String ||
-           t == Tok::True || t == Tok::False || t == Tok::LParen || t == Tok::Not;
+           t == Tok::True || t == Tok::False || t == Tok::LParen || t == Tok::LBrace ||
+           t == Tok::Not;
   }
 
   // `(int)x`: C# type keywords always cast; `number`, not a C# keyword, only when an
@@ -660,12 +661,54 @@ class Parser {
         if (inner < 0 || !expect(Tok::RParen, "')'")) return -1;
         return inner;
       }
+      case Tok::LBrace:
+        return record();
       case Tok::End:
         return fail(t.pos, "expression ends where an operand is expected");
       default:
         return fail(t.pos, "expected an operand, found " + spell(t));
     }
     take();
+    return add(std::move(n));
+  }
+
+  // `{name: expr, ...}`: a record literal. Field names are identifiers, each once.
+  int record() {
+    NestingGuard guard(nesting_);
+    const Token& open = take();
+    if (nesting_ > kMaxNesting) return too_deep(open.pos);
+    Node n;
+    n.kind = NodeKind::Record;
+    n.start = n.pos = open.pos;
+    n.len = open.len;
+    if (peek().kind == Tok::RBrace) {
+      return fail(peek().pos, "a record needs at least one field", "write {name: value, ...}");
+    }
+    for (;;) {
+      const Token& name = peek();
+      if (name.kind != Tok::Ident) {
+        return fail(name.pos, "expected a field name, found " + spell(name),
+                    "records are written {name: value, ...}");
+      }
+      if (std::find(n.names.begin(), n.names.end(), name.text) != n.names.end()) {
+        return fail(name.pos, "field '" + name.text + "' appears twice in the record");
+      }
+      n.names.push_back(name.text);
+      take();
+      if (!expect(Tok::Colon, "':' after the field name")) return -1;
+      int value = expression();
+      if (value < 0) return -1;
+      n.args.push_back(value);
+      if (peek().kind == Tok::Comma) {
+        take();
+        if (peek().kind == Tok::RBrace) break;  // a trailing comma, as in C#'s initialisers
+        continue;
+      }
+      if (peek().kind == Tok::RBrace) break;
+      return fail(peek().pos, "expected ',' or '}' in the record, found " + spell(peek()));
+    }
+    take();
+    n.len = 1;
     return add(std::move(n));
   }
 
@@ -689,12 +732,5 @@ int parse_text(std::string_view text, Reporter& rep, std::vector<Node>& nodes) {
 }
 
 }  // namespace detail
-
-bool check_syntax(std::string_view text, Diagnostics& diags, const SourceLoc& loc,
-                  const std::string& block) {
-  detail::Reporter rep(text, diags, loc, block);
-  std::vector<detail::Node> nodes;
-  return detail::parse_text(text, rep, nodes) >= 0;
-}
 
 }  // namespace formica::expr
