@@ -4,6 +4,7 @@
 #include <cmath>
 #include <filesystem>
 
+#include "engine/core/format_version.h"
 #include "engine/json/json_reader.h"
 #include "engine/json/json_source.h"
 #include "engine/load/loader.h"
@@ -108,7 +109,10 @@ struct ScenarioReader {
 
   void header(const JsonNode& root) {
     auto format = root.find("format");
-    if (!format || !format->is_string() || format->string() != kScenarioFormat) {
+    if (format && format->is_string() && format->string() != kScenarioFormat) {
+      FormatProblem why = format_problem(format->string(), kScenarioFormat);
+      diags.add("E003", at("/format"), why.message, why.hint);
+    } else if (!format || !format->is_string()) {
       diags.add("E003", at(format ? "/format" : ""),
                 format ? "unsupported format " + format->to_json().dump()
                        : "the scenario has no \"format\"",
@@ -430,11 +434,41 @@ struct ScenarioReader {
     return ev;
   }
 
+  // {"robot": "r1", "x": 3, "z": 2, "within": 0.1, "by": 20}
+  void reach(const JsonNode& e, const std::string& p) {
+    if (!object(e, p, "a reach expectation")) return;
+    r.check_keys(e, p, {"robot", "x", "z", "within", "by", "doc"}, "a reach expectation");
+    ReachExpectation reach;
+    reach.robot = r.string(e, p, "robot");
+    if (!robot_names.count(reach.robot)) {
+      diags.add("E106", at(e.find("robot") ? p + "/robot" : p),
+                "'reach' names robot '" + reach.robot + "', which the scenario does not have",
+                did_you_mean(reach.robot, names_of(robot_names), "one of"));
+      return;
+    }
+    for (const char* key : {"x", "z", "within"}) {
+      if (!e.find(key)) {
+        diags.add("E008", at(p), std::string("a reach expectation needs \"") + key + "\"",
+                  "write {\"robot\": \"r1\", \"x\": 3, \"z\": 2, \"within\": 0.1, \"by\": 20}");
+        return;
+      }
+    }
+    auto x = number(e, p, "x");
+    auto z = number(e, p, "z");
+    auto within = number(e, p, "within", Range::Positive);
+    if (!x || !z || !within) return;  // reported
+    reach.x = *x;
+    reach.z = *z;
+    reach.within = *within;
+    reach.by = number(e, p, "by", Range::NonNegative).value_or(0);
+    spec.expect.reach.push_back(std::move(reach));
+  }
+
   void expectations(const JsonNode& ex) {
     r.check_keys(ex, "/expect",
                  {"max_collisions", "min_clearance", "max_formation_error", "max_formation_rms",
                   "formations_seen", "steady_after", "settle_after_switch", "doc",
-                  "filter_improves", "switches"},
+                  "filter_improves", "switches", "reach"},
                  "'expect'");
     spec.expect.raw = ex.to_json();
     if (auto m = ex.find("max_collisions"); m && m->type() == json::value_t::number_integer) {
@@ -445,6 +479,10 @@ struct ScenarioReader {
     spec.expect.max_formation_rms = number(ex, "/expect", "max_formation_rms", Range::Positive);
     spec.expect.steady_after =
         number(ex, "/expect", "steady_after", Range::NonNegative).value_or(0);
+    if (auto list = list_member(ex, "/expect", "reach", "'reach'")) {
+      for (size_t i = 0; i < list->size(); ++i)
+        reach((*list)[i], "/expect/reach/" + std::to_string(i));
+    }
     if (auto f = ex.find("formations_seen"); f && f->is_array()) {
       for (size_t i = 0; i < f->size(); ++i) {
         const JsonNode name = (*f)[i];

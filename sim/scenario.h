@@ -61,13 +61,24 @@ struct ScenarioEvent {
 
 /// Declared expectations, checked against the run's summary (summary.json; `formica run`
 /// prints it) by PaperScenarioExpect.MeetsItsExpectations, tests/sim/paper_scenarios_test.cpp.
+/// "reach": a robot is within `within` m of (x, z) at every trajectory row from `by` s on,
+/// to the end of the run: it got there by then and stayed (a robot that stops on a waypoint).
+struct ReachExpectation {
+  std::string robot;
+  double x = 0;
+  double z = 0;
+  double within = 0;  // m
+  double by = 0;      // s
+};
+
 struct Expectations {
   std::optional<int> max_collisions;
   std::optional<double> min_clearance;        // m, robot to anything
   std::optional<double> max_formation_error;  // m, steady state
   std::optional<double> max_formation_rms;    // m, steady state
   std::vector<std::string> formations_seen;   // in order, e.g. ["square", "line", "square"]
-  double steady_after = 0;                    // s: errors before this are the transient
+  std::vector<ReachExpectation> reach;
+  double steady_after = 0;  // s: errors before this are the transient
   nlohmann::ordered_json raw = nlohmann::ordered_json::object();  // all of it, for tests
 };
 

@@ -4,6 +4,7 @@
 #include <cctype>
 #include <unordered_set>
 
+#include "engine/core/format_version.h"
 #include "engine/json/json_reader.h"
 
 namespace formica {
@@ -198,9 +199,12 @@ struct DiagramReader {
     if (!format) {
       diags.add("E003", doc.loc(base), "the diagram has no \"format\"",
                 std::string("start the file with \"format\": \"") + kDiagramFormat + "\"");
-    } else if (!format->is_string() || format->string() != kDiagramFormat) {
+    } else if (!format->is_string()) {
       diags.add("E003", doc.loc(base + "/format"), "unsupported format " + format->to_json().dump(),
                 std::string("this version of Formica reads \"") + kDiagramFormat + "\"");
+    } else if (format->string() != kDiagramFormat) {
+      FormatProblem why = format_problem(format->string(), kDiagramFormat);
+      diags.add("E003", doc.loc(base + "/format"), why.message, why.hint);
     } else {
       spec.format = kDiagramFormat;
     }

@@ -5,6 +5,7 @@
 #include <stdexcept>
 
 #include "engine/compile/compiler.h"
+#include "engine/core/format_version.h"
 #include "engine/json/json_source.h"
 #include "engine/load/loader.h"
 #include "engine/run/runtime.h"
@@ -56,8 +57,13 @@ std::vector<CaseResult> run_case_file(const std::string& path, const BlockRegist
   if (!doc) return results;
   const json& root = doc->root;
   if (!root.is_object() || root.value("format", "") != "formica-cases/1") {
-    diags.add("E003", doc->loc(""), "not a case file",
-              "start it with \"format\": \"formica-cases/1\"");
+    if (root.is_object() && root.contains("format") && root["format"].is_string()) {
+      FormatProblem why = format_problem(root["format"].get<std::string>(), "formica-cases/1");
+      diags.add("E003", doc->loc("/format"), why.message, why.hint);
+    } else {
+      diags.add("E003", doc->loc(""), "not a case file",
+                "start it with \"format\": \"formica-cases/1\"");
+    }
     return results;
   }
   std::optional<DiagramSpec> spec;

@@ -74,9 +74,9 @@ TEST(ExprInDiagrams, ABlockThatNeverFiresStillChecksItsParameterNames) {
 
 TEST(ExprInDiagrams, ASubDiagramUsedTwiceFoldsEachUsesValues) {
   Diagnostics diags;
-  auto schedule = compile_file(
-      (formica::testing::data_dir() / "sub" / "two_scales.diagram.json").string(),
-      standard_library(), diags);
+  auto schedule =
+      compile_file((formica::testing::data_dir() / "sub" / "two_scales.diagram.json").string(),
+                   standard_library(), diags);
   ASSERT_TRUE(schedule) << format_diagnostics(diags);
   EXPECT_TRUE(diags.items().empty()) << format_diagnostics(diags);
   // The values per use are checked by tests/data/rules/expressions.cases.json; here, that

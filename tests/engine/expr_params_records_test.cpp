@@ -16,8 +16,8 @@ const SourceLoc kLoc{"d.diagram.json", 3, 10, "/blocks/0/params/expression"};
 // `value` is a message {a, b, i}; the diagram has five parameters.
 Scope make_scope() {
   Scope scope;
-  scope.value_type = Type::record(
-      "", {{"a", Type::number()}, {"b", Type::number()}, {"i", Type::integer()}});
+  scope.value_type =
+      Type::record("", {{"a", Type::number()}, {"b", Type::number()}, {"i", Type::integer()}});
   scope.state = {{"count", Type::integer()}};
   scope.params = {{"gain", Type::number(), Value(2.5)},
                   {"n", Type::integer(), Value(3)},
@@ -176,8 +176,7 @@ TEST(ExprParams, SyntaxOnlyChecksStillCheckParameterNames) {
 }
 
 TEST(ExprParams, ParamsReadListsEachNameOnceInOrder) {
-  EXPECT_EQ(params_read("param.b * x + param.a - param.b.c"),
-            (std::vector<std::string>{"b", "a"}));
+  EXPECT_EQ(params_read("param.b * x + param.a - param.b.c"), (std::vector<std::string>{"b", "a"}));
   EXPECT_TRUE(params_read("state.a + value.param").empty());
   EXPECT_TRUE(params_read("param.a +").empty()) << "nothing from an expression that fails";
 }
@@ -225,8 +224,8 @@ TEST(ExprRecords, SyntaxErrors) {
     const char* has;
   };
   for (const Case& c : {Case{"{}", "at least one field"}, Case{"{a: 1, a: 2}", "appears twice"},
-                        Case{"{1: 2}", "field name"}, Case{"{a 1}", "':'"},
-                        Case{"{a: 1", "'}'"}, Case{"{a: 1; b: 2}", "';'"}}) {
+                        Case{"{1: 2}", "field name"}, Case{"{a 1}", "':'"}, Case{"{a: 1", "'}'"},
+                        Case{"{a: 1; b: 2}", "';'"}}) {
     Diagnostic d = first_error(c.text);
     EXPECT_EQ(d.code, "E050") << c.text;
     EXPECT_NE(d.message.find(c.has), std::string::npos) << c.text << ": " << d.message;

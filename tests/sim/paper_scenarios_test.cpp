@@ -249,6 +249,22 @@ TEST_P(PaperScenarioExpect, MeetsItsExpectations) {
   if (ex.max_formation_rms) {
     EXPECT_LE(e.rms, *ex.max_formation_rms);
   }
+  for (const ReachExpectation& reach : ex.reach) {
+    // Within `within` of the point at every row from `by` on: it got there and stayed.
+    const int robot = run->robot(reach.robot);
+    ASSERT_GE(robot, 0) << reach.robot;
+    double farthest = 0;
+    size_t rows = 0;
+    for (const TrajectoryRow* row : run->rows_of(robot)) {
+      if (to_seconds(row->t) < reach.by) continue;
+      farthest = std::max(farthest, std::hypot(row->pose.x - reach.x, row->pose.z - reach.z));
+      ++rows;
+    }
+    ASSERT_GT(rows, 0u) << reach.robot << ": no trajectory rows after " << reach.by << " s";
+    EXPECT_LE(farthest, reach.within)
+        << reach.robot << " is " << farthest << " m from (" << reach.x << ", " << reach.z
+        << ") at some time after " << reach.by << " s";
+  }
   if (ex.raw.contains("filter_improves")) {
     // This run filters its GPS; the named scenario is the same run on raw fixes.
     auto raw = run_scenario(ex.raw["filter_improves"].get<std::string>());
