@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <functional>
 #include <set>
+#include <tuple>
 #include <unordered_map>
 
 #include "engine/block/fire_context.h"
@@ -70,6 +71,33 @@ const BlockInfo& alias_info() {
   return info;
 }
 
+// A wire's from end that names a field of the record its port carries ("law.out.left"):
+// one node per distinct field, between the port and every wire that names the field. Its
+// config is the path as field indexes, checked and typed in setup (Compiler::setup_field).
+struct FieldPath {
+  std::vector<uint32_t> index;  // "j.out.p.x": field p of j.out, then field x of that
+};
+struct FieldOf {
+  static constexpr In<Value> in{0};
+  static constexpr Out<Value> out{0};
+  static BlockInfo info() {
+    return BlockInfo("formica.field", "A field of the record a port carries, for a wire's from end")
+        .role(BlockRole::Boundary)
+        .input(in, "in", Type::any())
+        .output(out, "out", Type::any())
+        .config<FieldPath>()
+        .on_fire([](FireContext& c) {
+          const Value* v = &c[in];
+          for (uint32_t i : c.config<FieldPath>().index) v = &v->field(i);
+          c.emit(out, *v);
+        });
+  }
+};
+const BlockInfo& field_info() {
+  static const BlockInfo info = FieldOf::info();
+  return info;
+}
+
 // Diagrams on the stack of sub-diagrams are compared by canonical path: "./x.diagram.json"
 // and "/abs/x.diagram.json" are the same file when a diagram uses itself.
 std::string canonical_key(const std::string& path) {
@@ -79,7 +107,7 @@ std::string canonical_key(const std::string& path) {
 }
 
 std::string wire_text(const WireSpec& w) {
-  return w.from.block + "." + w.from.port + " -> " + w.to.block + "." + w.to.port;
+  return endpoint_text(w.from) + " -> " + endpoint_text(w.to);
 }
 
 // For did-you-mean in messages only.
@@ -98,8 +126,9 @@ std::vector<std::string> interface_names(const std::map<std::string, int>& ports
 
 struct CompileNode {
   /// A block of a diagram, or a declared input or output of the root diagram or of a
-  /// sub-diagram (an alias: removed once typed, unless it must widen what passes).
-  enum class Role { Block, RootInput, RootOutput, SubInput, SubOutput };
+  /// sub-diagram (an alias: removed once typed, unless it must widen what passes), or the
+  /// field a wire's from end names (its input's wire is the first wire that names it).
+  enum class Role { Block, RootInput, RootOutput, SubInput, SubOutput, Field };
   struct Source {
     int node = -1;
     int port = -1;
@@ -217,6 +246,8 @@ class Compiler {
   static const WireEnd kFromEnd;
   static const WireEnd kToEnd;
   PortRef resolve_end(const FlattenScope& scope, const WireSpec& w, const WireEnd& end);
+  PortRef field_of(const FlattenScope& scope, const WireSpec& w, PortRef port);
+  bool setup_field(CompileNode& n);
   void add_wire(const FlattenScope& scope, const WireSpec& w);
   void report_unused_params(const FlattenScope& scope);
   std::optional<Value> resolve_param(const ParamSpec& p, const DiagramSpec& spec,
@@ -258,6 +289,9 @@ class Compiler {
   std::map<std::string, std::unique_ptr<DiagramSpec>> sub_cache_;
   std::vector<std::pair<std::string, int>> root_inputs_;
   std::vector<std::pair<std::string, int>> root_outputs_;
+  // The node of each field a wire's from end names, by (producer node, port, field path).
+  // Only looked up, so its order cannot reach the schedule.
+  std::map<std::tuple<int, int, std::vector<std::string>>, int> field_nodes_;
 };
 
 // ------------------------------------------------------------------------------------------
@@ -819,10 +853,32 @@ PortRef Compiler::resolve_end(const FlattenScope& scope, const WireSpec& w, cons
   return {};
 }
 
+// The node that reads the field path of w's from end out of `port`, made by the first wire
+// that names it and shared by the others. Its path is the end as written, which no block or
+// boundary path can be: those have at most one dot.
+PortRef Compiler::field_of(const FlattenScope& scope, const WireSpec& w, PortRef port) {
+  auto [it, made] = field_nodes_.try_emplace({port.node, port.port, w.from.fields}, -1);
+  if (made) {
+    CompileNode n;
+    n.role = CompileNode::Role::Field;
+    n.info = &field_info();
+    n.path = scope.prefix + endpoint_text(w.from);
+    n.loc = w.from_loc;
+    n.level = scope.level;
+    n.inputs = n.info->inputs;
+    n.outputs = n.info->outputs;
+    n.in_from.resize(1);
+    it->second = add_node(std::move(n));
+    connect(port.node, port.port, it->second, 0, w.from_loc, &w);
+  }
+  return {it->second, 0};
+}
+
 void Compiler::add_wire(const FlattenScope& scope, const WireSpec& w) {
-  const PortRef from = resolve_end(scope, w, kFromEnd);
+  PortRef from = resolve_end(scope, w, kFromEnd);
   PortRef to = resolve_end(scope, w, kToEnd);
   if (from.node >= 0 && to.node >= 0) {
+    if (!w.from.fields.empty()) from = field_of(scope, w, from);
     connect(from.node, from.port, to.node, to.port, w.to_loc, &w);
     return;
   }
@@ -996,6 +1052,11 @@ void Compiler::setup_all(const std::vector<int>& order) {
       if (n.in_from[0].node >= 0 && n.outputs.size() == 1 && n.outputs[0].type.is_any()) {
         n.outputs[0].type = n.in_types[0];
       }
+    } else if (n.role == CompileNode::Role::Field) {
+      if (!setup_field(n)) {
+        n.setup_failed = true;
+        continue;
+      }
     } else if (n.info->setup) {
       SetupContext sc(*this, n);
       if (!n.info->setup(sc)) {
@@ -1049,6 +1110,53 @@ void Compiler::setup_all(const std::vector<int>& order) {
                  "wire something into it, or remove the declaration", n.path);
     }
   }
+}
+
+// A field node's path checked against the type that arrives, which is known only now: a
+// flow.calculate's output, say, is typed by its own setup, earlier in the order. The node
+// then carries the field's type, which its consumers' inputs are checked against (E040).
+bool Compiler::setup_field(CompileNode& n) {
+  const CompileNode::Source& src = n.in_from[0];
+  const Endpoint& end = src.wire->from;
+  const Type* t = &n.in_types[0];
+  std::string reached = end.block + "." + end.port;  // the part read so far: "j.out.p"
+  FieldPath path;
+  for (const auto& f : end.fields) {
+    std::string problem;
+    std::string hint;
+    const int k = t->kind() == Kind::Record ? t->field_index(f) : -1;
+    if (k >= 0) {
+      path.index.push_back(static_cast<uint32_t>(k));
+      t = t->fields()[static_cast<size_t>(k)].type.get();
+      reached += "." + f;
+      continue;
+    }
+    if (t->is_any()) {
+      problem = reached + " has type any, so its field '" + f + "' cannot be checked";
+      hint =
+          "fields are checked when the diagram compiles: give the value a record type where "
+          "it is declared (e.g. \"type\": \"pose\"), or wire \"" +
+          reached + "\" whole to a block that takes any";
+    } else if (t->kind() != Kind::Record) {
+      problem = reached + " is " + t->short_str() + ", not a record: it has no field '" + f + "'";
+      hint = "only records (pose, vec2, a flow.join's output, ...) have fields; wire \"" + reached +
+             "\" for the whole value";
+    } else {
+      std::vector<std::string> names;
+      for (const auto& field : t->fields()) names.push_back(field.name);
+      std::string list;
+      for (const auto& name : names) list += (list.empty() ? "" : ", ") + name;
+      const std::string best = closest_name(f, names);
+      problem = reached + " (" + t->short_str() + ") has no field '" + f + "'";
+      hint = (names.empty() ? std::string("it has no fields") : "its fields are: " + list) +
+             (best.empty() ? "" : " (did you mean '" + best + "'?)");
+    }
+    diags_.add("E027", src.loc, "wire " + src.wire_text() + ": " + problem, hint, n.path);
+    return false;
+  }
+  n.outputs[0].type = *t;
+  n.config = std::make_shared<const FieldPath>(std::move(path));
+  return true;
 }
 
 void Compiler::eliminate_aliases(const std::vector<int>& order) {

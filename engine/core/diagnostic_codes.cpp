@@ -50,6 +50,10 @@ const std::vector<DiagnosticCode>& diagnostic_codes() {
        "A block's parameters define the same port name twice."},
       {"W026", Severity::Warning, "input never connected",
        "A block with an unconnected input can never fire under the all-inputs rule."},
+      {"E027", Severity::Error, "unknown field on a wire end",
+       "A wire's from end names a field (\"law.out.left\") that the record its port carries "
+       "does not have, or the port carries no record: a number, or a value of type any, whose "
+       "fields cannot be checked."},
       // Parameters
       {"E030", Severity::Error, "unknown parameter",
        "The block type has no parameter of that name."},

@@ -33,9 +33,12 @@ struct BlockSpec {
   SourceRef type_loc;  // its "type" value
 };
 
+/// One end of a wire: "block.port", and on a wire's "from" end a field path of the record
+/// the port carries: "law.out.left" is {law, out, {left}}.
 struct Endpoint {
   std::string block;  // "inputs"/"outputs" for the diagram's own interface
   std::string port;
+  std::vector<std::string> fields;  // "from" ends only; empty for the whole value
 };
 
 struct WireSpec {

@@ -1,5 +1,6 @@
 #include "engine/load/loader.h"
 
+#include <algorithm>
 #include <array>
 #include <cctype>
 #include <unordered_set>
@@ -11,15 +12,34 @@ namespace formica {
 using json = nlohmann::ordered_json;
 
 bool parse_endpoint(std::string_view text, Endpoint& out) {
-  size_t dot = text.find('.');
-  if (dot == std::string_view::npos || text.find('.', dot + 1) != std::string_view::npos) {
+  out.fields.clear();
+  const size_t dot = text.find('.');
+  if (dot == std::string_view::npos) {
+    out.block.assign(text);
+    out.port.clear();
     return false;
   }
   const std::string_view block = text.substr(0, dot);
-  const std::string_view port = text.substr(dot + 1);
+  size_t end = text.find('.', dot + 1);
+  const std::string_view port = text.substr(dot + 1, end - (dot + 1));
   out.block.assign(block);
   out.port.assign(port);
-  return is_valid_id(block) && is_valid_id(port);
+  bool ok = is_valid_id(block) && is_valid_id(port);
+  // The fields, if any: most ends have none, and cost no allocation.
+  while (end != std::string_view::npos) {
+    const size_t begin = end + 1;
+    end = text.find('.', begin);
+    const std::string_view field = text.substr(begin, end - begin);
+    ok = ok && is_valid_id(field);
+    out.fields.emplace_back(field);
+  }
+  return ok;
+}
+
+std::string endpoint_text(const Endpoint& e) {
+  std::string text = e.block + "." + e.port;
+  for (const auto& f : e.fields) text += "." + f;
+  return text;
 }
 
 std::optional<Value> value_from_json(const json& j) {
@@ -292,18 +312,49 @@ struct DiagramReader {
     }
   }
 
+  static constexpr const char* kEndHint = "write wire ends as \"block.port\", e.g. \"tick.out\"";
+
+  // Why `text`, parsed into `e`, is not an end of a wire's `end` side: {message, hint}. Only
+  // a "from" end may name a field: a field is read out of the value a port carries.
+  static std::pair<std::string, std::string> end_problem(std::string_view text, const Endpoint& e,
+                                                         std::string_view end) {
+    const std::string quoted = "'" + std::string(text) + "'";
+    const auto bad_field = std::find_if(e.fields.begin(), e.fields.end(),
+                                        [](const std::string& f) { return !is_valid_id(f); });
+    if (!is_valid_id(e.block) || !is_valid_id(e.port) || e.fields.empty()) {
+      return {quoted + " is not block.port", kEndHint};
+    }
+    if (end != "from") {
+      return {quoted + " names a field of '" + e.block + "." + e.port +
+                  "'; a wire ends at a whole port",
+              "only a wire's \"from\" end may name a field of the record it carries; write \"" +
+                  e.block + "." + e.port + "\""};
+    }
+    return {quoted + " has " +
+                (bad_field->empty() ? std::string("an empty field name")
+                                    : "an invalid field name '" + *bad_field + "'"),
+            "a field name is letters, digits and underscores, not starting with a digit: "
+            "\"block.port.field\", e.g. \"law.out.left\""};
+  }
+
   // The "from" or "to" end of wire i (field, of wire w): false when it is malformed (E023).
   bool wire_end(const JsonNode& w, size_t i, const std::optional<JsonNode>& field, const char* end,
                 Endpoint& e, SourceRef& loc) {
     loc = field ? field->ref() : w.ref();
-    if (field && field->is_string() && parse_endpoint(field->string(), e)) return true;
-    diags.add(
-        "E023", loc,
-        std::string("wire ") + std::to_string(i) + ": '" + end + "' " +
-            (!field                ? "is missing"
-             : !field->is_string() ? "must be a string"
-                                   : "'" + std::string(field->string()) + "' is not block.port"),
-        "write wire ends as \"block.port\", e.g. \"tick.out\"");
+    std::pair<std::string, std::string> problem;
+    if (!field) {
+      problem = {"is missing", kEndHint};
+    } else if (!field->is_string()) {
+      problem = {"must be a string", kEndHint};
+    } else {
+      const std::string_view text = field->string();
+      const bool parsed = parse_endpoint(text, e);
+      if (parsed && (e.fields.empty() || std::string_view(end) == "from")) return true;
+      problem = end_problem(text, e, end);
+    }
+    diags.add("E023", loc,
+              std::string("wire ") + std::to_string(i) + ": '" + end + "' " + problem.first,
+              problem.second);
     return false;
   }
 

@@ -27,7 +27,10 @@ std::optional<DiagramSpec> diagram_from_json(const JsonDocument& doc, std::strin
 std::optional<Value> value_from_json(const nlohmann::ordered_json& j);
 nlohmann::ordered_json value_to_json(const Value& v);
 
-/// "a.b" -> {a, b}; false when malformed.
+/// "a.b" -> {a, b}, "a.b.c.d" -> {a, b, {c, d}} (a field path); false when a part is not
+/// an id (engine/core/ids.h). Which side of a wire may name a field is the loader's rule.
 bool parse_endpoint(std::string_view text, Endpoint& out);
+/// The end as written: endpoint_text of what parse_endpoint made is the text it read.
+std::string endpoint_text(const Endpoint& e);
 
 }  // namespace formica

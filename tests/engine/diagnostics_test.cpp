@@ -167,6 +167,9 @@ TEST(BadInputCorpus, OneMistakeGivesOneDiagnostic) {
       {"E014-missing-block-type", {"E014", "E014"}},
       {"E021-unknown-input-port", {"E021"}},
       {"E022-unknown-output-port", {"E022"}},
+      {"E027-unknown-field-of-a-wire-end", {"E027"}},
+      {"E027-field-of-a-number", {"E027"}},
+      {"E027-field-of-any", {"E027"}},
       {"E035-parameter-without-default", {"E035"}},
       {"E035-default-of-wrong-type", {"E035"}},
       {"E037-unknown-type", {"E037"}},
@@ -176,6 +179,7 @@ TEST(BadInputCorpus, OneMistakeGivesOneDiagnostic) {
       {"E071-variable-without-type", {"E071"}},
       // The loader drops a malformed wire, so the input it fed is also reported unwired.
       {"E023-malformed-wire-end", {"E023", "W026"}},
+      {"E023-field-on-the-to-end", {"E023", "W026"}},
   };
   for (const auto& [stem, expected] : cases) {
     Result r = compile_bad(stem);
@@ -314,6 +318,8 @@ TEST(Diagnostics, MisspeltNamesSuggestTheIntendedOne) {
       {"E022-unknown-output-port", "E022",
        "outputs of flow.clock are: tick, error (did you mean 'tick'?)"},
       {"E020-wire-to-unknown-block", "E020", "expected a block id: tick, twice"},
+      {"E027-unknown-field-of-a-wire-end", "E027",
+       "its fields are: x, z, heading (did you mean 'heading'?)"},
   };
   for (const auto& [stem, code, hint] : cases) {
     Result r = compile_bad(stem);
