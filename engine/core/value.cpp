@@ -143,4 +143,28 @@ Value widen(const Value& v, const Type& to) {
   return v;
 }
 
+Value zero_value(const Type& t) {
+  switch (t.kind()) {
+    case Kind::Any:
+      return Value();
+    case Kind::Bool:
+      return Value(false);
+    case Kind::Int:
+      return Value(int64_t{0});
+    case Kind::Number:
+      return Value(0.0);
+    case Kind::String:
+      return Value(std::string());
+    case Kind::List:
+      return Value::list({});
+    case Kind::Record: {
+      std::vector<Value> fields;
+      fields.reserve(t.fields().size());
+      for (const auto& f : t.fields()) fields.push_back(zero_value(*f.type));
+      return Value::record(t, std::move(fields));
+    }
+  }
+  return Value();
+}
+
 }  // namespace formica

@@ -135,4 +135,9 @@ class Value {
 /// Converts a value to a port's type where the language allows it (int -> number).
 Value widen(const Value& v, const Type& to);
 
+/// The zero of a type: false, 0, 0.0, "", an empty list, a record of the zeros of its
+/// fields; nothing for `any`, which has no zero. What a flow.latest field holds before its
+/// input's first message.
+Value zero_value(const Type& t);
+
 }  // namespace formica
