@@ -359,6 +359,136 @@ struct Merge {
 };
 
 // ---------------------------------------------------------------------------------------
+// Latest: the last message of each input, as one record with a `ready` field, sent on
+// `trigger` or, with `trigger` unwired, in every wave in which an input arrives. VPL could
+// combine unrelated streams (a GPS and a laser) only through variables, each stream setting
+// one and reading the other; Join cannot, since its messages must meet in one wave (W043).
+struct LatestConfig {
+  Type type;                 // {input1: T1, ..., ready: bool}
+  std::vector<Value> zeros;  // per input: its field until the input's first message
+};
+
+struct LatestState {
+  std::vector<Value> latest;        // per input
+  std::vector<unsigned char> seen;  // per input
+  size_t unseen = 0;
+};
+
+// Why an input may not take this name (the record's own field, the block's other ports), or
+// nullptr.
+const char* latest_name_taken_by(const std::string& name) {
+  if (name == "ready") return "the record's own field, true once every input has been seen";
+  if (name == "trigger") return "the block's input that sends the record";
+  if (name == "error") return "the block's fault output";
+  return nullptr;
+}
+
+struct Latest {
+  static constexpr In<Value> trigger{0};
+  static constexpr Out<Value> out{0};
+  static constexpr Param<ValueList> inputs{0};
+  static constexpr InputArray ins{};  // one per name in `inputs`, after `trigger`
+
+  static void check_names(PortsContext& p) {
+    const auto& names = p[inputs];
+    SourceLoc at = p.param_loc(inputs);
+    if (names.empty()) {
+      p.error("E031", "parameter 'inputs' of flow.latest names no input",
+              "e.g. \"inputs\": [\"gps\", \"laser\"]", &at);
+      return;
+    }
+    for (const auto& v : names) {
+      const std::string name = v.is_string() ? v.as_string() : v.str();
+      if (!v.is_string() || !is_valid_id(name)) {
+        p.error("E031", "parameter 'inputs' of flow.latest: '" + name + "' is not an identifier",
+                "an input name is letters, digits and underscores, not starting with a digit", &at);
+      } else if (const char* taken = latest_name_taken_by(name)) {
+        p.error("E031", "parameter 'inputs' of flow.latest: '" + name + "' is " + taken,
+                "rename the input, e.g. '" + name + "_in'", &at);
+      } else {
+        p.add_input(name, Type::any(), "its latest message is the record's field `" + name + "`");
+      }
+    }
+  }
+
+  static bool setup(SetupContext& s) {
+    std::vector<std::pair<std::string, Type>> fields;
+    LatestConfig config;
+    for (int i = 0; i < s.size(ins); ++i) {
+      const std::string& name = s.port(ins, i).name;
+      const Type& t = s.input_type(ins, i);
+      fields.emplace_back(name, t);
+      config.zeros.push_back(zero_value(t));
+      if (!s.connected(ins, i)) {
+        s.error("W026", "input '" + name + "' of block '" + s.path() + "' is not wired",
+                "its field stays the zero of its type and `ready` is never true");
+      }
+    }
+    fields.emplace_back("ready", Type::boolean());
+    config.type = Type::record("", fields);
+    s.set_output_type(out, config.type);
+    s.set_config(std::move(config));
+    return true;
+  }
+
+  static void start(FireContext& c) {
+    auto& s = c.state<LatestState>();
+    const auto& zeros = c.config<LatestConfig>().zeros;
+    s.latest = zeros;
+    s.seen.assign(zeros.size(), 0);
+    s.unseen = zeros.size();
+  }
+
+  // A block fires at most once per wave, after every producer of the wave, so the messages
+  // of one wave are one change and the record carries them all. The state is the block's
+  // alone, so writing it here (not in an update) leaks no order.
+  static void fire(FireContext& c) {
+    auto& s = c.state<LatestState>();
+    for (int i = 0; i < c.size(ins); ++i) {
+      if (!c.has(ins, i)) continue;
+      const auto k = static_cast<size_t>(i);
+      s.latest[k] = c.at(ins, i);
+      if (!s.seen[k]) {
+        s.seen[k] = 1;
+        --s.unseen;
+      }
+    }
+    if (c.connected(trigger) && !c.has(trigger)) return;
+    std::vector<Value> fields;
+    fields.reserve(s.latest.size() + 1);
+    fields.insert(fields.end(), s.latest.begin(), s.latest.end());
+    fields.emplace_back(s.unseen == 0);
+    c.emit(out, Value::record(c.config<LatestConfig>().type, std::move(fields)));
+  }
+
+  static BlockInfo info() {
+    return BlockInfo("flow.latest",
+                     "Keeps the latest message of each input and sends them as one record: on "
+                     "`trigger`, or whenever an input arrives when `trigger` is unwired. For "
+                     "unrelated streams (a GPS and a laser), which VPL combined through variables "
+                     "(each stream sets one, the other reads it) and flow.join cannot (W043)")
+        .optional_input(trigger, "trigger", Type::any(),
+                        "any message sends the record, with the messages of its own wave; "
+                        "unwired: every wave in which an input arrives sends it, once")
+        .param(inputs, "inputs", Type::list(Type::string()), Value::list({Value("a"), Value("b")}),
+               "",
+               "names of the inputs, which become the record's fields (not `ready`, `trigger` "
+               "or `error`)")
+        .output(out, "out", Type::any(),
+                "{input1: latest, ..., ready: bool}. Before its input's first message a field "
+                "holds the zero of its type (0, 0.0, false, \"\", [], a record of zeros; nothing "
+                "for `any`); `ready` is true once every input has been seen")
+        .fires_on_any()
+        .state<LatestState>()
+        .config<LatestConfig>()
+        .on_ports(check_names)
+        .on_setup(setup)
+        .on_start(start)
+        .on_fire(fire);
+  }
+};
+
+// ---------------------------------------------------------------------------------------
 // Variable: get and set a variable of the diagram. A set takes effect at the end of the
 // wave; a get reads the value as of its start (two-phase state).
 struct VariableConfig {
@@ -589,6 +719,7 @@ void register_flow_blocks(BlockRegistry& r) {
   r.add(Switch::info());
   r.add(Join::info());
   r.add(Merge::info());
+  r.add(Latest::info());
   r.add(Variable::info());
   r.add(NoOp::info());
   r.add(Comment::info());

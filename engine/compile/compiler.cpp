@@ -1326,7 +1326,7 @@ void Compiler::analyse_waves(Schedule& s, const std::vector<int>& order) {
                    "block '" + meta.path + "' (" + cb.info->type +
                        ") is fed from independent sources: it will never complete",
                    "it fires only when all inputs arrive in one wave; combine independent "
-                   "streams through flow.variable and read them with flow.calculate",
+                   "streams with flow.latest, which keeps the latest message of each input",
                    meta.path);
       }
     }

@@ -49,12 +49,14 @@ const std::vector<DiagnosticCode>& diagnostic_codes() {
       {"E025", Severity::Error, "duplicate port",
        "A block's parameters define the same port name twice."},
       {"W026", Severity::Warning, "input never connected",
-       "A block with an unconnected input can never fire under the all-inputs rule."},
+       "A block with an unconnected input can never fire under the all-inputs rule; an "
+       "unconnected input of flow.latest keeps its field at zero and `ready` false."},
       // Parameters
       {"E030", Severity::Error, "unknown parameter",
        "The block type has no parameter of that name."},
       {"E031", Severity::Error, "wrong parameter type",
-       "The parameter's value does not have the declared type."},
+       "The parameter's value does not have the declared type, or is one its block cannot take "
+       "(a flow.switch without cases, a flow.latest input named like its own ports or field)."},
       {"E032", Severity::Error, "parameter out of range",
        "A numeric parameter is outside the range its block declares."},
       {"E033", Severity::Error, "missing required parameter",
@@ -78,8 +80,10 @@ const std::vector<DiagnosticCode>& diagnostic_codes() {
        "A cycle of wires within one wave. Break it with a state-holding block (flow.variable, "
        "flow.delay) or a flow.wait."},
       {"W043", Severity::Warning, "Join fed from independent sources",
-       "A Join completes only with messages of one wave; inputs reached from different sources "
-       "will never meet. Combine independent streams through variables."},
+       "A Join (or any block that needs all its inputs) completes only with messages of one "
+       "wave; inputs reached from different sources will never meet. Combine independent "
+       "streams with flow.latest, which keeps the latest message of each input and sends them "
+       "all whenever one arrives (or on its trigger)."},
       {"W044", Severity::Warning, "block never fires",
        "No source reaches this block, so it can never fire."},
       // Expressions
