@@ -35,8 +35,7 @@ TEST(FormatVersion, AnythingElseIsUnsupported) {
 
 TEST(FormatVersion, TheLoaderReportsItAsE003AtTheFormat) {
   Diagnostics diags;
-  load_diagram_text(R"({"format": "formica-diagram/3", "blocks": []})", "new.diagram.json",
-                    diags);
+  load_diagram_text(R"({"format": "formica-diagram/3", "blocks": []})", "new.diagram.json", diags);
   ASSERT_EQ(diags.items().size(), 1u) << format_diagnostics(diags);
   EXPECT_EQ(diags.items()[0].code, "E003");
   EXPECT_EQ(diags.items()[0].loc.pointer, "/format");
