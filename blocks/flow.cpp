@@ -114,6 +114,7 @@ struct If {
                "`case1`..`caseN`, `else`), tested in order")
         .expression()
         .config<IfConfig>()
+        .ports_from({"condition"})
         .on_ports([](PortsContext& p) {
           const Value& v = p[condition];
           bool ok = v.is_string() || (v.is_list() && !v.as_list().empty());
@@ -210,6 +211,7 @@ struct Switch {
         .param(cases, "cases", Type::list(Type::any()), Value(), "",
                "values to compare with; outputs are named after the cases when they are all "
                "identifiers (\"Forward\" -> output Forward), else case1..caseN")
+        .ports_from({"cases"})
         .on_ports([](PortsContext& p) {
           const auto& cases = p[Switch::cases];
           if (cases.empty()) {
@@ -274,6 +276,7 @@ struct Join {
                "", "names of the inputs, which become the record's fields")
         .output(out, "out", Type::any(), "{input1: value, input2: value, ...}")
         .config<JoinConfig>()
+        .ports_from({"inputs"})
         .on_ports([](PortsContext& p) {
           for (const auto& name : p[inputs]) {
             if (!is_valid_id(name.as_string()) || name.as_string() == "error") {
@@ -319,6 +322,7 @@ struct Merge {
         .range(2, 64)
         .output(out, "out", Type::any(), "the message")
         .fires_on_any()
+        .ports_from({"inputs"})
         .on_ports([](PortsContext& p) {
           int64_t n = p[inputs];
           for (int64_t i = 1; i <= n && i <= 64; ++i) {

@@ -312,6 +312,7 @@ struct Operator {
                "axis names; each becomes a number output in [-1, 1]")
         .param(buttons, "buttons", Type::list(Type::string()), Value::list({}), "",
                "button names; each becomes a bool output")
+        .ports_from({"axes", "buttons"})
         .on_ports([](PortsContext& p) {
           for (const auto& a : p[axes]) {
             p.add_output(a.as_string(), Type::number(), "axis " + a.as_string() + ", in [-1, 1]");

@@ -70,6 +70,12 @@ void BlockRegistry::add(BlockInfo info) {
                 "faults raised by this block (invalid maths, refused commands)");
     info.outputs.back().is_fault = true;
   }
+  for (const auto& name : info.ports_params) {
+    if (!info.ports || info.param_index(name) < 0) {
+      throw std::logic_error("block " + info.type + " makes its ports from '" + name +
+                             "', which is no parameter of it (or it has no on_ports)");
+    }
+  }
   if (info.family.empty()) info.family = info.type.substr(0, info.type.find('.'));
   auto at = std::lower_bound(blocks_.begin(), blocks_.end(), info.type,
                              [](const BlockInfo& b, const std::string& t) { return b.type < t; });

@@ -254,6 +254,12 @@ class BlockInfo {
     ports = f;
     return *this;
   }
+  /// The parameters the ports of on_ports are made from (Join's `inputs`), for catalogs and
+  /// editors (`formica blocks --json`); each must be a parameter of the block.
+  BlockInfo& ports_from(std::vector<std::string> names) {
+    ports_params = std::move(names);
+    return *this;
+  }
   BlockInfo& role(BlockRole r) {
     block_role = r;
     return *this;
@@ -283,6 +289,7 @@ class BlockInfo {
   EventFn event = nullptr;
   SetupFn setup = nullptr;
   PortsFn ports = nullptr;
+  std::vector<std::string> ports_params;  // what `ports` reads (ports_from)
   NumberKernel kernel = nullptr;
   ExplainFn explain = nullptr;
   bool is_layout_only = false;

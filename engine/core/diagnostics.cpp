@@ -51,6 +51,10 @@ bool Diagnostics::contains(std::string_view code) const {
                      [&](const Diagnostic& d) { return d.code == code; });
 }
 
+std::string_view severity_name(Severity s) {
+  return s == Severity::Error ? "error" : s == Severity::Warning ? "warning" : "note";
+}
+
 std::string format_diagnostic(const Diagnostic& d) {
   std::string s;
   if (!d.loc.file.empty()) {
@@ -58,9 +62,7 @@ std::string format_diagnostic(const Diagnostic& d) {
     if (d.loc.line > 0) s += ":" + std::to_string(d.loc.line) + ":" + std::to_string(d.loc.column);
     s += ": ";
   }
-  s += d.severity == Severity::Error     ? "error"
-       : d.severity == Severity::Warning ? "warning"
-                                         : "note";
+  s += severity_name(d.severity);
   s += "[" + d.code + "]: " + d.message + "\n";
   if (!d.block.empty()) s += "  block: " + d.block + "\n";
   if (!d.loc.pointer.empty()) s += "  at: " + d.loc.pointer + "\n";

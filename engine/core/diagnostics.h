@@ -99,6 +99,9 @@ class Diagnostics {
   bool truncated_ = false;
 };
 
+/// "error", "warning" or "note", as diagnostics print it.
+std::string_view severity_name(Severity s);
+
 /// "file:3:9: error[E012]: message\n  hint: ...\n"
 std::string format_diagnostic(const Diagnostic& d);
 std::string format_diagnostics(const Diagnostics& ds);

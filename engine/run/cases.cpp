@@ -48,13 +48,18 @@ bool values_match(const Value& got, const Value& want, double tolerance) {
   return got == want;
 }
 
-}  // namespace
+// A case file read and its diagram compiled; no schedule when there were errors.
+struct CaseFile {
+  std::optional<JsonDocument> doc;
+  std::shared_ptr<const Schedule> schedule;
+};
 
-std::vector<CaseResult> run_case_file(const std::string& path, const BlockRegistry& registry,
-                                      Diagnostics& diags) {
-  std::vector<CaseResult> results;
-  auto doc = read_json_file(path, diags);
-  if (!doc) return results;
+CaseFile load_case_file(const std::string& path, const BlockRegistry& registry,
+                        Diagnostics& diags) {
+  CaseFile loaded;
+  loaded.doc = read_json_file(path, diags);
+  if (!loaded.doc) return loaded;
+  const JsonDocument* doc = &*loaded.doc;
   const json& root = doc->root;
   if (!root.is_object() || root.value("format", "") != "formica-cases/1") {
     if (root.is_object() && root.contains("format") && root["format"].is_string()) {
@@ -64,7 +69,7 @@ std::vector<CaseResult> run_case_file(const std::string& path, const BlockRegist
       diags.add("E003", doc->loc(""), "not a case file",
                 "start it with \"format\": \"formica-cases/1\"");
     }
-    return results;
+    return loaded;
   }
   std::optional<DiagramSpec> spec;
   if (root.contains("diagram") && root["diagram"].is_string()) {
@@ -75,7 +80,7 @@ std::vector<CaseResult> run_case_file(const std::string& path, const BlockRegist
   } else {
     diags.add("E008", doc->loc(""), "a case file needs a \"diagram\": an object or a file name");
   }
-  if (!spec || diags.has_errors()) return results;
+  if (!spec || diags.has_errors()) return loaded;
   CompileOptions options;
   if (root.contains("params") && root["params"].is_object()) {
     for (const auto& [name, v] : root["params"].items()) {
@@ -83,8 +88,23 @@ std::vector<CaseResult> run_case_file(const std::string& path, const BlockRegist
     }
     options.params_loc = doc->loc("/params");
   }
-  auto schedule = compile(*spec, registry, diags, options);
-  if (!schedule) return results;
+  loaded.schedule = compile(*spec, registry, diags, options);
+  return loaded;
+}
+
+}  // namespace
+
+bool check_case_file(const std::string& path, const BlockRegistry& registry, Diagnostics& diags) {
+  return load_case_file(path, registry, diags).schedule != nullptr;
+}
+
+std::vector<CaseResult> run_case_file(const std::string& path, const BlockRegistry& registry,
+                                      Diagnostics& diags) {
+  std::vector<CaseResult> results;
+  CaseFile loaded = load_case_file(path, registry, diags);
+  if (!loaded.schedule) return results;
+  const std::shared_ptr<const Schedule>& schedule = loaded.schedule;
+  const json& root = loaded.doc->root;
 
   const json& cases = root.value("cases", json::array());
   for (size_t ci = 0; ci < cases.size(); ++ci) {

@@ -34,6 +34,10 @@ struct CaseResult {
   std::vector<std::string> failures;  // one line per mismatch, with the step and time
 };
 
+/// Loads a case file and compiles its diagram without running a case (`formica check`).
+/// Problems are added to `diags`; returns whether the cases could run.
+bool check_case_file(const std::string& path, const BlockRegistry& registry, Diagnostics& diags);
+
 /// Runs every case of a case file. Load or compile problems are added to `diags`.
 std::vector<CaseResult> run_case_file(const std::string& path, const BlockRegistry& registry,
                                       Diagnostics& diags);
