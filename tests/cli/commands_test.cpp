@@ -1,5 +1,5 @@
-// The formica command: check reports every diagnostic and exits 1 on errors; run prints
-// what a diagram's outputs produced; test runs case files.
+// The formica command's functions: check reports every diagnostic and exits 1 on errors;
+// run prints what a diagram's outputs produced; test runs case files.
 #include "cli/commands.h"
 
 #include <gtest/gtest.h>
@@ -17,9 +17,9 @@ std::string path(const std::string& rel) {
 
 TEST(CliCheck, GoodFilesPass) {
   std::ostringstream out;
-  EXPECT_EQ(cli::check({path("diagrams/examples/counter.diagram.json"),
-                        path("diagrams/examples/wander.diagram.json")},
-                       false, out),
+  EXPECT_EQ(cli::check({{path("diagrams/examples/counter.diagram.json"),
+                         path("diagrams/examples/wander.diagram.json")}},
+                       out),
             0)
       << out.str();
   EXPECT_NE(out.str().find("2 files checked: 0 errors"), std::string::npos) << out.str();
@@ -27,14 +27,14 @@ TEST(CliCheck, GoodFilesPass) {
 
 TEST(CliCheck, ErrorsExitOneAndPrintLikeACompiler) {
   std::ostringstream out;
-  EXPECT_EQ(cli::check({path("tests/data/sub/bad_period.diagram.json")}, false, out), 1);
+  EXPECT_EQ(cli::check({{path("tests/data/sub/bad_period.diagram.json")}}, out), 1);
   EXPECT_NE(out.str().find("error[E032]"), std::string::npos) << out.str();
   EXPECT_NE(out.str().find("ticker.diagram.json:"), std::string::npos) << out.str();
 }
 
 TEST(CliCheck, MissingFileIsAnError) {
   std::ostringstream out;
-  EXPECT_EQ(cli::check({path("no/such/file.diagram.json")}, false, out), 1);
+  EXPECT_EQ(cli::check({{path("no/such/file.diagram.json")}}, out), 1);
   EXPECT_NE(out.str().find("E007"), std::string::npos) << out.str();
 }
 
@@ -63,17 +63,17 @@ TEST(CliRun, ParamsAndInputsFromTheCommandLine) {
   options.inputs = {"y=1"};
   std::ostringstream out2;
   std::ostringstream err2;
-  EXPECT_EQ(cli::run_diagram(options, out2, err2), 1);
+  EXPECT_EQ(cli::run_diagram(options, out2, err2), cli::kExitUsage);
   EXPECT_NE(err2.str().find("no input 'y'"), std::string::npos) << err2.str();
 
-  // What the runtime refuses (a time in the past, a value of the wrong type) is an error
-  // message and exit code 1, not an exception.
+  // What the runtime refuses (a time in the past, a value of the wrong type) is a usage
+  // error, not an exception.
   for (const char* bad : {"x=2@-1", "x=\"two\""}) {
     options.inputs = {bad};
     std::ostringstream o;
     std::ostringstream e;
-    EXPECT_EQ(cli::run_diagram(options, o, e), 1) << bad;
-    EXPECT_NE(e.str().find("error: --input " + std::string(bad) + ": Runtime::post_input"),
+    EXPECT_EQ(cli::run_diagram(options, o, e), cli::kExitUsage) << bad;
+    EXPECT_NE(e.str().find("formica: --input " + std::string(bad) + ": Runtime::post_input"),
               std::string::npos)
         << e.str();
   }
@@ -81,7 +81,7 @@ TEST(CliRun, ParamsAndInputsFromTheCommandLine) {
   cli::RunOptions counter;
   counter.file = path("diagrams/examples/counter.diagram.json");
   counter.duration = 1.0;
-  counter.params = {{"period", "0.25"}};
+  counter.params = {"period=0.25"};
   std::ostringstream out3;
   std::ostringstream err3;
   EXPECT_EQ(cli::run_diagram(counter, out3, err3), 0) << err3.str();

@@ -1,0 +1,288 @@
+// The command line: one function per subcommand registers its options and returns what it
+// does, and run_command_line turns every way of getting the line wrong into exit code 2
+// with one line that says what was wrong (CLI11's own exit codes never leave it).
+#include <CLI/CLI.hpp>
+#include <charconv>
+#include <functional>
+#include <memory>
+#include <ostream>
+
+#include "cli/commands.h"
+
+namespace formica::cli {
+
+namespace {
+
+struct Io {
+  std::ostream& out;
+  std::ostream& err;
+};
+
+/// One subcommand: its CLI11 definition, and what it does once its line is parsed.
+struct Command {
+  CLI::App* app = nullptr;
+  std::function<int()> action;
+};
+
+// Option values are checked by these rather than CLI11's Range, whose messages print the
+// bounds with six decimals.
+CLI::Validator seconds() {
+  return CLI::Validator(
+      [](std::string& text) -> std::string {
+        double v = 0;
+        auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), v);
+        if (ec != std::errc() || end != text.data() + text.size()) {
+          return "'" + text + "' is not a number of seconds";
+        }
+        if (!(v >= 0) || v > 1e9) return "'" + text + "' is not between 0 and 1e9 seconds";
+        return {};
+      },
+      "", "seconds");
+}
+
+CLI::Validator seed_number() {
+  return CLI::Validator(
+      [](std::string& text) -> std::string {
+        uint64_t v = 0;
+        auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), v);
+        if (ec != std::errc() || end != text.data() + text.size()) {
+          return "'" + text + "' is not a seed (a whole number, 0 or more)";
+        }
+        return {};
+      },
+      "", "seed");
+}
+
+std::string examples(std::initializer_list<const char*> lines) {
+  std::string s = "\nExamples:\n";
+  for (const char* line : lines) s += std::string("  ") + line + "\n";
+  return s;
+}
+
+Command check_command(CLI::App& formica, Io io) {
+  auto o = std::make_shared<CheckOptions>();
+  CLI::App* c = formica.add_subcommand(
+      "check", "Check diagram, scenario and case files (by their format); print every diagnostic");
+  c->add_option("FILE", o->files, "files to check")->required()->type_name("");
+  c->add_flag("--werror", o->werror, "fail on warnings too");
+  c->add_flag("--json", o->json,
+              "one JSON object a diagnostic, a line each: code, severity, file, line, column, "
+              "pointer, block, message, hint");
+  c->footer(examples({
+      "formica check diagrams/leader.diagram.json diagrams/follower.diagram.json",
+      "formica check diagrams/scenarios/paper.scenario.json   # and every robot's diagram",
+      "formica check --json --werror tests/data/rules/join.cases.json",
+  }));
+  return {c, [o, io] { return check(*o, io.out); }};
+}
+
+Command run_command(CLI::App& formica, Io io) {
+  auto o = std::make_shared<RunOptions>();
+  auto seed = std::make_shared<uint64_t>(0);
+  auto duration = std::make_shared<double>(0);
+  CLI::App* c = formica.add_subcommand(
+      "run", "Run a diagram and print its outputs, or a scenario headless and print its summary");
+  c->add_option("FILE", o->file, "a diagram or a scenario file")->required()->type_name("");
+  CLI::Option* d = c->add_option("--duration,-d", *duration,
+                                 "simulated seconds to run (a diagram: 10, a scenario: its own)");
+  d->check(seconds())->type_name("SECONDS");
+  c->add_option("--param,-p", o->params,
+                "override a parameter: name=value (a diagram), robot.name=value (a scenario's "
+                "robot); repeatable")
+      ->type_name("NAME=VALUE");
+  c->add_option("--input,-i", o->inputs,
+                "diagrams: send a message to an input, name=value[@seconds]; repeatable")
+      ->type_name("NAME=VALUE[@S]");
+  c->add_option("--trace", o->trace_path,
+                "write a record per firing output to this file (wave, time, instance, "
+                "block.port, value)")
+      ->type_name("FILE");
+  c->add_option("--trace-robot", o->trace_robots,
+                "scenarios: trace only this robot's waves (repeatable; default every robot)")
+      ->type_name("ROBOT");
+  c->add_option("--out,-o", o->out_dir,
+                "scenarios: write trajectory.csv, events.jsonl, summary.json, trajectory.svg here")
+      ->type_name("DIR");
+  CLI::Option* seeded = c->add_option("--seed", *seed, "scenarios: instead of the file's seed")
+                            ->check(seed_number())
+                            ->type_name("SEED");
+  c->add_flag("--quiet,-q", o->quiet, "print only the last line (diagrams) or nothing (scenarios)");
+  c->footer(examples({
+      "formica run diagrams/examples/counter.diagram.json --duration 3 --param period=0.25",
+      "formica run diagrams/scenarios/paper.scenario.json --out out/paper",
+      "formica run diagrams/scenarios/wander.scenario.json --param r1.cruise=0.3 "
+      "--trace r1.tsv --trace-robot r1",
+  }));
+  return {c, [o, seed, seeded, duration, d, io] {
+            if (seeded->count() > 0) o->seed = *seed;
+            if (d->count() > 0) o->duration = *duration;
+            return run(*o, io.out, io.err);
+          }};
+}
+
+Command test_command(CLI::App& formica, Io io) {
+  auto files = std::make_shared<std::vector<std::string>>();
+  CLI::App* c =
+      formica.add_subcommand("test", "Run table-driven diagram cases (format formica-cases/1)");
+  c->add_option("FILE", *files, "case files")->required()->type_name("");
+  c->footer(examples({
+      "formica test tests/data/rules/join.cases.json",
+      "formica test tests/data/rules/*.cases.json",
+  }));
+  return {c, [files, io] { return test_cases(*files, io.out); }};
+}
+
+Command blocks_command(CLI::App& formica, Io io) {
+  auto markdown = std::make_shared<bool>(false);
+  auto json = std::make_shared<bool>(false);
+  CLI::App* c = formica.add_subcommand("blocks", "List the block catalog");
+  CLI::Option* m = c->add_flag("--markdown", *markdown, "as docs/blocks.md");
+  c->add_flag("--json", *json,
+              "everything, for programs: ports, parameters, units, ranges, docs, the expression "
+              "functions (docs/cli.md)")
+      ->excludes(m);
+  c->footer(examples({
+      "formica blocks",
+      "formica blocks --markdown > docs/blocks.md",
+      "formica blocks --json > catalog.json",
+  }));
+  return {c, [markdown, json, io] {
+            return blocks(*json       ? CatalogFormat::Json
+                          : *markdown ? CatalogFormat::Markdown
+                                      : CatalogFormat::Text,
+                          io.out);
+          }};
+}
+
+Command diagnostics_command(CLI::App& formica, Io io) {
+  auto markdown = std::make_shared<bool>(false);
+  CLI::App* c = formica.add_subcommand("diagnostics", "List every diagnostic code");
+  c->add_flag("--markdown", *markdown, "as docs/diagnostics.md, with the explanations");
+  c->footer(examples({
+      "formica diagnostics",
+      "formica diagnostics | grep E021",
+      "formica diagnostics --markdown > docs/diagnostics.md",
+  }));
+  return {c, [markdown, io] { return diagnostics(*markdown, io.out); }};
+}
+
+Command dot_command(CLI::App& formica, Io io) {
+  auto file = std::make_shared<std::string>();
+  CLI::App* c = formica.add_subcommand("dot", "Print a compiled diagram as GraphViz DOT");
+  c->add_option("FILE", *file, "a diagram file")->required()->type_name("");
+  c->footer(examples({
+      "formica dot diagrams/examples/counter.diagram.json",
+      "formica dot diagrams/leader.diagram.json | dot -Tsvg > leader.svg",
+  }));
+  return {c, [file, io] { return dot(*file, io.out, io.err); }};
+}
+
+// What CLI11 says, as the part of our one line after "formica: ".
+std::string what_went_wrong(const CLI::ParseError& e) {
+  std::string what = e.what();
+  if (what.find('\n') != std::string::npos) what = what.substr(0, what.find('\n'));
+  // "FILE is required", "--duration: 1 required FLOAT missing", "--seed: 'x' is not a seed"
+  const std::string name = what.substr(0, what.find_first_of(": "));
+  if (e.get_name() == "RequiredError") {
+    return std::string("missing ") + (name.starts_with("-") ? "option " : "argument ") + name;
+  }
+  if (e.get_name() == "ArgumentMismatch") return "missing value for " + name;
+  if (e.get_name() == "ValidationError" && what.starts_with(name + ": ")) {
+    return "bad value for " + name + ": " + what.substr(name.size() + 2);
+  }
+  if (e.get_name() == "ConversionError") return "bad value: " + what;
+  if (!what.empty()) what[0] = static_cast<char>(std::tolower(static_cast<unsigned char>(what[0])));
+  return what;
+}
+
+// The first argument CLI11 could not place: an unknown option, or an argument too many.
+std::string extra_argument(const std::string& extra, std::string_view command) {
+  std::string where = command.empty() ? "" : " for '" + std::string(command) + "'";
+  if (extra.starts_with("-")) return "unknown option '" + extra + "'" + where;
+  return "unexpected argument '" + extra + "'" + where;
+}
+
+}  // namespace
+
+std::string version_text() {
+  return std::string("formica ") + FORMICA_VERSION +
+         " (formica-diagram/1, formica-scenario/1, formica-cases/1)";
+}
+
+int usage_error(std::ostream& err, std::string_view command, std::string_view what) {
+  err << "formica: " << what << "; see 'formica" << (command.empty() ? "" : " ") << command
+      << " --help'\n";
+  return kExitUsage;
+}
+
+int run_command_line(const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {
+  Io io{out, err};
+  CLI::App app{"formica: robot behaviours as dataflow diagrams, run deterministically", "formica"};
+  app.set_version_flag("--version", version_text(), "print the version and exit");
+  app.footer(
+      "\nExit codes: 0 ok; 1 a check, test or run failed; 2 bad usage; 130 a run stopped by "
+      "Ctrl-C.\nSee 'formica COMMAND --help' for a command's options and examples.\n");
+  // Unknown arguments are ours to report, with the command they were given to.
+  app.allow_extras();
+  std::vector<Command> commands = {
+      check_command(app, io),  run_command(app, io),         test_command(app, io),
+      blocks_command(app, io), diagnostics_command(app, io), dot_command(app, io),
+  };
+  std::vector<std::string> names;
+  for (auto& c : commands) {
+    c.app->allow_extras();
+    names.push_back(c.app->get_name());
+  }
+  auto is_help = [](const std::string& a) {
+    return a == "-h" || a == "--help" || a == "--version";
+  };
+  // The command is the first word: formica's own options take no value.
+  std::string named;
+  bool asks_for_help = false;
+  for (const auto& a : args) {
+    if (is_help(a)) asks_for_help = true;
+    if (!a.starts_with("-")) {
+      named = a;
+      break;
+    }
+  }
+  if (!named.empty() && std::find(names.begin(), names.end(), named) == names.end()) {
+    return usage_error(err, "",
+                       "unknown command '" + named + "' (" + did_you_mean(named, names) + ")");
+  }
+  if (named.empty() && !asks_for_help) {
+    std::string list;
+    for (const auto& n : names) list += (list.empty() ? "" : ", ") + n;
+    if (!args.empty()) return usage_error(err, "", extra_argument(args.front(), ""));
+    return usage_error(err, "", "no command given; the commands are " + list);
+  }
+
+  std::vector<const char*> argv{"formica"};
+  for (const auto& a : args) argv.push_back(a.c_str());
+  auto first_extra = [&]() -> std::string {
+    auto extras = app.remaining(true);
+    // An unknown option says more than the argument it left without a home.
+    for (const auto& x : extras) {
+      if (x.starts_with("-")) return x;
+    }
+    return extras.empty() ? "" : extras.front();
+  };
+  try {
+    app.parse(static_cast<int>(argv.size()), argv.data());
+  } catch (const CLI::ParseError& e) {
+    if (e.get_exit_code() == 0) return app.exit(e, out, err);  // --help, --version
+    if (std::string x = first_extra(); !x.empty()) {
+      return usage_error(err, named, extra_argument(x, named));
+    }
+    return usage_error(err, named, what_went_wrong(e));
+  }
+  if (std::string x = first_extra(); !x.empty()) {
+    return usage_error(err, named, extra_argument(x, named));
+  }
+  for (const auto& c : commands) {
+    if (c.app->parsed()) return c.action();
+  }
+  return usage_error(err, "", "no command given");
+}
+
+}  // namespace formica::cli

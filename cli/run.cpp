@@ -1,0 +1,388 @@
+// `formica run`: a diagram on its own, or a scenario in the world. Every option is either
+// honoured for the kind of file or refused with a usage error; none is ignored.
+#include <algorithm>
+#include <atomic>
+#include <charconv>
+#include <csignal>
+#include <filesystem>
+#include <iomanip>
+#include <ostream>
+#include <set>
+#include <sstream>
+#include <stdexcept>
+
+#include "blocks/library.h"
+#include "cli/commands.h"
+#include "engine/compile/compiler.h"
+#include "engine/json/json_source.h"
+#include "engine/load/loader.h"
+#include "engine/run/runtime.h"
+#include "engine/run/trace.h"
+#include "sim/run_files.h"
+#include "sim/runner.h"
+#include "sim/scenario.h"
+
+namespace formica::cli {
+
+namespace {
+
+constexpr std::string_view kRun = "run";
+constexpr double kDiagramSeconds = 10.0;
+
+std::string fixed(double v, int digits) {
+  std::ostringstream s;
+  s << std::fixed << std::setprecision(digits) << v;
+  return s.str();
+}
+
+// A value written on the command line: JSON, or else a bare word as a string, so that
+// `--param name=leader` needs no shell quoting. JSON null is no value.
+std::optional<Value> parse_literal(const std::string& text) {
+  Diagnostics ignored;
+  auto doc = parse_json(text, "", ignored);
+  if (!doc) return Value(text);
+  return value_from_json(doc->root);
+}
+
+// One --param as typed: "name=value", or for a scenario "robot.name=value".
+struct ParamArg {
+  std::string robot;  // scenarios only
+  std::string name;
+  Value value;
+};
+
+// Splits "name=value" or "robot.name=value"; an empty string, or a usage error in `why`.
+std::optional<ParamArg> parse_param(const std::string& text, bool for_scenario, std::string& why) {
+  size_t eq = text.find('=');
+  std::string left = text.substr(0, eq);
+  const char* form = for_scenario ? "robot.name=value" : "name=value";
+  if (eq == std::string::npos || left.empty()) {
+    why = "--param expects " + std::string(form) + ", got '" + text + "'";
+    return std::nullopt;
+  }
+  ParamArg p;
+  p.name = left;
+  if (for_scenario) {
+    size_t dot = left.find('.');
+    if (dot == std::string::npos || dot == 0 || dot + 1 == left.size()) {
+      why = "--param " + text + ": a scenario's parameters belong to its robots: write " + form;
+      return std::nullopt;
+    }
+    p.robot = left.substr(0, dot);
+    p.name = left.substr(dot + 1);
+  }
+  auto v = parse_literal(text.substr(eq + 1));
+  if (!v) {
+    why = "--param " + text + ": '" + text.substr(eq + 1) + "' is not a value";
+    return std::nullopt;
+  }
+  p.value = *v;
+  return p;
+}
+
+// Whether `diagram` declares the parameter with a type the value fits; else why not.
+bool check_param(const DiagramSpec& diagram, const ParamArg& p, const std::string& text,
+                 std::string& why) {
+  const DeclSpec* decl = diagram.find_param(p.name);
+  if (!decl) {
+    std::vector<std::string> declared;
+    for (const auto& d : diagram.params) declared.push_back(d.name);
+    why = "--param " + text + ": diagram '" + diagram.name + "' has no parameter '" + p.name +
+          "' (" +
+          (declared.empty() ? std::string("it declares none")
+                            : did_you_mean(p.name, declared, "one of its parameters")) +
+          ")";
+    return false;
+  }
+  if (!assignable(p.value.type(), decl->type)) {
+    why = "--param " + text + ": parameter '" + p.name + "' is " + decl->type.short_str() +
+          ", not " + p.value.type().short_str();
+    return false;
+  }
+  return true;
+}
+
+// One --input: name=VALUE or name=VALUE@seconds.
+struct InputArg {
+  std::string name;
+  Value value;
+  double at = 0;
+};
+
+std::optional<InputArg> parse_input(const std::string& spec, std::string& why) {
+  size_t eq = spec.find('=');
+  if (eq == std::string::npos || eq == 0) {
+    why = "--input expects name=value[@seconds], got '" + spec + "'";
+    return std::nullopt;
+  }
+  InputArg in;
+  in.name = spec.substr(0, eq);
+  std::string text = spec.substr(eq + 1);
+  size_t at = text.rfind('@');
+  if (at != std::string::npos) {
+    std::string seconds = text.substr(at + 1);
+    auto [end, ec] = std::from_chars(seconds.data(), seconds.data() + seconds.size(), in.at);
+    if (ec != std::errc() || end != seconds.data() + seconds.size() || seconds.empty()) {
+      why = "--input " + spec + ": '" + seconds + "' is not a time in seconds";
+      return std::nullopt;
+    }
+    text = text.substr(0, at);
+  }
+  auto v = parse_literal(text);
+  if (!v) {
+    why = "--input " + spec + ": '" + text + "' is not a value";
+    return std::nullopt;
+  }
+  in.value = *v;
+  return in;
+}
+
+// The refusals shared by both kinds of file: an option given for the other kind.
+int refuse(std::ostream& err, std::string_view option, std::string_view reason) {
+  return usage_error(err, kRun, std::string(option) + " " + std::string(reason));
+}
+
+}  // namespace
+
+int run(const RunOptions& options, std::ostream& out, std::ostream& err) {
+  return file_kind(options.file) == FileKind::Scenario ? run_scenario(options, out, err)
+                                                       : run_diagram(options, out, err);
+}
+
+int run_diagram(const RunOptions& options, std::ostream& out, std::ostream& err) {
+  const char* reason = "is for scenarios; this is a diagram";
+  if (!options.out_dir.empty()) return refuse(err, "--out", reason);
+  if (options.seed) return refuse(err, "--seed", reason);
+  if (!options.trace_robots.empty()) return refuse(err, "--trace-robot", reason);
+
+  Diagnostics diags;
+  auto spec = load_diagram_file(options.file, diags);
+  CompileOptions compile_options;
+  compile_options.params_loc = SourceLoc{"--param", 0, 0, ""};
+  for (const auto& text : options.params) {
+    std::string why;
+    auto p = parse_param(text, false, why);
+    if (!p || (spec && !check_param(*spec, *p, text, why))) return usage_error(err, kRun, why);
+    compile_options.params[p->name] = p->value;
+  }
+  std::vector<InputArg> inputs;
+  for (const auto& text : options.inputs) {
+    std::string why;
+    auto in = parse_input(text, why);
+    if (!in) return usage_error(err, kRun, why);
+    inputs.push_back(*in);
+  }
+  std::shared_ptr<const Schedule> schedule;
+  if (spec) schedule = compile(*spec, standard_library(), diags, compile_options);
+  err << format_diagnostics(diags);
+  if (!schedule || diags.has_errors()) return kExitFailed;
+  for (const auto& in : inputs) {
+    if (schedule->find_input(in.name) < 0) {
+      std::vector<std::string> names;
+      for (const auto& [n, b] : schedule->inputs) names.push_back(n);
+      return usage_error(err, kRun,
+                         "--input: the diagram has no input '" + in.name + "' (" +
+                             (names.empty() ? std::string("it declares none")
+                                            : did_you_mean(in.name, names, "one of")) +
+                             ")");
+    }
+  }
+
+  std::unique_ptr<TextTrace> trace;  // outlives the runtime, which points to it
+  Runtime runtime;
+  InstanceId id = runtime.add(schedule, schedule->name.empty() ? "main" : schedule->name);
+  if (!options.trace_path.empty()) {
+    trace = std::make_unique<TextTrace>(options.trace_path);
+    if (!trace->ok()) {
+      err << "formica: cannot write the trace file " << options.trace_path << "\n";
+      return kExitFailed;
+    }
+    runtime.set_trace(trace.get());
+  }
+  size_t messages = 0;
+  runtime.on_output([&](InstanceId, const std::string& output, Instant at, const Value& v) {
+    ++messages;
+    if (!options.quiet)
+      out << "t=" << fixed(to_seconds(at.t), 3) << "  " << output << " = " << v.str() << "\n";
+  });
+  size_t faults = 0;
+  runtime.on_fault([&](InstanceId, const FaultRecord& f) {
+    ++faults;
+    if (!options.quiet) {
+      out << "t=" << fixed(to_seconds(f.at.t), 3) << "  fault[" << f.code << "] in " << f.block
+          << ": " << f.message << "\n";
+    }
+  });
+  runtime.start();
+  for (size_t i = 0; i < inputs.size(); ++i) {
+    try {
+      runtime.post_input(id, inputs[i].name, from_seconds(inputs[i].at), inputs[i].value);
+    } catch (const std::invalid_argument& e) {
+      // The runtime's own check (a time in the past, a value of the wrong type).
+      return usage_error(err, kRun, "--input " + options.inputs[i] + ": " + e.what());
+    }
+  }
+  const double duration = options.duration.value_or(kDiagramSeconds);
+  runtime.run_until(from_seconds(duration));
+  out << "ran " << fixed(duration, 3) << " s: " << runtime.waves() << " waves, " << messages
+      << " output messages, " << faults << " unhandled faults\n";
+  return kExitOk;
+}
+
+namespace {
+
+// Ctrl-C stops a scenario run between two physics steps; the run is then finished as it
+// stands, so its files hold everything up to there and a summary of it.
+std::atomic<sim::ScenarioRunner*> g_interrupted_run{nullptr};
+
+extern "C" void stop_the_run(int) {
+  if (sim::ScenarioRunner* runner = g_interrupted_run.load()) runner->request_stop();
+}
+
+// The trace of the robots asked for: the runtime's instances are named after the robots.
+class RobotTrace final : public TraceSink {
+ public:
+  RobotTrace(TraceSink& to, std::set<std::string> robots) : to_(to), robots_(std::move(robots)) {}
+  void record(const TraceRecord& r) override {
+    if (robots_.empty() || robots_.count(r.instance)) to_.record(r);
+  }
+
+ private:
+  TraceSink& to_;
+  std::set<std::string> robots_;
+};
+
+template <class Spec>  // ScenarioSpec, const or not
+auto* find_robot(Spec& spec, const std::string& name) {
+  decltype(&spec.robots.front()) found = nullptr;
+  for (auto& r : spec.robots) {
+    if (!found && r.def.name == name) found = &r;
+  }
+  return found;
+}
+
+// "robot 'r9' is not in the scenario (did you mean 'r1'?)", or empty when it is and has a
+// diagram to override or trace.
+std::string robot_problem(const sim::ScenarioSpec& spec, const std::string& name) {
+  const sim::RobotSpec* robot = find_robot(spec, name);
+  if (!robot) {
+    std::vector<std::string> names;
+    for (const auto& r : spec.robots) names.push_back(r.def.name);
+    return "scenario '" + spec.name + "' has no robot '" + name + "' (" +
+           did_you_mean(name, names, "one of") + ")";
+  }
+  if (robot->diagram.empty()) return "robot '" + name + "' has no diagram";
+  return {};
+}
+
+// Applies the --param overrides to the robots; a usage error in `why` otherwise.
+bool apply_params(sim::ScenarioSpec& spec, const std::vector<std::string>& params,
+                  std::string& why) {
+  std::map<std::string, std::optional<DiagramSpec>> diagrams;  // by file, loaded once
+  for (const auto& text : params) {
+    auto p = parse_param(text, true, why);
+    if (!p) return false;
+    if (std::string problem = robot_problem(spec, p->robot); !problem.empty()) {
+      why = "--param " + text + ": " + problem;
+      return false;
+    }
+    sim::RobotSpec& robot = *find_robot(spec, p->robot);
+    auto& diagram = diagrams[robot.diagram];
+    if (!diagram) {
+      Diagnostics ignored;  // the runner reports a diagram that does not load
+      diagram = load_diagram_file(robot.diagram, ignored);
+    }
+    if (diagram && !check_param(*diagram, *p, text, why)) return false;
+    robot.params[p->name] = p->value;
+    if (robot.params_loc.file.empty()) robot.params_loc = SourceLoc{"--param", 0, 0, ""};
+  }
+  return true;
+}
+
+}  // namespace
+
+int run_scenario(const RunOptions& options, std::ostream& out, std::ostream& err) {
+  if (!options.inputs.empty()) {
+    return refuse(err, "--input",
+                  "is for diagrams: a scenario's robots hear the world and the operator's "
+                  "timeline; write the message into the scenario's operator timeline instead");
+  }
+  if (!options.trace_robots.empty() && options.trace_path.empty()) {
+    return refuse(err, "--trace-robot", "needs --trace FILE");
+  }
+  Diagnostics diags;
+  auto spec = sim::load_scenario_file(options.file, diags);
+  if (!spec || diags.has_errors()) {
+    err << format_diagnostics(diags);
+    return kExitFailed;
+  }
+  if (std::string why; !apply_params(*spec, options.params, why)) {
+    return usage_error(err, kRun, why);
+  }
+  for (const auto& name : options.trace_robots) {
+    if (std::string problem = robot_problem(*spec, name); !problem.empty()) {
+      return usage_error(err, kRun, "--trace-robot " + name + ": " + problem);
+    }
+  }
+  if (options.duration) spec->duration = from_seconds(*options.duration);
+  if (options.seed) spec->world.seed = *options.seed;
+  // The trace outlives the runner, whose runtime points to it.
+  std::unique_ptr<TextTrace> trace_file;
+  std::optional<RobotTrace> trace;
+  sim::ScenarioRunner runner(*spec, standard_library(), diags);
+  err << format_diagnostics(diags);
+  if (!runner.ok()) return kExitFailed;
+  if (!options.trace_path.empty()) {
+    trace_file = std::make_unique<TextTrace>(options.trace_path);
+    if (!trace_file->ok()) {
+      err << "formica: cannot write the trace file " << options.trace_path << "\n";
+      return kExitFailed;
+    }
+    trace.emplace(*trace_file,
+                  std::set<std::string>(options.trace_robots.begin(), options.trace_robots.end()));
+    runner.runtime().set_trace(&*trace);
+  }
+  // The files are written as the run goes; the picture is drawn from what a sink keeps of
+  // the rows (sim/run_files.h).
+  std::optional<sim::RunFileSink> files;
+  std::optional<sim::TrajectorySvgSink> picture;
+  if (!options.out_dir.empty()) {
+    files.emplace(options.out_dir);
+    picture.emplace((std::filesystem::path(options.out_dir) / "trajectory.svg").string());
+    runner.add_sink(*files);
+    runner.add_sink(*picture);
+  }
+  auto problem = [&] {
+    if (files && !files->error().empty()) return files->error();
+    if (picture && !picture->error().empty()) return picture->error();
+    return std::string();
+  };
+  runner.start();
+  if (!problem().empty()) {
+    err << "formica: " << problem() << "\n";
+    return kExitFailed;
+  }
+  g_interrupted_run.store(&runner);
+  auto previous = std::signal(SIGINT, stop_the_run);
+  runner.run();
+  std::signal(SIGINT, previous);
+  g_interrupted_run.store(nullptr);
+  runner.finish();
+  if (!problem().empty()) {
+    err << "formica: " << problem() << "\n";
+    return kExitFailed;
+  }
+  auto summary = runner.summary();
+  if (!options.quiet) out << summary.dump(2) << "\n";
+  if (!options.out_dir.empty() && !options.quiet) {
+    out << "wrote " << options.out_dir
+        << "/{trajectory.csv, events.jsonl, summary.json, trajectory.svg}\n";
+  }
+  if (runner.stop_requested()) {
+    err << "stopped at t = " << fixed(to_seconds(runner.world().now()), 3) << " s\n";
+    return kExitInterrupted;
+  }
+  return kExitOk;
+}
+
+}  // namespace formica::cli
