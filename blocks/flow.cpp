@@ -486,6 +486,7 @@ struct Latest {
         .state<LatestState>()
         .config<LatestConfig>()
         .on_ports(check_names)
+        .ports_from({"inputs"})
         .on_setup(setup)
         .on_start(start)
         .on_fire(fire);
