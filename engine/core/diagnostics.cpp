@@ -122,9 +122,13 @@ std::string did_you_mean(std::string_view name, const std::vector<std::string>& 
   std::string best = closest_name(name, candidates);
   if (!best.empty()) return "did you mean '" + best + "'?";
   if (candidates.empty()) return {};
-  std::string s = "expected " + std::string(what) + ": ";
-  for (size_t i = 0; i < candidates.size() && i < 20; ++i) s += (i ? ", " : "") + candidates[i];
-  if (candidates.size() > 20) s += ", ...";
+  return "expected " + std::string(what) + ": " + name_list(candidates);
+}
+
+std::string name_list(const std::vector<std::string>& names, size_t limit) {
+  std::string s;
+  for (size_t i = 0; i < names.size() && i < limit; ++i) s += (i ? ", " : "") + names[i];
+  if (names.size() > limit) s += ", ...";
   return s;
 }
 

@@ -108,6 +108,8 @@ std::string format_diagnostics(const Diagnostics& ds);
 
 /// The closest candidate by edit distance, if it is close enough to be a likely typo.
 std::string closest_name(std::string_view name, const std::vector<std::string>& candidates);
+/// "a, b, c": the first `limit` names, then ", ..." when there are more.
+std::string name_list(const std::vector<std::string>& names, size_t limit = 20);
 /// "did you mean 'x'?" or, failing that, "expected one of: a, b, c".
 std::string did_you_mean(std::string_view name, const std::vector<std::string>& candidates,
                          std::string_view what = "one of");
