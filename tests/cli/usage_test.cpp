@@ -3,7 +3,7 @@
 // 106 or 109); --help ends with examples; --version prints one.
 #include <gtest/gtest.h>
 
-#include <regex>
+#include <cctype>
 
 #include "formica_process.h"
 
@@ -116,11 +116,14 @@ std::vector<std::string> listed_commands() {
   std::istringstream lines(r.out.substr(at));
   std::string line;
   std::getline(lines, line);
-  std::regex entry("^  ([a-z]+) .*");
   while (std::getline(lines, line)) {
-    std::smatch m;
-    if (!std::regex_match(line, m, entry)) break;
-    names.push_back(m[1]);
+    // An entry is "  name  what it does"; the list ends at the first line that is not one.
+    if (!line.starts_with("  ") || line.size() < 3 ||
+        !std::islower(static_cast<unsigned char>(line[2])))
+      break;
+    size_t end = line.find(' ', 2);
+    if (end == std::string::npos) break;
+    names.push_back(line.substr(2, end - 2));
   }
   return names;
 }
@@ -153,7 +156,14 @@ TEST(CliUsage, VersionPrintsTheVersion) {
   Ran r = run_formica({"--version"});
   EXPECT_EQ(r.code, cli::kExitOk);
   EXPECT_EQ(r.out, cli::version_text() + "\n");
-  EXPECT_TRUE(std::regex_search(r.out, std::regex("^formica [0-9]+\\.[0-9]+\\.[0-9]+ "))) << r.out;
+  // "formica MAJOR.MINOR.PATCH ...": three dot-separated numbers after the name.
+  ASSERT_TRUE(r.out.starts_with("formica ")) << r.out;
+  std::istringstream version(r.out.substr(8));
+  int major = -1, minor = -1, patch = -1;
+  char dot1 = 0, dot2 = 0;
+  version >> major >> dot1 >> minor >> dot2 >> patch;
+  EXPECT_TRUE(version && dot1 == '.' && dot2 == '.' && major >= 0 && minor >= 0 && patch >= 0)
+      << r.out;
 }
 
 TEST(CliUsage, ACheckThatFindsErrorsExitsOneNotTwo) {
