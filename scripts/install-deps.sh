@@ -5,7 +5,7 @@ packages=(
   build-essential cmake ninja-build pkg-config git universal-ctags
   nlohmann-json3-dev libgtest-dev libgmock-dev libbenchmark-dev
   libode-dev libeigen3-dev libcli11-dev libpugixml-dev zlib1g-dev
-  clang-format clang-tidy
+  clang-format clang-tidy graphviz python3-jsonschema
 )
 missing=()
 for p in "${packages[@]}"; do
