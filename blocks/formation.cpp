@@ -468,6 +468,8 @@ struct TransitionState {
   bool operator_line = false;
   bool has_gap = false;
   double gap = 0;
+  bool told_phase = false;  // phase_changed has been sent, last with told
+  Phase told = Phase::Square;
 };
 
 struct TransitionParams {
@@ -540,6 +542,8 @@ struct Transition {
   static constexpr Out<int64_t> phase{1};
   // A Value handle so that the names below, shared values, are sent without a copy each.
   static constexpr Out<Value> phase_name{2};
+  static constexpr Out<Value> formation_name{3};
+  static constexpr Out<Value> phase_changed{4};
   static constexpr Param<double> recognise_time{0};
   static constexpr Param<double> drop_back_time{1};
   static constexpr Param<double> gap_open{2};
@@ -569,6 +573,11 @@ struct Transition {
                 "formation for formation.formation_table: 0 square, 1 line, 2 opening")
         .output(phase, "phase", Type::integer(), "0 square, 1 recognised, 2 drop_back, 3 line")
         .output(phase_name, "phase_name", Type::string(), "square, recognised, drop_back or line")
+        .output(formation_name, "formation_name", Type::string(),
+                "the formation's name: square, line or opening")
+        .output(phase_changed, "phase_changed", Type::string(),
+                "phase_name, sent only when the phase changes, and at the first firing: the "
+                "steps of the switch, for a log")
         .param(recognise_time, "recognise_time", Type::number(), 0.3, "s",
                "how long the obstacle must be seen before the switch begins")
         .non_negative()
@@ -620,11 +629,20 @@ struct Transition {
           // Zero durations may pass several phases in one wave; four steps reach any phase.
           for (int i = 0; i < 4 && step(s, p, now, c.connected(gap)); ++i) {
           }
-          static const Value kNames[] = {Value("square"), Value("recognised"), Value("drop_back"),
-                                         Value("line")};
-          c.emit(formation, static_cast<int64_t>(shape_in(s.phase)));
+          static const Value kPhases[] = {Value("square"), Value("recognised"), Value("drop_back"),
+                                          Value("line")};
+          static const Value kShapes[] = {Value(std::string(formation::kShapeNames[0])),
+                                          Value(std::string(formation::kShapeNames[1])),
+                                          Value(std::string(formation::kShapeNames[2]))};
+          Shape shape = shape_in(s.phase);
+          const Value& name = kPhases[static_cast<int>(s.phase)];
+          c.emit(formation, static_cast<int64_t>(shape));
           c.emit(phase, static_cast<int64_t>(s.phase));
-          c.emit(phase_name, kNames[static_cast<int>(s.phase)]);
+          c.emit(phase_name, name);
+          c.emit(formation_name, kShapes[static_cast<int>(shape)]);
+          if (!s.told_phase || s.told != s.phase) c.emit(phase_changed, name);
+          s.told_phase = true;
+          s.told = s.phase;
         });
   }
 };

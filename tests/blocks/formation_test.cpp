@@ -483,6 +483,36 @@ TEST(FormationTransition, ZeroTimesPassSeveralStepsInOneWave) {
   EXPECT_TRUE(rejects_param("formation.transition", {{"clear_time", -1}}, "E032", "clear_time"));
 }
 
+TEST(FormationTransition, NamesTheFormationAndTellsEachChangeOfPhaseOnce) {
+  BlockHarness h(standard_library(), "formation.transition");
+  ASSERT_TRUE(h.ok());
+  // formation_name is the name of formation's index, at every firing.
+  auto name_matches = [](const Outputs& out) {
+    auto shape = formation::shape_from_index(out.at("formation").as_int());
+    return shape &&
+           out.at("formation_name").as_string() == formation::kShapeNames[static_cast<int>(*shape)];
+  };
+  // phase_changed: the first firing, then only a new phase.
+  std::vector<std::string> told;
+  auto fire = [&](std::map<std::string, Value> in, double t) {
+    Outputs out = h.fire(std::move(in), t);
+    EXPECT_TRUE(name_matches(out)) << t;
+    if (out.count("phase_changed")) {
+      EXPECT_EQ(out.at("phase_changed").as_string(), out.at("phase_name").as_string());
+      told.push_back(out.at("phase_changed").as_string());
+    }
+    return out;
+  };
+  fire({{"obstacle", false}}, 0.0);
+  fire({{"tick", Value(1)}}, 0.1);
+  fire({{"obstacle", true}}, 0.2);
+  fire({{"obstacle", true}}, 0.3);
+  fire({{"obstacle", true}}, 0.6);
+  EXPECT_EQ(fire({{"obstacle", true}, {"gap", 2.0}}, 1.7).at("formation_name").as_string(), "line");
+  fire({{"tick", Value(1)}}, 1.8);
+  EXPECT_EQ(told, (std::vector<std::string>{"square", "recognised", "drop_back", "line"}));
+}
+
 // Obstacles
 // ----------------------------------------------------------------------------------------
 
