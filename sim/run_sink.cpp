@@ -31,6 +31,7 @@ json RunSummary::to_json() const {
   s["scenario"] = scenario;
   s["seed"] = seed;
   s["duration"] = duration;
+  s["stopped_early"] = stopped_early;
   s["physics_step"] = physics_step;
   s["robots"] = robots;
   s["collisions"] = collisions;

@@ -82,7 +82,8 @@ struct RobotErrorStats {
 struct RunSummary {
   std::string scenario;
   uint64_t seed = 0;
-  double duration = 0;  // s simulated: the planned duration, or less for a stopped run
+  double duration = 0;         // s simulated: the planned duration, or less for a stopped run
+  bool stopped_early = false;  // the run ended before its planned duration
   double physics_step = 0;
   size_t robots = 0;
   int collisions = 0;                     // collision episodes begun

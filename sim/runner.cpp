@@ -474,7 +474,10 @@ void ScenarioRunner::run(std::optional<Time> until) {
   Time end = until ? std::min(*until, spec_.duration) : spec_.duration;
   using clock = std::chrono::steady_clock;
   auto wall_start = clock::now();
-  while (world_->now() < end && !stop_requested()) {
+  // A stop is honoured only once the rows of a control tick are out: every wave up to
+  // now has run, and the last row's time is the world's time (and the summary's).
+  bool stopping = stop_requested();
+  while (world_->now() < end && !stopping) {
     auto t0 = clock::now();
     world_->step();
     Time t = world_->now();
@@ -488,6 +491,7 @@ void ScenarioRunner::run(std::optional<Time> until) {
     if (t >= next_row_) {
       record(t);
       next_row_ += spec_.control_period;
+      stopping = stop_requested();
     }
   }
   wall_seconds_ += std::chrono::duration<double>(clock::now() - wall_start).count();
@@ -506,6 +510,7 @@ RunSummary ScenarioRunner::summary_figures() const {
   s.scenario = spec_.name;
   s.seed = spec_.world.seed;
   s.duration = seconds(world_->now());
+  s.stopped_early = world_->now() < spec_.duration;
   s.physics_step = spec_.world.step;
   s.robots = spec_.robots.size();
   s.collisions = collisions_;

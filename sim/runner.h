@@ -70,8 +70,10 @@ class ScenarioRunner {
   /// request_stop(). Call it again to go on. Throws std::logic_error if the runner is not
   /// ok(), std::invalid_argument if `until` is before the world's now().
   void run(std::optional<Time> until = std::nullopt);
-  /// Asks run() to return after the physics step it is in; from any thread, or from a
-  /// sink. A stopped run stays stopped: finish() it to give the summary of the run so far.
+  /// Asks run() to return after the next physics step that records trajectory rows (at
+  /// most one control period later): every wave up to that time has run, and the last
+  /// rows' time is the world's. From any thread, a signal handler's flag or a sink. A
+  /// stopped run stays stopped: finish() it to give the summary of the run so far.
   void request_stop() { stop_requested_.store(true, std::memory_order_relaxed); }
   bool stop_requested() const { return stop_requested_.load(std::memory_order_relaxed); }
   /// Sends the summary and end() to the sinks, once; later calls do nothing.
