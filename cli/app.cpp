@@ -106,15 +106,24 @@ Command run_command(CLI::App& formica, Io io) {
   CLI::Option* seeded = c->add_option("--seed", *seed, "scenarios: instead of the file's seed")
                             ->check(seed_number())
                             ->type_name("SEED");
-  c->add_flag("--quiet,-q", o->quiet, "print only the last line (diagrams) or nothing (scenarios)");
+  auto progress = std::make_shared<bool>(false);
+  CLI::Option* progressed = c->add_flag(
+      "--progress,!--no-progress", *progress,
+      "scenarios: show the progress line (default: when stderr is a terminal; forced off one, "
+      "a line a second)");
+  CLI::Option* quiet = c->add_flag("--quiet,-q", o->quiet, "print nothing but errors");
+  c->add_flag("--verbose,-v", o->verbose,
+              "print what is loaded, every event as it happens and the files written (stderr)")
+      ->excludes(quiet);
   c->footer(examples({
       "formica run diagrams/examples/counter.diagram.json --duration 3 --param period=0.25",
       "formica run diagrams/scenarios/paper.scenario.json --out out/paper",
       "formica run diagrams/scenarios/wander.scenario.json --param r1.cruise=0.3 "
       "--trace r1.tsv --trace-robot r1",
   }));
-  return {c, [o, seed, seeded, duration, d, io] {
+  return {c, [o, seed, seeded, duration, d, progress, progressed, io] {
             if (seeded->count() > 0) o->seed = *seed;
+            if (progressed->count() > 0) o->progress = *progress;
             if (d->count() > 0) o->duration = *duration;
             return run(*o, io.out, io.err);
           }};
@@ -221,7 +230,8 @@ int run_command_line(const std::vector<std::string>& args, std::ostream& out, st
   app.set_version_flag("--version", version_text(), "print the version and exit");
   app.footer(
       "\nExit codes: 0 ok; 1 a check, test or run failed; 2 bad usage; 130 a run stopped by "
-      "Ctrl-C.\nSee 'formica COMMAND --help' for a command's options and examples.\n");
+      "Ctrl-C (SIGINT), 143 by SIGTERM.\nSee 'formica COMMAND --help' for a command's options and "
+      "examples.\n");
   // Unknown arguments are ours to report, with the command they were given to.
   app.allow_extras();
   std::vector<Command> commands = {

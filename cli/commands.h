@@ -22,6 +22,7 @@ inline constexpr int kExitOk = 0;
 inline constexpr int kExitFailed = 1;         // a check, test or run failed
 inline constexpr int kExitUsage = 2;          // bad usage: unknown option or command, bad value
 inline constexpr int kExitInterrupted = 130;  // Ctrl-C (SIGINT) stopped a run
+inline constexpr int kExitTerminated = 143;   // SIGTERM stopped a run
 
 /// The whole command line, without the program name: parses it, runs the subcommand and
 /// returns its exit code. Help and --version go to `out`, every error to `err`.
@@ -67,7 +68,10 @@ struct RunOptions {
   std::vector<std::string> trace_robots;  // scenarios: whose waves to trace (none: all)
   std::string out_dir;                    // scenarios: trajectory.csv, summary.json, ...
   std::optional<uint64_t> seed;           // scenarios: instead of the file's seed
-  bool quiet = false;
+  bool quiet = false;                     // nothing but errors
+  bool verbose = false;                   // what was loaded, events as they happen, files
+  std::optional<bool> progress;           // scenarios: the progress line; unset: if err is a
+                                          // terminal (std::cerr on a tty)
 };
 /// `formica run FILE`: a scenario or a diagram, by file_kind(). An option that does not
 /// apply to the kind of file is refused (kExitUsage), never ignored.
@@ -76,7 +80,8 @@ int run(const RunOptions& options, std::ostream& out, std::ostream& err);
 int run_diagram(const RunOptions& options, std::ostream& out, std::ostream& err);
 /// A scenario, headless: writes trajectory.csv and events.jsonl as it runs, summary.json and
 /// trajectory.svg at the end (docs/runs.md) when out_dir is given; prints the summary.
-/// Ctrl-C stops the run and finishes it as it stands (kExitInterrupted).
+/// SIGINT or SIGTERM stops the run at a wave boundary and finishes it as it stands
+/// (kExitInterrupted, kExitTerminated).
 int run_scenario(const RunOptions& options, std::ostream& out, std::ostream& err);
 
 // `formica test` ---------------------------------------------------------------------------

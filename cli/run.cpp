@@ -1,11 +1,12 @@
 // `formica run`: a diagram on its own, or a scenario in the world. Every option is either
 // honoured for the kind of file or refused with a usage error; none is ignored.
+#include <unistd.h>
+
 #include <algorithm>
-#include <atomic>
 #include <charconv>
-#include <csignal>
 #include <filesystem>
 #include <iomanip>
+#include <iostream>
 #include <ostream>
 #include <set>
 #include <sstream>
@@ -13,6 +14,7 @@
 
 #include "blocks/library.h"
 #include "cli/commands.h"
+#include "cli/run_console.h"
 #include "engine/compile/compiler.h"
 #include "engine/json/json_source.h"
 #include "engine/load/loader.h"
@@ -142,6 +144,32 @@ int refuse(std::ostream& err, std::string_view option, std::string_view reason) 
   return usage_error(err, kRun, std::string(option) + " " + std::string(reason));
 }
 
+// --verbose: what was loaded.
+void describe_diagram(const std::string& file, const Schedule& schedule, std::ostream& err) {
+  auto names = [](const auto& ports) {
+    std::string list;
+    for (const auto& [name, block] : ports) list += (list.empty() ? "" : ", ") + name;
+    return list.empty() ? std::string("none") : list;
+  };
+  err << "diagram '" << schedule.name << "' from " << file << ": " << schedule.blocks.size()
+      << " blocks; inputs: " << names(schedule.inputs) << "; outputs: " << names(schedule.outputs)
+      << "\n";
+}
+
+// Runs to `end` a simulated second at a time, so that SIGINT or SIGTERM stops the run
+// between two waves. Returns the signal that stopped it, or 0.
+int run_in_slices(Runtime& runtime, Time end) {
+  StopSignals signals;
+  Time t = runtime.now().t;
+  do {
+    // Straight to the next event when it is more than a second away, or to the end.
+    const auto next = runtime.next_event();
+    t = next ? std::min(end, std::max(t + kSecond, next->t)) : end;
+    runtime.run_until(t);
+  } while (t < end && StopSignals::received() == 0);
+  return StopSignals::received();
+}
+
 }  // namespace
 
 int run(const RunOptions& options, std::ostream& out, std::ostream& err) {
@@ -154,6 +182,7 @@ int run_diagram(const RunOptions& options, std::ostream& out, std::ostream& err)
   if (!options.out_dir.empty()) return refuse(err, "--out", reason);
   if (options.seed) return refuse(err, "--seed", reason);
   if (!options.trace_robots.empty()) return refuse(err, "--trace-robot", reason);
+  if (options.progress.value_or(false)) return refuse(err, "--progress", reason);
 
   Diagnostics diags;
   auto spec = load_diagram_file(options.file, diags);
@@ -199,6 +228,7 @@ int run_diagram(const RunOptions& options, std::ostream& out, std::ostream& err)
     }
     runtime.set_trace(trace.get());
   }
+  if (options.verbose && !options.quiet) describe_diagram(options.file, *schedule, err);
   size_t messages = 0;
   runtime.on_output([&](InstanceId, const std::string& output, Instant at, const Value& v) {
     ++messages;
@@ -222,22 +252,20 @@ int run_diagram(const RunOptions& options, std::ostream& out, std::ostream& err)
       return usage_error(err, kRun, "--input " + options.inputs[i] + ": " + e.what());
     }
   }
-  const double duration = options.duration.value_or(kDiagramSeconds);
-  runtime.run_until(from_seconds(duration));
-  out << "ran " << fixed(duration, 3) << " s: " << runtime.waves() << " waves, " << messages
-      << " output messages, " << faults << " unhandled faults\n";
-  return kExitOk;
+  const int stopped_by =
+      run_in_slices(runtime, from_seconds(options.duration.value_or(kDiagramSeconds)));
+  if (!options.quiet) {
+    out << "ran " << fixed(to_seconds(runtime.now().t), 3) << " s: " << runtime.waves()
+        << " waves, " << messages << " output messages, " << faults << " unhandled faults"
+        << (stopped_by == SIGINT    ? " (stopped by SIGINT)"
+            : stopped_by == SIGTERM ? " (stopped by SIGTERM)"
+                                    : "")
+        << "\n";
+  }
+  return stopped_by ? StopSignals::exit_code(stopped_by) : kExitOk;
 }
 
 namespace {
-
-// Ctrl-C stops a scenario run between two physics steps; the run is then finished as it
-// stands, so its files hold everything up to there and a summary of it.
-std::atomic<sim::ScenarioRunner*> g_interrupted_run{nullptr};
-
-extern "C" void stop_the_run(int) {
-  if (sim::ScenarioRunner* runner = g_interrupted_run.load()) runner->request_stop();
-}
 
 // The trace of the robots asked for: the runtime's instances are named after the robots.
 class RobotTrace final : public TraceSink {
@@ -299,6 +327,54 @@ bool apply_params(sim::ScenarioSpec& spec, const std::vector<std::string>& param
   return true;
 }
 
+// Whether `err` is the process's stderr and that is a terminal.
+bool is_terminal(const std::ostream& err) {
+  return &err == &std::cerr && ::isatty(STDERR_FILENO) == 1;
+}
+
+ConsoleOptions console_options(const RunOptions& options, const std::ostream& err) {
+  ConsoleOptions c;
+  c.rewrite = is_terminal(err);
+  c.progress = !options.quiet && options.progress.value_or(c.rewrite);
+  c.verbose = options.verbose && !options.quiet;
+  return c;
+}
+
+// --verbose: each robot, its diagram and the parameters it is given.
+void describe_robots(const sim::ScenarioSpec& spec, std::ostream& err) {
+  for (const auto& r : spec.robots) {
+    err << "robot " << r.def.name << ": "
+        << (r.diagram.empty() ? std::string("no diagram") : "diagram " + r.diagram);
+    for (const auto& [name, value] : r.params) err << " " << name << "=" << value.str();
+    err << "\n";
+  }
+}
+
+// After finish(): the summary (stdout), where the files are, how the run stopped.
+int report_scenario(sim::ScenarioRunner& runner, const RunOptions& options,
+                    const std::string& problem, int stopped_by, std::ostream& out,
+                    std::ostream& err) {
+  if (!problem.empty()) {
+    err << "formica: " << problem << "\n";
+    return kExitFailed;
+  }
+  if (!options.quiet) out << runner.summary().dump(2) << "\n";
+  if (!options.out_dir.empty() && !options.quiet) {
+    out << "wrote " << options.out_dir
+        << "/{trajectory.csv, events.jsonl, summary.json, trajectory.svg}\n";
+  }
+  if (options.verbose && !options.quiet && !options.out_dir.empty()) {
+    err << "wrote " << runner.rows_recorded() << " rows to "
+        << (std::filesystem::path(options.out_dir) / "trajectory.csv").string() << "\n";
+  }
+  if (stopped_by == 0) return kExitOk;
+  if (!options.quiet) {
+    err << "stopped at t = " << fixed(to_seconds(runner.world().now()), 3) << " s by "
+        << (stopped_by == SIGTERM ? "SIGTERM" : "SIGINT") << "\n";
+  }
+  return StopSignals::exit_code(stopped_by);
+}
+
 }  // namespace
 
 int run_scenario(const RunOptions& options, std::ostream& out, std::ostream& err) {
@@ -357,32 +433,25 @@ int run_scenario(const RunOptions& options, std::ostream& out, std::ostream& err
     if (picture && !picture->error().empty()) return picture->error();
     return std::string();
   };
-  runner.start();
+  if (options.verbose) describe_robots(*spec, err);
+  // SIGINT and SIGTERM stop the run at a wave boundary (the console's row() asks the
+  // runner); it is then finished as it stands, so its files hold the run so far.
+  RunConsole console(err, runner, console_options(options, err));
+  runner.add_sink(console);
+  int stopped_by = 0;
+  {
+    StopSignals signals;  // until the run returns: a second Ctrl-C while finishing kills
+    runner.start();
+    if (problem().empty()) runner.run();
+    stopped_by = StopSignals::received();
+  }
+  console.clear();
   if (!problem().empty()) {
     err << "formica: " << problem() << "\n";
     return kExitFailed;
   }
-  g_interrupted_run.store(&runner);
-  auto previous = std::signal(SIGINT, stop_the_run);
-  runner.run();
-  std::signal(SIGINT, previous);
-  g_interrupted_run.store(nullptr);
   runner.finish();
-  if (!problem().empty()) {
-    err << "formica: " << problem() << "\n";
-    return kExitFailed;
-  }
-  auto summary = runner.summary();
-  if (!options.quiet) out << summary.dump(2) << "\n";
-  if (!options.out_dir.empty() && !options.quiet) {
-    out << "wrote " << options.out_dir
-        << "/{trajectory.csv, events.jsonl, summary.json, trajectory.svg}\n";
-  }
-  if (runner.stop_requested()) {
-    err << "stopped at t = " << fixed(to_seconds(runner.world().now()), 3) << " s\n";
-    return kExitInterrupted;
-  }
-  return kExitOk;
+  return report_scenario(runner, options, problem(), stopped_by, out, err);
 }
 
 }  // namespace formica::cli
