@@ -16,7 +16,9 @@
 // an earlier run in the folder, so the files there always belong to one run.
 #pragma once
 
+#include <cmath>
 #include <cstdio>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -67,12 +69,19 @@ class RunFileSink : public RunSink {
   std::string error_;
 };
 
-/// trajectory.svg: obstacles (as at t = 0), every robot's path, and the robot drawn every
-/// `every` seconds. It keeps only what the picture needs: the bounds, and per robot the
-/// path's points and the drawn poses. Up to kMaxPoints points a robot the path has every
-/// row (the same picture as from the whole trajectory); beyond that it keeps every second
-/// point and then takes every second row, and so on, so a soak of any length holds at most
-/// kMaxPoints points and kMaxBodies drawn poses per robot (the drawn interval doubles).
+/// trajectory.svg (sim/trajectory_svg.cpp): the world from above in metres, with axes, tick
+/// labels, a scale bar and a legend of every robot's name and colour; obstacles (as at
+/// t = 0), every robot's path, the robot drawn every `every` seconds and where it ended;
+/// and a marker where a formation switched (labelled with the new formation), a collision
+/// (a red X), a fault or a sensor failure (a triangle) and a robot was killed (a black
+/// square). Past 8 robots the robots are drawn less often, so that 64 stay readable.
+///
+/// It keeps only what the picture needs: the bounds, the markers (at most kMaxMarkers), and
+/// per robot the path's points and the drawn poses. Up to kMaxPoints points a robot the
+/// path has every row (the same picture as from the whole trajectory); beyond that it keeps
+/// every second point and then takes every second row, and so on, so a soak of any length
+/// holds at most kMaxPoints points and kMaxBodies drawn poses per robot (the drawn interval
+/// doubles).
 class TrajectorySvgSink : public RunSink {
  public:
   /// With a path, end() writes the picture there (atomically) and begin() removes an old one.
@@ -80,15 +89,31 @@ class TrajectorySvgSink : public RunSink {
 
   void begin(const RunHeader& header) override;
   void row(const TrajectoryRow& row) override;
+  void event(const RunEvent& event) override;
+  void summary(const RunSummary& summary) override;
   void end() override;
 
   /// The picture of what has been seen so far.
   std::string svg() const;
   const std::string& error() const { return error_; }
   size_t points(int robot) const { return robots_.at(static_cast<size_t>(robot)).points.size(); }
+  /// Pixels a metre in svg(): 40, or less for a world wider than kMaxPlotPixels / 40 m.
+  double scale() const;
 
   static constexpr size_t kMaxPoints = 20000;
   static constexpr size_t kMaxBodies = 1000;
+  static constexpr size_t kMaxMarkers = 2000;
+  static constexpr double kMaxPlotPixels = 1000;
+
+  /// What a marker marks, as the legend names it.
+  enum class Mark { Switch, Collision, Fault, Killed };
+  struct Marker {
+    Mark mark = Mark::Switch;
+    int robot = -1;  // whose position it is at; -1 when the event gave one
+    double x = NAN;  // NaN until the robot's next row, for an event before its first
+    double z = NAN;
+    std::string label;
+  };
 
  private:
   struct Point {
@@ -101,14 +126,26 @@ class TrajectorySvgSink : public RunSink {
     size_t stride = 1;  // keep one row in this many
     size_t seen = 0;    // rows so far; row n is kept when n % stride == 0
     Point last;         // the latest row, so the path ends where the robot is
+    Pose last_pose;
     bool last_kept = false;
   };
+  struct Bounds {
+    double min_x = INFINITY, max_x = -INFINITY, min_z = INFINITY, max_z = -INFINITY;
+    void grow(double x, double z, double r);
+  };
+  Bounds bounds() const;  // of the rows and the obstacles
+  void keep_body(Track& track, const TrajectoryRow& row);
+  int robot_index(const std::string& name) const;
 
   std::string path_;
   double every_;
   RunHeader header_;
   std::vector<Track> robots_;
-  double min_x_ = INFINITY, max_x_ = -INFINITY, min_z_ = INFINITY, max_z_ = -INFINITY;
+  std::vector<Marker> markers_;
+  size_t markers_left_out_ = 0;
+  Bounds rows_;
+  std::optional<double> ended_at_;  // s, from the summary
+  bool stopped_early_ = false;
   std::string error_;
 };
 
