@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 #include <malloc.h>
 
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -253,11 +254,13 @@ TEST(TrajectorySvgSink, KeepsAtMostMaxPointsARobotAndEndsWhereTheRobotIs) {
   EXPECT_LE(picture.points(0), TrajectorySvgSink::kMaxPoints);
   EXPECT_GE(picture.points(0), TrajectorySvgSink::kMaxPoints / 2);
   std::string svg = picture.svg();
-  // The path ends at the last row: x = 0.001 (n - 1), drawn at (max_x - x) * 40 = 20 px
-  // from the right edge (0.5 m of margin).
+  // The path ends at the last row: x = 0.001 (n - 1), drawn at (max_x - x) * scale px
+  // from the plot's right edge (0.5 m of margin), and z = 0 as far from its top.
   size_t end = svg.find("\" fill=\"none\"");
   ASSERT_NE(end, std::string::npos);
-  EXPECT_EQ(svg.substr(end - 12, 12), "20.00,20.00 ");
+  char last[32];
+  std::snprintf(last, sizeof last, "%.2f,%.2f ", 0.5 * picture.scale(), 0.5 * picture.scale());
+  EXPECT_EQ(svg.substr(end - std::strlen(last), std::strlen(last)), last);
   // The robot drawn every 5 s would be 1 in 50 rows: at most kMaxBodies of them.
   size_t bodies = 0;
   for (size_t at = svg.find("fill-opacity"); at != std::string::npos;
