@@ -99,22 +99,27 @@ std::string axes(const Frame& f) {
   }
   s += "</g>\n<rect fill=\"none\" stroke=\"#999\" width=\"" + num(f.width()) + "\" height=\"" +
        num(f.height()) + "\"/>\n";
-  labels += "<text x=\"" + num(f.width() / 2) + "\" y=\"" + num(f.height() + 30) +
-            "\" text-anchor=\"middle\">x (m), +x to the left</text>\n";
+  // Centred under a plot wide enough for it, else from its left edge.
+  const bool wide = f.width() > 200;
+  labels += "<text x=\"" + num(wide ? f.width() / 2 : 0) + "\" y=\"" + num(f.height() + 30) +
+            "\" text-anchor=\"" + (wide ? "middle" : "start") + "\">x (m), +x to the left</text>\n";
   labels += "<text transform=\"translate(-44 " + num(f.height() / 2) +
             ") rotate(-90)\" text-anchor=\"middle\">z (m)</text>\n</g>\n";
   return s + labels;
 }
 
-// A bar of a round length, about a fifth of the plot wide, ending at (right, y).
-std::string scale_bar(const Frame& f, double right, double y) {
-  const double length = nice_step(std::max(f.width(), 100.0) / 5 / f.scale * 0.7);
+// A bar of a round length, about a seventh of the plot wide (at least 1 m and 20 px),
+// starting at (left, y), its length written after it.
+std::string scale_bar(const Frame& f, double left, double y) {
+  const double length = nice_step(std::max(f.width() / 7, 20.0) / f.scale);
   const double w = length * f.scale;
   return "<g class=\"scale-bar\"><path fill=\"none\" stroke=\"#000\" stroke-width=\"2\" d=\"M" +
-         num(right - w) + " " + num(y - 4) + " v4 h" + num(w) + " v-4\"/><text x=\"" +
-         num(right - w / 2) + "\" y=\"" + num(y - 7) + "\" text-anchor=\"middle\">" +
-         metres(length) + " m</text></g>\n";
+         num(left) + " " + num(y - 8) + " v6 h" + num(w) + " v-6\"/><text x=\"" +
+         num(left + w + 5) + "\" y=\"" + num(y) + "\">" + metres(length) + " m</text></g>\n";
 }
+
+// The width the key of the markers takes (marker_key below).
+constexpr double kKeyWidth = 560;
 
 std::string obstacles(const Frame& f, const std::vector<ObstacleDef>& defs) {
   std::string s;
@@ -399,8 +404,17 @@ TrajectorySvgSink::Bounds TrajectorySvgSink::bounds() const {
   Bounds b = rows_;
   if (!std::isfinite(b.min_x)) return b;  // no rows: nothing to draw
   for (const auto& d : header_.obstacles) {
-    double r = d.shape == ObstacleShape::Box ? 0.5 * std::hypot(d.length, d.width) : d.radius;
-    b.grow(d.pose.x, d.pose.z, r);
+    if (d.shape != ObstacleShape::Box) {
+      b.grow(d.pose.x, d.pose.z, d.radius);
+      continue;
+    }
+    // The turned box's own extent along x and z: its length runs along its heading.
+    const double c = std::abs(std::cos(d.pose.heading)), s = std::abs(std::sin(d.pose.heading));
+    const double rx = 0.5 * (d.width * c + d.length * s), rz = 0.5 * (d.length * c + d.width * s);
+    b.min_x = std::min(b.min_x, d.pose.x - rx);
+    b.max_x = std::max(b.max_x, d.pose.x + rx);
+    b.min_z = std::min(b.min_z, d.pose.z - rz);
+    b.max_z = std::max(b.max_z, d.pose.z + rz);
   }
   return b;
 }
@@ -419,7 +433,8 @@ std::string TrajectorySvgSink::svg() const {
   if (!std::isfinite(b.min_x)) return "<svg xmlns=\"http://www.w3.org/2000/svg\"/>\n";
   const Frame f{b.min_x, b.max_x, b.min_z, b.max_z, scale()};
   const Legend l = legend_layout(header_.robots, f.height());
-  const double width = std::max(kLeft + f.width() + kLegendGap + l.width() + 8, kLeft + 640);
+  const double width = std::max(kLeft + f.width() + kLegendGap + l.width() + 8,
+                                kLeft + kKeyWidth + 10 + 2.5 * std::max(f.width() / 7, 20.0) + 40);
   const double height = kTop + std::max(f.height() + kBelow, l.height()) + 8;
   std::string svg = "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" + num(width) +
                     "\" height=\"" + num(height) + "\" viewBox=\"0 0 " + num(width) + " " +
@@ -458,7 +473,7 @@ std::string TrajectorySvgSink::svg() const {
   }
   svg += markers(f, markers_);
   svg += marker_key(0, f.height() + 52);
-  svg += scale_bar(f, std::max(f.width(), 100.0), f.height() + 30);
+  svg += scale_bar(f, kKeyWidth + 10, f.height() + 52);
   svg += "</g>\n";
   svg += legend(header_.robots, l, kLeft + f.width() + kLegendGap, kTop);
   return svg + "</svg>\n";
