@@ -111,8 +111,10 @@ TEST(TrajectorySvg, AKilledRobotIsMarkedWhereItStopped) {
   EXPECT_NEAR(mz, cz, 0.5 * run.picture.scale());
 }
 
-// Rows for robots going straight up their own lane, and the events given, to the sink.
-void feed(TrajectorySvgSink& picture, size_t robots, const std::vector<RunEvent>& events) {
+// Rows for robots going straight up their own lane, `spacing` m apart in rows of 8, and the
+// events given, to the sink.
+void feed(TrajectorySvgSink& picture, size_t robots, const std::vector<RunEvent>& events,
+          double spacing = 1.5) {
   RunHeader h;
   h.scenario = "synthetic <&>";
   h.duration = from_seconds(20);
@@ -131,7 +133,8 @@ void feed(TrajectorySvgSink& picture, size_t robots, const std::vector<RunEvent>
       TrajectoryRow row;
       row.t = t;
       row.robot = static_cast<int>(i);
-      row.pose = {1.5 * static_cast<double>(i % 8), 3.0 * static_cast<double>(i / 8) + 0.01 * k, 0};
+      row.pose = {spacing * static_cast<double>(i % 8),
+                  spacing * static_cast<double>(i / 8) + 0.01 * k, 0};
       picture.row(row);
     }
   }
@@ -179,7 +182,7 @@ TEST(TrajectorySvg, SixtyFourRobotsGetALegendInColumnsBesideThePlotAndFewerBodie
                                   {"formation", "line"},
                                   {"from", "square"}}));
   }
-  feed(picture, 64, switches);
+  feed(picture, 64, switches, 0.5);  // 20 px apart: no room for a label each
   const std::string svg = picture.svg();
   Picture p;
   parse(svg, p);
