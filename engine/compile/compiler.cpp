@@ -444,6 +444,10 @@ void SetupContext::set_config_ptr(std::shared_ptr<const void> p, const std::type
 // Flattening
 
 std::string Compiler::find_sub_file(const std::string& type, const std::string& from_file) const {
+  return find_sub_diagram_file(type, from_file);
+}
+
+std::string find_sub_diagram_file(const std::string& type, const std::string& from_file) {
   namespace fs = std::filesystem;
   fs::path dir = from_file.empty() ? fs::current_path() : fs::path(from_file).parent_path();
   std::vector<fs::path> candidates;

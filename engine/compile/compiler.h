@@ -30,6 +30,10 @@ std::shared_ptr<const Schedule> compile_file(const std::string& path, const Bloc
                                              Diagnostics& diags,
                                              const CompileOptions& options = {});
 
+/// The file a sub-diagram block's type names ("parts/x.diagram.json", or "x" for
+/// x.diagram.json), beside the diagram file that uses it; "" when there is none.
+std::string find_sub_diagram_file(const std::string& type, const std::string& from_file);
+
 /// The schedule as GraphViz DOT (one node per block, one edge per wire).
 std::string schedule_to_dot(const Schedule& schedule);
 
