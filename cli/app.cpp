@@ -177,6 +177,42 @@ Command dot_command(CLI::App& formica, Io io) {
   return {c, [file, io] { return dot(*file, io.out, io.err); }};
 }
 
+// A value that must be one of a few words.
+CLI::Validator one_of(std::vector<std::string> words) {
+  return CLI::Validator(
+      [words](std::string& text) -> std::string {
+        if (std::find(words.begin(), words.end(), text) != words.end()) return {};
+        std::string list;
+        for (const auto& w : words) list += (list.empty() ? "" : ", ") + w;
+        return "'" + text + "' is not one of " + list;
+      },
+      "", "one of");
+}
+
+Command graph_command(CLI::App& formica, Io io) {
+  auto o = std::make_shared<GraphOptions>();
+  CLI::App* c = formica.add_subcommand(
+      "graph", "Draw a diagram for people: blocks with their parameters and ports, typed wires");
+  c->add_option("FILE", o->file, "a diagram file")->required()->type_name("");
+  c->add_option("--format,-f", o->format,
+                "svg, png or dot (default: as --out's name ends, .png, .dot or .gv; else svg)")
+      ->check(one_of({"svg", "png", "dot"}))
+      ->type_name("FORMAT");
+  c->add_option("--out,-o", o->out, "write the picture to this file (default: stdout)")
+      ->type_name("FILE");
+  c->add_option("--layout", o->layout,
+                "dot: left to right, sub-diagrams as clusters (default); view: at the file's "
+                "view positions, as the editor shows it")
+      ->check(one_of({"dot", "view"}))
+      ->type_name("LAYOUT");
+  c->footer(examples({
+      "formica graph diagrams/leader.diagram.json --out leader.svg",
+      "formica graph diagrams/follower.diagram.json --layout view --out follower.png",
+      "formica graph diagrams/examples/waypoint.diagram.json --format dot | less",
+  }));
+  return {c, [o, io] { return graph(*o, io.out, io.err); }};
+}
+
 // What CLI11 says, as the part of our one line after "formica: ".
 std::string what_went_wrong(const CLI::ParseError& e) {
   std::string what = e.what();
@@ -227,6 +263,7 @@ int run_command_line(const std::vector<std::string>& args, std::ostream& out, st
   std::vector<Command> commands = {
       check_command(app, io),  run_command(app, io),         test_command(app, io),
       blocks_command(app, io), diagnostics_command(app, io), dot_command(app, io),
+      graph_command(app, io),
   };
   std::vector<std::string> names;
   for (auto& c : commands) {

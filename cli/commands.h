@@ -106,4 +106,20 @@ std::string diagnostics_markdown();
 /// `formica dot DIAGRAM`: the compiled diagram as GraphViz DOT.
 int dot(const std::string& file, std::ostream& out, std::ostream& err);
 
+// `formica graph` --------------------------------------------------------------------------
+
+struct GraphOptions {
+  std::string file;
+  std::string format;  // "svg", "png" or "dot"; "" for the one --out's name ends in, else svg
+  std::string out;     // a file to write (atomically); "" for stdout
+  std::string layout = "dot";  // "dot": left to right; "view": at the file's view positions
+};
+/// `formica graph DIAGRAM`: the diagram drawn for people (engine/compile/diagram_dot.h),
+/// as DOT, or as SVG or PNG through Graphviz's `dot` program. A diagram with errors is
+/// drawn as far as it goes, and exits kExitFailed.
+int graph(const GraphOptions& options, std::ostream& out, std::ostream& err);
+/// The format graph() writes: the option's, else the one --out's name ends in (.svg,
+/// .png, .dot, .gv), else svg.
+std::string graph_format(const GraphOptions& options);
+
 }  // namespace formica::cli
