@@ -54,6 +54,13 @@ std::string dot_string(std::string_view text) {
   return q + "\"";
 }
 
+// A file as the stack of diagrams being drawn compares it.
+std::string canonical(const std::string& file) {
+  std::error_code ec;
+  auto path = std::filesystem::weakly_canonical(file, ec);
+  return ec ? file : path.string();
+}
+
 // A block's ports as the picture shows them: the compiled ones where the diagram compiled.
 struct Ports {
   std::vector<PortInfo> inputs;
@@ -123,7 +130,7 @@ class Drawer {
   Type from_type(const Scope& scope, const Endpoint& e) const;
   std::string from_node(const Scope& scope, const Endpoint& e) const;
   std::string to_node(const Scope& scope, const Endpoint& e, bool& deferred) const;
-  std::string block_label(const Scope& scope, const Local& l);
+  std::string block_label(const Local& l);
   std::string params_text(const BlockSpec& b, const BlockInfo* info) const;
   std::string port_cell(const PortInfo& p, bool input);
   std::string legend() const;
@@ -162,7 +169,7 @@ Local Drawer::make_local(const Scope& scope, const BlockSpec& b) {
     const std::string file = find_sub_diagram_file(b.type, scope.spec.file);
     if (!file.empty()) l.sub = load_sub(file);
     if (l.sub) {
-      const std::string key = std::filesystem::weakly_canonical(file).string();
+      const std::string key = canonical(file);
       const bool recursive = std::find(stack_.begin(), stack_.end(), key) != stack_.end();
       l.expanded =
           options_.layout == DiagramLayout::Ranked && !recursive && scope.depth < kMaxDepth;
@@ -248,7 +255,7 @@ void Drawer::draw_cluster(Scope& scope, const Local& l, const std::string& inden
   nodes_ += indent + "  style=\"rounded,filled\"; color=\"#7b8aa3\"; fillcolor=\"" + fill +
             "\"; labeljust=l; tooltip=" + dot_string(b.doc.empty() ? b.type : b.doc) + ";\n";
   Scope inner{*l.sub, scope.prefix + b.id + "/", scope.depth + 1, {}};
-  stack_.push_back(std::filesystem::weakly_canonical(l.sub->file).string());
+  stack_.push_back(canonical(l.sub->file));
   draw_diagram(inner, indent + "  ");
   stack_.pop_back();
   nodes_ += indent + "}\n";
@@ -256,15 +263,15 @@ void Drawer::draw_cluster(Scope& scope, const Local& l, const std::string& inden
 
 void Drawer::draw_block(const Scope& scope, const Local& l, const std::string& indent) {
   const std::string name = scope.prefix + l.spec->id;
-  nodes_ += indent + dot_string(name) + " [label=<" + block_label(scope, l) +
+  nodes_ += indent + dot_string(name) + " [label=<" + block_label(l) +
             ">, tooltip=" + dot_string(l.spec->doc.empty() ? l.spec->type : l.spec->doc) +
             position(name) + "];\n";
 }
 
-std::string Drawer::block_label(const Scope& scope, const Local& l) {
-  (void)scope;
+std::string Drawer::block_label(const Local& l) {
   const BlockSpec& b = *l.spec;
-  const std::string type = l.sub ? l.sub->name + " (" + b.type + ")" : b.type;
+  std::string type = b.type;
+  if (l.sub) type = b.type == l.sub->name ? "diagram " + b.type : l.sub->name + " (" + b.type + ")";
   const std::string head = l.info || l.sub ? "#dde5f0" : "#f6d5d5";  // unknown type: red
   std::string s =
       "<TABLE BORDER=\"1\" CELLBORDER=\"0\" CELLSPACING=\"0\" CELLPADDING=\"3\" "
@@ -467,7 +474,7 @@ std::string Drawer::draw(const DiagramSpec& root) {
   const bool view = options_.layout == DiagramLayout::View;
   if (view) place_view(root);
   Scope scope{root, "", 0, {}};
-  if (!root.file.empty()) stack_.push_back(std::filesystem::weakly_canonical(root.file).string());
+  if (!root.file.empty()) stack_.push_back(canonical(root.file));
   draw_diagram(scope, "  ");
   std::string title = "<B>" + html_escape(root.name) + "</B>";
   if (!root.file.empty()) {

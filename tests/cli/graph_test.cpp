@@ -190,6 +190,21 @@ TEST(CliGraph, NestedSubDiagramsAreNestedClusters) {
   EXPECT_FALSE(edge(r.out, "\"mid/core/outputs.y\"", "\"mid/outputs.y\"").empty()) << r.out;
 }
 
+TEST(CliGraph, ADiagramWithErrorsIsDrawnAsFarAsItGoesAndFails) {
+  const auto dir = testing::scratch_dir("graph-errors");
+  std::ofstream(dir / "loop.diagram.json") << R"({"format": "formica-diagram/1", "name": "loop",
+    "inputs": {"x": {"type": "number"}},
+    "blocks": [{"id": "again", "type": "loop"}, {"id": "odd", "type": "no.such_block"}],
+    "wires": [{"from": "inputs.x", "to": "again.x"}, {"from": "inputs.x", "to": "odd.in"}]})";
+  auto r = run_formica({"graph", (dir / "loop.diagram.json").string(), "--format", "dot"});
+  EXPECT_EQ(r.code, 1);
+  EXPECT_NE(r.err.find("error[E060]"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("note: again: uses itself; drawn closed"), std::string::npos) << r.err;
+  EXPECT_NE(r.out.find("\"again\" [label=<"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("\"odd\" [label=<"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("PORT=\"i_in\""), std::string::npos);  // the port its wire names
+}
+
 TEST(CliGraph, LabelsAreEscapedAndLongValuesCut) {
   const auto dir = testing::scratch_dir("graph-escape");
   const std::string expression =
@@ -237,6 +252,22 @@ TEST(CliGraph, SvgIsXmlWithEveryBlockIdAsText) {
     const Drawn drawn = drawn_of(file);
     for (const auto* list : {&drawn.blocks, &drawn.subs}) {
       for (const auto& b : *list) EXPECT_TRUE(texts.count(b.substr(b.rfind('/') + 1))) << b;
+    }
+  }
+}
+
+// docs/img/leader.svg is made by the command (docs/cli.md#graph); Graphviz's output differs
+// between its versions, so what is compared is what the picture shows: every block.
+TEST(CliGraph, TheLeaderPictureInTheDocsShowsEveryBlockOfTheLeader) {
+  pugi::xml_document doc;
+  ASSERT_TRUE(doc.load_file((testing::source_dir() / "docs" / "img" / "leader.svg").c_str()));
+  const auto texts = svg_texts(doc);
+  const Drawn drawn = drawn_of(kLeader);
+  for (const auto* list : {&drawn.blocks, &drawn.subs}) {
+    for (const auto& b : *list) {
+      EXPECT_TRUE(texts.count(b.substr(b.rfind('/') + 1)))
+          << b << ": regenerate with build/cli/formica graph " << kLeader
+          << " --out docs/img/leader.svg";
     }
   }
 }
