@@ -105,7 +105,7 @@ GraphvizRun run_graphviz(const std::string& dot_text, const std::vector<std::str
     r.error = std::string("cannot run dot: ") + std::strerror(spawned);
     return r;
   }
-  // dot may stop reading early (a syntax error): that must not end formica with SIGPIPE.
+  // dot may stop reading early (a syntax error); a SIGPIPE must not end the program then.
   auto old_pipe = std::signal(SIGPIPE, SIG_IGN);
   exchange(dot_text, p.in[1], p.out[0], p.err[0], r);
   std::signal(SIGPIPE, old_pipe);
