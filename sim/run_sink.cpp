@@ -65,6 +65,29 @@ json RunSummary::to_json() const {
   return s;
 }
 
+const std::vector<RunEventKind>& run_event_kinds() {
+  static const std::vector<RunEventKind> kinds = {
+      {"world", {"event", "target"}},
+      {"formation", {"robot", "formation", "from"}},
+      {"diagram", {"robot", "message"}},
+      {"fault", {"robot", "block", "code", "message"}},
+      {"bumper_pressed", {"robot", "segment"}},
+      {"bumper_released", {"robot", "segment"}},
+      {"collision", {"robot", "with", "x", "z"}},
+      {"collision_end", {"robot", "with", "x", "z"}},
+      {"drive_fault", {"robot", "fault"}},
+      {"robot_killed", {"robot"}},
+  };
+  return kinds;
+}
+
+const RunEventKind* find_run_event_kind(std::string_view kind) {
+  for (const auto& k : run_event_kinds()) {
+    if (kind == k.kind) return &k;
+  }
+  return nullptr;
+}
+
 std::string trajectory_csv_header() {
   return "t,robot,x,z,heading,left,right,formation,target_x,target_z,error\n";
 }

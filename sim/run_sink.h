@@ -20,6 +20,7 @@
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "engine/core/time.h"
@@ -68,6 +69,17 @@ struct RunEvent {
   nlohmann::ordered_json json;
   std::string kind() const { return json.value("kind", ""); }
 };
+
+/// A kind of events.jsonl line and the fields it has besides "t" and "kind" (docs/runs.md).
+/// The runner logs only these; expectations on events ("events_seen") are checked against
+/// this table when a scenario loads.
+struct RunEventKind {
+  const char* kind;
+  std::vector<const char*> fields;
+};
+const std::vector<RunEventKind>& run_event_kinds();
+/// The table's entry for a kind, or null.
+const RunEventKind* find_run_event_kind(std::string_view kind);
 
 /// A robot's steady-state formation error (summary.json formation_error.per_robot).
 struct RobotErrorStats {

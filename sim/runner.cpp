@@ -249,7 +249,7 @@ ScenarioRunner::ScenarioRunner(const ScenarioSpec& spec, const BlockRegistry& re
   for (const auto& rs : spec_.robots) header_.robots.push_back({rs.def.name, rs.def.colour});
   for (const auto& o : spec_.obstacles) header_.obstacles.push_back(o.def);
   steady_after_ = from_seconds(spec_.expect.steady_after);
-  settle_after_switch_ = spec_.expect.raw.value("settle_after_switch", 0.0);
+  settle_after_switch_ = spec_.expect.settle_after_switch;
   error_sums_.assign(robots_.size(), ErrorSums{});
   ok_ = ok && !diags.has_errors();
 }
@@ -430,7 +430,8 @@ void ScenarioRunner::record(Time t) {
     mix(&row.t, sizeof row.t);
     mix(&row.pose, sizeof row.pose);
     mix(&row.powers, sizeof row.powers);
-    if (!std::isnan(row.formation_error) && t >= steady_after_ && !transient) {
+    // A killed robot claims no place any more: its error is not the formation's.
+    if (!std::isnan(row.formation_error) && t >= steady_after_ && !transient && !robot.killed()) {
       ErrorSums& s = error_sums_[static_cast<size_t>(r->index)];
       s.sum += row.formation_error * row.formation_error;
       s.max = std::max(s.max, row.formation_error);

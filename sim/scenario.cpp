@@ -8,6 +8,7 @@
 #include "engine/json/json_reader.h"
 #include "engine/json/json_source.h"
 #include "engine/load/loader.h"
+#include "sim/run_sink.h"
 
 namespace formica::sim {
 
@@ -440,12 +441,7 @@ struct ScenarioReader {
     r.check_keys(e, p, {"robot", "x", "z", "within", "by", "doc"}, "a reach expectation");
     ReachExpectation reach;
     reach.robot = r.string(e, p, "robot");
-    if (!robot_names.count(reach.robot)) {
-      diags.add("E106", at(e.find("robot") ? p + "/robot" : p),
-                "'reach' names robot '" + reach.robot + "', which the scenario does not have",
-                did_you_mean(reach.robot, names_of(robot_names), "one of"));
-      return;
-    }
+    if (!known_robot(reach.robot, e, p, "robot", "reach")) return;
     for (const char* key : {"x", "z", "within"}) {
       if (!e.find(key)) {
         diags.add("E008", at(p), std::string("a reach expectation needs \"") + key + "\"",
@@ -464,31 +460,184 @@ struct ScenarioReader {
     spec.expect.reach.push_back(std::move(reach));
   }
 
-  void expectations(const JsonNode& ex) {
-    r.check_keys(ex, "/expect",
-                 {"max_collisions", "min_clearance", "max_formation_error", "max_formation_rms",
-                  "formations_seen", "steady_after", "settle_after_switch", "doc",
-                  "filter_improves", "switches", "reach"},
-                 "'expect'");
-    spec.expect.raw = ex.to_json();
-    if (auto m = ex.find("max_collisions"); m && m->type() == json::value_t::number_integer) {
-      spec.expect.max_collisions = m->to_json().get<int>();
+  // A robot named by an expectation, or E106 (with the closest names) when there is none.
+  bool known_robot(const std::string& name, const JsonNode& e, const std::string& p,
+                   const char* key, const char* what) {
+    if (robot_names.count(name)) return true;
+    diags.add(
+        "E106", at(e.find(key) ? p + "/" + key : p),
+        std::string("'") + what + "' names robot '" + name + "', which the scenario does not have",
+        did_you_mean(name, names_of(robot_names), "one of"));
+    return false;
+  }
+
+  // {"from": "leader", "within": 2.5, "robots": ["f1", "f2"]}
+  void end_distance(const JsonNode& e, const std::string& p) {
+    if (!object(e, p, "a max_distance_at_end expectation")) return;
+    r.check_keys(e, p, {"from", "within", "robots", "doc"}, "a max_distance_at_end expectation");
+    EndDistanceExpectation d;
+    d.from = r.string(e, p, "from");
+    if (!known_robot(d.from, e, p, "from", "max_distance_at_end")) return;
+    if (!e.find("within")) {
+      diags.add("E008", at(p), "a max_distance_at_end expectation needs \"within\"",
+                "write {\"from\": \"leader\", \"within\": 2.5}");
+      return;
     }
-    spec.expect.min_clearance = number(ex, "/expect", "min_clearance", Range::NonNegative);
-    spec.expect.max_formation_error = number(ex, "/expect", "max_formation_error", Range::Positive);
-    spec.expect.max_formation_rms = number(ex, "/expect", "max_formation_rms", Range::Positive);
-    spec.expect.steady_after =
-        number(ex, "/expect", "steady_after", Range::NonNegative).value_or(0);
-    if (auto list = list_member(ex, "/expect", "reach", "'reach'")) {
-      for (size_t i = 0; i < list->size(); ++i)
-        reach((*list)[i], "/expect/reach/" + std::to_string(i));
-    }
-    if (auto f = ex.find("formations_seen"); f && f->is_array()) {
-      for (size_t i = 0; i < f->size(); ++i) {
-        const JsonNode name = (*f)[i];
-        if (name.is_string()) spec.expect.formations_seen.emplace_back(name.string());
+    auto within = number(e, p, "within", Range::Positive);
+    if (!within) return;  // reported
+    d.within = *within;
+    if (auto list = list_member(e, p, "robots", "'robots'")) {
+      for (size_t i = 0; i < list->size(); ++i) {
+        const JsonNode name = (*list)[i];
+        const std::string q = p + "/robots/" + std::to_string(i);
+        if (!r.expect(name, JsonKind::String, q, "a robot name")) return;
+        if (!robot_names.count(std::string(name.string()))) {
+          diags.add("E106", at(q),
+                    "'max_distance_at_end' names robot '" + std::string(name.string()) +
+                        "', which the scenario does not have",
+                    did_you_mean(std::string(name.string()), names_of(robot_names), "one of"));
+          return;
+        }
+        d.robots.emplace_back(name.string());
       }
     }
+    spec.expect.max_distance_at_end.push_back(std::move(d));
+  }
+
+  // What an event field's value may name: the robots, or for "with" and "target" the
+  // obstacles too; nothing for the other fields.
+  std::vector<std::string> nameable(const std::string& field) const {
+    std::vector<std::string> names;
+    if (field == "robot" || field == "with" || field == "target") names = names_of(robot_names);
+    if (field == "with" || field == "target") {
+      for (const auto& n : names_of(obstacle_names)) names.push_back(n);
+    }
+    return names;
+  }
+
+  // The fields of an event expectation other than kind, after and by: each one the kind
+  // has, a string, number or boolean, and a robot or obstacle the scenario has.
+  bool event_fields(const JsonNode& e, const std::string& p, const RunEventKind& kind,
+                    EventExpectation& ev) {
+    std::vector<std::string> allowed{"kind", "after", "by", "doc"};
+    for (const char* f : kind.fields) allowed.emplace_back(f);
+    bool ok = true;
+    for (size_t i = 0; i < e.size(); ++i) {
+      const JsonNode v = e[i];
+      const std::string key(v.key());
+      const std::string q = p + "/" + json_pointer_escape(key);
+      if (std::find(allowed.begin(), allowed.end(), key) == allowed.end()) {
+        diags.add("E009", r.key_at(q),
+                  "unknown key '" + key + "' in an expectation on '" + kind.kind + "' events",
+                  did_you_mean(key, allowed, "one of"));
+        ok = false;
+      } else if (key == "kind" || key == "after" || key == "by" || key == "doc") {
+        continue;
+      } else if (!v.is_string() && !v.is_number() && !JsonReader::is(v, JsonKind::Boolean)) {
+        diags.add("E008", at(q), "'" + key + "' must be a string, a number or a boolean");
+        ok = false;
+      } else if (auto names = nameable(key);
+                 !names.empty() && v.is_string() &&
+                 std::find(names.begin(), names.end(), v.string()) == names.end()) {
+        diags.add(
+            "E106", at(q),
+            "'" + key + "' is '" + std::string(v.string()) + "', which the scenario does not have",
+            did_you_mean(std::string(v.string()), names, "one of"));
+        ok = false;
+      } else {
+        ev.fields[key] = v.to_json();
+      }
+    }
+    return ok;
+  }
+
+  // {"kind": "formation", "robot": "leader", "formation": "line", "after": 10, "by": 30}
+  void event_expectation(const JsonNode& e, const std::string& p, const char* section,
+                         std::vector<EventExpectation>& into) {
+    if (!object(e, p, "an event expectation")) return;
+    EventExpectation ev;
+    ev.kind = r.string(e, p, "kind");
+    const RunEventKind* kind = find_run_event_kind(ev.kind);
+    if (!kind) {
+      std::vector<std::string> kinds;
+      for (const auto& k : run_event_kinds()) kinds.emplace_back(k.kind);
+      diags.add("E105", at(e.find("kind") ? p + "/kind" : p),
+                std::string("'") + section + "' names event kind '" + ev.kind +
+                    "', which runs do not log",
+                did_you_mean(ev.kind, kinds, "one of"));
+      return;
+    }
+    if (!event_fields(e, p, *kind, ev)) return;
+    ev.after = number(e, p, "after", Range::NonNegative);
+    ev.by = number(e, p, "by", Range::NonNegative);
+    into.push_back(std::move(ev));
+  }
+
+  // Each entry of the list at `key`, read by `entry`.
+  template <class Entry>
+  void each(const JsonNode& ex, const char* key, Entry entry) {
+    auto list = list_member(ex, "/expect", key, (std::string("'") + key + "'").c_str());
+    if (!list) return;
+    for (size_t i = 0; i < list->size(); ++i) {
+      entry((*list)[i], "/expect/" + std::string(key) + "/" + std::to_string(i));
+    }
+  }
+
+  void formations_seen(const JsonNode& ex) {
+    each(ex, "formations_seen", [&](const JsonNode& name, const std::string& q) {
+      if (r.expect(name, JsonKind::String, q, "a formation name")) {
+        spec.expect.formations_seen.emplace_back(name.string());
+      }
+    });
+  }
+
+  void whole_number(const JsonNode& ex, const char* key, std::optional<int>& into) {
+    auto m = ex.find(key);
+    if (!m) return;
+    const json v = m->to_json();
+    if (!v.is_number_integer() || v.get<int64_t>() < 0 || v.get<int64_t>() > INT32_MAX) {
+      diags.add("E104", at(std::string("/expect/") + key),
+                std::string("'") + key + "' must be a whole number, zero or more");
+      return;
+    }
+    into = v.get<int>();
+  }
+
+  void expectations(const JsonNode& ex) {
+    r.check_keys(
+        ex, "/expect",
+        {"max_collisions", "min_clearance", "max_formation_error", "max_formation_rms",
+         "formations_seen", "steady_after", "settle_after_switch", "doc", "filter_improves",
+         "reach", "max_distance_at_end", "events_seen", "events_never", "max_faults"},
+        "'expect'");
+    Expectations& x = spec.expect;
+    x.declared = true;
+    x.raw = ex.to_json();
+    whole_number(ex, "max_collisions", x.max_collisions);
+    std::optional<int> faults;
+    whole_number(ex, "max_faults", faults);
+    x.max_faults = faults.value_or(0);
+    x.min_clearance = number(ex, "/expect", "min_clearance", Range::NonNegative);
+    x.max_formation_error = number(ex, "/expect", "max_formation_error", Range::Positive);
+    x.max_formation_rms = number(ex, "/expect", "max_formation_rms", Range::Positive);
+    x.steady_after = number(ex, "/expect", "steady_after", Range::NonNegative).value_or(0);
+    x.settle_after_switch =
+        number(ex, "/expect", "settle_after_switch", Range::NonNegative).value_or(0);
+    if (ex.find("filter_improves")) x.filter_improves = r.string(ex, "/expect", "filter_improves");
+    formations_seen(ex);
+    each(ex, "reach", [&](const JsonNode& e, const std::string& q) { reach(e, q); });
+    if (auto m = ex.find("max_distance_at_end"); m && m->is_object()) {
+      end_distance(*m, "/expect/max_distance_at_end");
+    } else {
+      each(ex, "max_distance_at_end",
+           [&](const JsonNode& e, const std::string& q) { end_distance(e, q); });
+    }
+    each(ex, "events_seen", [&](const JsonNode& e, const std::string& q) {
+      event_expectation(e, q, "events_seen", x.events_seen);
+    });
+    each(ex, "events_never", [&](const JsonNode& e, const std::string& q) {
+      event_expectation(e, q, "events_never", x.events_never);
+    });
   }
 
   void read(const JsonNode& root) {

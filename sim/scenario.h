@@ -59,8 +59,9 @@ struct ScenarioEvent {
   SourceLoc loc;
 };
 
-/// Declared expectations, checked against the run's summary (summary.json; `formica run`
-/// prints it) by PaperScenarioExpect.MeetsItsExpectations, tests/sim/paper_scenarios_test.cpp.
+/// Declared expectations (the scenario's "expect" section, docs/runs.md), checked against
+/// what a run measured by check_expectations() (sim/expectations.h): `formica test` and
+/// PaperScenarioExpect.MeetsItsExpectations (tests/sim/paper_scenarios_test.cpp) both call it.
 /// "reach": a robot is within `within` m of (x, z) at every trajectory row from `by` s on,
 /// to the end of the run: it got there by then and stayed (a robot that stops on a waypoint).
 struct ReachExpectation {
@@ -71,14 +72,39 @@ struct ReachExpectation {
   double by = 0;      // s
 };
 
+/// "max_distance_at_end": at the last trajectory row, every robot (or those listed) is
+/// within `within` m of robot `from`, centre to centre.
+struct EndDistanceExpectation {
+  std::string from;
+  double within = 0;                // m
+  std::vector<std::string> robots;  // empty: every robot but `from`
+};
+
+/// An entry of "events_seen" or "events_never": events.jsonl lines of `kind` whose fields
+/// equal those given ("message" matches when the event's message contains the text),
+/// between `after` and `by` s, inclusive.
+struct EventExpectation {
+  std::string kind;
+  nlohmann::ordered_json fields = nlohmann::ordered_json::object();
+  std::optional<double> after;  // s
+  std::optional<double> by;     // s
+};
+
 struct Expectations {
+  bool declared = false;  // the file has an "expect" section
   std::optional<int> max_collisions;
   std::optional<double> min_clearance;        // m, robot to anything
   std::optional<double> max_formation_error;  // m, steady state
   std::optional<double> max_formation_rms;    // m, steady state
   std::vector<std::string> formations_seen;   // in order, e.g. ["square", "line", "square"]
   std::vector<ReachExpectation> reach;
-  double steady_after = 0;  // s: errors before this are the transient
+  std::vector<EndDistanceExpectation> max_distance_at_end;
+  std::vector<EventExpectation> events_seen;
+  std::vector<EventExpectation> events_never;
+  int max_faults = 0;              // unhandled block faults; checked whenever declared
+  double steady_after = 0;         // s: errors before this are the transient
+  double settle_after_switch = 0;  // s after each formation switch left out of the error
+  std::optional<std::string> filter_improves;  // a twin scenario; only the C++ test checks it
   nlohmann::ordered_json raw = nlohmann::ordered_json::object();  // all of it, for tests
 };
 

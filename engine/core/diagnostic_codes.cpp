@@ -129,7 +129,8 @@ const std::vector<DiagnosticCode>& diagnostic_codes() {
       {"E104", Severity::Error, "invalid world setting",
        "A physics step, duration or rate that is not positive, or a setting outside its range."},
       {"E105", Severity::Error, "unknown scenario event",
-       "A timeline event whose \"do\" is not one the world knows."},
+       "A timeline event whose \"do\" is not one the world knows, or an \"events_seen\" or "
+       "\"events_never\" expectation on a kind of event that runs do not log."},
       {"E106", Severity::Error, "unknown robot or obstacle",
        "A timeline entry or expectation names a robot or obstacle the scenario does not have."},
       {"E107", Severity::Error, "duplicate name", "Two robots, or two obstacles, share a name."},

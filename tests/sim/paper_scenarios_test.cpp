@@ -16,6 +16,7 @@
 
 #include "blocks/formation_math.h"
 #include "blocks/library.h"
+#include "sim/expectations.h"
 #include "sim/runner.h"
 #include "sim/scenario.h"
 #include "support/paths.h"
@@ -25,10 +26,6 @@ namespace {
 
 namespace fs = std::filesystem;
 using json = nlohmann::ordered_json;
-
-// Seconds after a formation switch whose errors are the transition, not the steady state.
-// Scenarios may say "settle_after_switch" in "expect"; this is used when they do not.
-constexpr double kSettleAfterSwitch = 8.0;
 
 fs::path scenario_dir() {
   return formica::testing::source_dir() / "diagrams" / "scenarios";
@@ -40,6 +37,7 @@ struct Run {
   json summary;
   std::vector<RunEvent> events;
   std::vector<TrajectoryRow> rows;
+  RunMeasures measures;  // what check_expectations() reads
   std::string diagnostics;
   bool ok = false;
 
@@ -115,13 +113,16 @@ std::shared_ptr<const Run> run_scenario(const std::string& file) {
     run->spec = *spec;
     ScenarioRunner runner(*spec, standard_library(), diags);
     MemorySink memory;
+    ExpectationSink measure(run->spec);
     runner.add_sink(memory);
+    runner.add_sink(measure);
     if (runner.ok()) {
       runner.run();
       runner.finish();
       run->summary = memory.final_summary->to_json();
       run->events = std::move(memory.events);
       run->rows = std::move(memory.rows);
+      run->measures = measure.measures();
       run->ok = true;
     }
   }
@@ -130,38 +131,12 @@ std::shared_ptr<const Run> run_scenario(const std::string& file) {
   return cached;
 }
 
-// The steady-state formation error, as summary.json defines it: the robots' own
-// `formation_error` outputs after `steady_after`, leaving out `settle` seconds after every
-// formation switch, and leaving out a robot once it has been killed (it claims no place any more).
+// A formation error's RMS and max over its samples.
 struct ErrorStats {
   double rms = 0;
   double max = 0;
   size_t samples = 0;
 };
-
-ErrorStats steady_error(const Run& run) {
-  double settle = run.spec.expect.raw.value("settle_after_switch", kSettleAfterSwitch);
-  std::vector<Time> switches;
-  for (const auto* e : run.events_of("formation")) switches.push_back(e->t);
-  ErrorStats s;
-  double sum = 0;
-  for (const auto& row : run.rows) {
-    double t = to_seconds(row.t);
-    if (std::isnan(row.formation_error) || t < run.spec.expect.steady_after ||
-        t >= run.kill_time(row.robot)) {
-      continue;
-    }
-    bool transient = std::any_of(switches.begin(), switches.end(), [&](Time sw) {
-      return row.t >= sw && row.t < sw + from_seconds(settle);
-    });
-    if (transient) continue;
-    sum += row.formation_error * row.formation_error;
-    s.max = std::max(s.max, row.formation_error);
-    ++s.samples;
-  }
-  if (s.samples) s.rms = std::sqrt(sum / double(s.samples));
-  return s;
-}
 
 // The true formation error while the square is held: each follower's true position against
 // the place eq. 6 gives from its master's true position and the leader's true heading. With
@@ -205,7 +180,7 @@ std::vector<std::string> scenarios_with_expectations() {
   for (const auto& f : formica::testing::files_in(scenario_dir(), ".scenario.json")) {
     Diagnostics diags;
     auto spec = load_scenario_file(f.string(), diags);
-    if (spec && spec->expect.raw.is_object() && !spec->expect.raw.empty()) {
+    if (spec && spec->expect.declared) {
       out.push_back(f.filename().string());
     }
   }
@@ -226,48 +201,23 @@ TEST_P(PaperScenarioExpect, MeetsItsExpectations) {
   auto run = run_scenario(GetParam());
   ASSERT_TRUE(run->ok) << run->diagnostics;
   const Expectations& ex = run->spec.expect;
-  const json& s = run->summary;
-  EXPECT_EQ(s["faults"].get<int>(), 0) << "faults in the diagrams";
-  EXPECT_DOUBLE_EQ(s["duration"].get<double>(), to_seconds(run->spec.duration));
-  if (ex.max_collisions) {
-    EXPECT_LE(s["collisions"].get<int>(), *ex.max_collisions);
+  EXPECT_DOUBLE_EQ(run->summary["duration"].get<double>(), to_seconds(run->spec.duration));
+  // The one check of "expect", the one `formica test` prints (sim/expectations.h).
+  auto results = check_expectations(ex, run->measures);
+  ASSERT_FALSE(results.empty());
+  for (const ExpectationResult& r : results) {
+    if (r.skipped) continue;  // filter_improves, below
+    EXPECT_TRUE(r.passed) << r.text() << " (" << r.message << ")";
   }
-  if (ex.min_clearance) {
-    ASSERT_FALSE(s["min_clearance"]["overall"].is_null());
-    EXPECT_GE(s["min_clearance"]["overall"].get<double>(), *ex.min_clearance);
-  }
-  if (!ex.formations_seen.empty()) {
-    EXPECT_EQ(run->leader_formations(), ex.formations_seen);
-  }
-  ErrorStats e = steady_error(*run);
+  // The error bounds rest on enough steady-state samples to mean something.
   if (ex.max_formation_error || ex.max_formation_rms) {
-    ASSERT_GT(e.samples, 100u);
+    size_t samples = 0;
+    for (const auto& p : run->measures.summary->per_robot) samples += p.samples;
+    EXPECT_GT(samples, 100u);
   }
-  if (ex.max_formation_error) {
-    EXPECT_LE(e.max, *ex.max_formation_error);
-  }
-  if (ex.max_formation_rms) {
-    EXPECT_LE(e.rms, *ex.max_formation_rms);
-  }
-  for (const ReachExpectation& reach : ex.reach) {
-    // Within `within` of the point at every row from `by` on: it got there and stayed.
-    const int robot = run->robot(reach.robot);
-    ASSERT_GE(robot, 0) << reach.robot;
-    double farthest = 0;
-    size_t rows = 0;
-    for (const TrajectoryRow* row : run->rows_of(robot)) {
-      if (to_seconds(row->t) < reach.by) continue;
-      farthest = std::max(farthest, std::hypot(row->pose.x - reach.x, row->pose.z - reach.z));
-      ++rows;
-    }
-    ASSERT_GT(rows, 0u) << reach.robot << ": no trajectory rows after " << reach.by << " s";
-    EXPECT_LE(farthest, reach.within)
-        << reach.robot << " is " << farthest << " m from (" << reach.x << ", " << reach.z
-        << ") at some time after " << reach.by << " s";
-  }
-  if (ex.raw.contains("filter_improves")) {
+  if (ex.filter_improves) {
     // This run filters its GPS; the named scenario is the same run on raw fixes.
-    auto raw = run_scenario(ex.raw["filter_improves"].get<std::string>());
+    auto raw = run_scenario(*ex.filter_improves);
     ASSERT_TRUE(raw->ok) << raw->diagnostics;
     ErrorStats filtered = true_square_error(*run);
     ErrorStats unfiltered = true_square_error(*raw);
