@@ -120,16 +120,42 @@ Command run_command(CLI::App& formica, Io io) {
           }};
 }
 
+CLI::Validator job_count() {
+  return CLI::Validator(
+      [](std::string& text) -> std::string {
+        unsigned v = 0;
+        auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), v);
+        if (ec != std::errc() || end != text.data() + text.size() || v < 1 || v > 256) {
+          return "'" + text + "' is not a number of jobs (1 to 256)";
+        }
+        return {};
+      },
+      "", "jobs");
+}
+
 Command test_command(CLI::App& formica, Io io) {
-  auto files = std::make_shared<std::vector<std::string>>();
-  CLI::App* c =
-      formica.add_subcommand("test", "Run table-driven diagram cases (format formica-cases/1)");
-  c->add_option("FILE", *files, "case files")->required()->type_name("");
+  auto o = std::make_shared<TestOptions>();
+  auto duration = std::make_shared<double>(0);
+  CLI::App* c = formica.add_subcommand(
+      "test", "Run scenarios and check their expectations; run case files (by their format)");
+  c->add_option("FILE", o->files, "scenario and case files")->required()->type_name("");
+  c->add_option("--junit", o->junit_path, "also write the results as JUnit XML to this file")
+      ->type_name("FILE");
+  c->add_option("--jobs,-j", o->jobs, "run this many files at once (default 1)")
+      ->check(job_count())
+      ->type_name("N");
+  CLI::Option* d = c->add_option("--duration,-d", *duration,
+                                 "scenarios: simulate this many seconds instead of their own");
+  d->check(seconds())->type_name("SECONDS");
   c->footer(examples({
-      "formica test tests/data/rules/join.cases.json",
+      "formica test diagrams/scenarios/waypoint.scenario.json",
+      "formica test -j 2 --junit results.xml diagrams/scenarios/*.scenario.json",
       "formica test tests/data/rules/*.cases.json",
   }));
-  return {c, [files, io] { return test_cases(*files, io.out); }};
+  return {c, [o, duration, d, io] {
+            if (d->count() > 0) o->duration = *duration;
+            return test(*o, io.out, io.err);
+          }};
 }
 
 Command blocks_command(CLI::App& formica, Io io) {

@@ -81,7 +81,18 @@ int run_scenario(const RunOptions& options, std::ostream& out, std::ostream& err
 
 // `formica test` ---------------------------------------------------------------------------
 
-/// `formica test CASES...`: runs table-driven cases (format formica-cases/1).
+struct TestOptions {
+  std::vector<std::string> files;  // scenarios and case files, by file_kind()
+  std::string junit_path;          // JUnit XML here too (written atomically) when given
+  unsigned jobs = 1;               // files run at once, on threads
+  std::optional<double> duration;  // s: scenarios run this long instead of their own
+};
+/// `formica test FILE...`: runs each scenario headless and checks its "expect" section
+/// (sim/expectations.h), and runs each case file's cases (formica-cases/1). Prints a line
+/// per check, grouped by file in the order given, and "N passed, N failed"; returns
+/// kExitFailed if any check fails, a file does not load, or a scenario declares nothing.
+int test(const TestOptions& options, std::ostream& out, std::ostream& err);
+/// test() on case files, errors on `out` too.
 int test_cases(const std::vector<std::string>& files, std::ostream& out);
 
 // `formica blocks`, `formica diagnostics` --------------------------------------------------

@@ -98,7 +98,8 @@ ExpectationResult reach(const ReachExpectation& e, const RunMeasures::Reach& m,
     return r;
   }
   ExpectationResult r = bound(std::move(name), m.farthest, e.within, true, " m");
-  r.message = "the farthest " + e.robot + " was from the point from " + secs(e.by) + " on";
+  r.message = "the largest distance of " + e.robot + " from (" + report_number(e.x) + ", " +
+              report_number(e.z) + ") in its rows from " + secs(e.by) + " on";
   return r;
 }
 
@@ -167,9 +168,9 @@ ExpectationResult twin_run(const std::string& twin) {
   r.name = "filter_improves " + twin;
   r.skipped = true;
   r.measured = "not checked";
-  r.message =
-      "compares this run's true formation error with " + twin +
-      "'s; tests/sim/paper_scenarios_test.cpp checks it (PaperScenarioExpect), formica test not";
+  r.message = "compares this run's true formation error with " + twin +
+              "'s; tests/sim/paper_scenarios_test.cpp checks it (PaperScenarioExpect); formica "
+              "test does not";
   return r;
 }
 

@@ -20,7 +20,7 @@ Diagnostic& Diagnostics::add(std::string_view code, SourceLoc loc, std::string m
                std::move(block), std::move(message), std::move(hint)};
   if (d.severity == Severity::Error) ++errors_;
   if (items_.size() >= kMaxItems) {
-    static Diagnostic sink;
+    thread_local Diagnostic sink;  // per thread: files are checked on several at once
     if (!truncated_) {
       truncated_ = true;
       items_.push_back(Diagnostic{

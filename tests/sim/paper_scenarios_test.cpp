@@ -240,6 +240,33 @@ TEST(PaperScenario, EveryScenarioDeclaresExpectations) {
   }
 }
 
+// Expectations on events name kinds and fields from run_event_kinds(): every line a run
+// logs must be in that table, or an "events_seen" could never match it.
+TEST(PaperScenario, EveryEventARunLogsIsInTheTable) {
+  std::set<std::string> kinds;
+  for (const char* file :
+       {"paper.scenario.json", "bumper.scenario.json", "failure.scenario.json"}) {
+    auto run = run_scenario(file);
+    ASSERT_TRUE(run->ok) << run->diagnostics;
+    for (const RunEvent& e : run->events) {
+      const RunEventKind* kind = find_run_event_kind(e.kind());
+      ASSERT_NE(kind, nullptr) << file << ": " << e.json.dump();
+      kinds.insert(kind->kind);
+      for (const auto& [key, value] : e.json.items()) {
+        if (key == "t" || key == "kind") continue;
+        EXPECT_NE(std::find_if(kind->fields.begin(), kind->fields.end(),
+                               [&](const char* f) { return key == f; }),
+                  kind->fields.end())
+            << file << ": field '" << key << "' of " << e.json.dump();
+      }
+    }
+  }
+  for (const char* k :
+       {"world", "formation", "diagram", "bumper_pressed", "collision", "robot_killed"}) {
+    EXPECT_TRUE(kinds.count(k)) << k << " never logged by these runs";
+  }
+}
+
 // The paper's scenario: square -> line in three steps before the passage, and back -------
 
 TEST(PaperScenario, SwitchesToTheLineInThreeStepsBeforeThePassage) {
