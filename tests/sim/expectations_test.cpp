@@ -241,17 +241,17 @@ TEST(ScenarioExpect, TheNewKeysLoadWithEveryField) {
 TEST(ScenarioExpect, AnUnknownEventKindOrFieldIsNamedWithTheClosest) {
   Diagnostics diags;
   scenario_expecting(R"({ "events_seen": [ { "kind": "colision" },
-      { "kind": "formation", "shape": "line" }, { "kind": "collision", "with": "crat" } ],
-      "max_distance_at_end": { "from": "r9", "within": 1 }, "switches": 2 })",
+      { "kind": "formation", "formaton": "line" }, { "kind": "collision", "with": "crat" } ],
+      "max_distance_at_end": { "from": "r9", "within": 1 }, "max_colisions": 2 })",
                      diags);
   std::vector<std::string> got;
   for (const auto& d : diags.items()) got.push_back(d.code + " " + d.loc.pointer + " " + d.hint);
   EXPECT_EQ(got, (std::vector<std::string>{
-                     "E009 /expect/switches did you mean 'steady_after'?",
-                     "E105 /expect/events_seen/0/kind did you mean 'collision'?",
-                     "E009 /expect/events_seen/1/shape did you mean 'from'?",
-                     "E106 /expect/events_seen/2/with did you mean 'crate'?",
+                     "E009 /expect/max_colisions did you mean 'max_collisions'?",
                      "E106 /expect/max_distance_at_end/from did you mean 'r1'?",
+                     "E105 /expect/events_seen/0/kind did you mean 'collision'?",
+                     "E009 /expect/events_seen/1/formaton did you mean 'formation'?",
+                     "E106 /expect/events_seen/2/with did you mean 'crate'?",
                  }))
       << format_diagnostics(diags);
 }
