@@ -99,7 +99,7 @@ struct ScenarioReader {
   Pose pose(const JsonNode& obj, const std::string& p) {
     Pose out;
     if (!object(obj, p, "a pose")) return out;
-    r.check_keys(obj, p, {"x", "z", "heading", "heading_deg"}, "a pose");
+    r.check_keys(obj, p, scenario_keys::kPose, "a pose");
     out.x = number(obj, p, "x").value_or(0);
     out.z = number(obj, p, "z").value_or(0);
     if (auto h = number(obj, p, "heading")) out.heading = *h;
@@ -133,9 +133,7 @@ struct ScenarioReader {
   }
 
   void gps(const JsonNode& g, const std::string& q, GpsDef& gps) {
-    r.check_keys(
-        g, q, {"fitted", "period", "first", "noise_sigma", "drift_sigma", "drift_tau", "dropout"},
-        "'gps'");
+    r.check_keys(g, q, scenario_keys::kGps, "'gps'");
     gps.fitted = r.boolean(g, q, "fitted").value_or(gps.fitted);
     gps.period = seconds(g, q, "period", gps.period, true);
     gps.first = seconds(g, q, "first", gps.first, false);
@@ -145,7 +143,7 @@ struct ScenarioReader {
     gps.start_in_dropout = r.boolean(g, q, "dropout").value_or(false);
   }
   void compass(const JsonNode& c, const std::string& q, CompassDef& compass) {
-    r.check_keys(c, q, {"fitted", "period", "first", "noise_sigma"}, "'compass'");
+    r.check_keys(c, q, scenario_keys::kCompass, "'compass'");
     compass.fitted = r.boolean(c, q, "fitted").value_or(compass.fitted);
     compass.period = seconds(c, q, "period", compass.period, true);
     compass.first = seconds(c, q, "first", compass.first, false);
@@ -153,8 +151,7 @@ struct ScenarioReader {
         number(c, q, "noise_sigma", Range::NonNegative).value_or(compass.noise_sigma);
   }
   void laser(const JsonNode& l, const std::string& q, LaserDef& laser) {
-    r.check_keys(l, q, {"fitted", "period", "first", "noise_sigma", "max_range", "rays"},
-                 "'laser'");
+    r.check_keys(l, q, scenario_keys::kLaser, "'laser'");
     laser.fitted = r.boolean(l, q, "fitted").value_or(laser.fitted);
     laser.period = seconds(l, q, "period", laser.period, true);
     laser.first = seconds(l, q, "first", laser.first, false);
@@ -163,7 +160,7 @@ struct ScenarioReader {
     if (auto rays = number(l, q, "rays", Range::Positive)) laser.rays = static_cast<int>(*rays);
   }
   void drive(const JsonNode& d, const std::string& q, DriveDef& drive) {
-    r.check_keys(d, q, {"max_wheel_speed", "max_wheel_accel", "max_wheel_torque"}, "'drive'");
+    r.check_keys(d, q, scenario_keys::kDrive, "'drive'");
     drive.max_wheel_speed =
         number(d, q, "max_wheel_speed", Range::Positive).value_or(drive.max_wheel_speed);
     drive.max_wheel_accel =
@@ -173,14 +170,14 @@ struct ScenarioReader {
   }
   void sensors(const JsonNode& s, const std::string& p, RobotDef& def) {
     if (!object(s, p, "'sensors'")) return;
-    r.check_keys(s, p, {"gps", "compass", "laser", "bumpers", "drive"}, "'sensors'");
+    r.check_keys(s, p, scenario_keys::kSensors, "'sensors'");
     if (auto g = object_member(s, p, "gps", "'gps'")) gps(*g, p + "/gps", def.gps);
     if (auto c = object_member(s, p, "compass", "'compass'")) {
       compass(*c, p + "/compass", def.compass);
     }
     if (auto l = object_member(s, p, "laser", "'laser'")) laser(*l, p + "/laser", def.laser);
     if (auto b = object_member(s, p, "bumpers", "'bumpers'")) {
-      r.check_keys(*b, p + "/bumpers", {"fitted"}, "'bumpers'");
+      r.check_keys(*b, p + "/bumpers", scenario_keys::kBumpers, "'bumpers'");
       def.bumpers.fitted = r.boolean(*b, p + "/bumpers", "fitted").value_or(def.bumpers.fitted);
     }
     if (auto d = object_member(s, p, "drive", "'drive'")) drive(*d, p + "/drive", def.drive);
@@ -190,10 +187,7 @@ struct ScenarioReader {
   std::optional<ObstacleSpec> obstacle(const JsonNode& o, size_t i) {
     std::string p = "/world/obstacles/" + std::to_string(i);
     if (!object(o, p, "an obstacle")) return std::nullopt;
-    r.check_keys(o, p,
-                 {"name", "shape", "length", "width", "height", "radius", "pose", "movable", "mass",
-                  "friction", "doc"},
-                 "an obstacle");
+    r.check_keys(o, p, scenario_keys::kObstacle, "an obstacle");
     ObstacleSpec os;
     os.loc = at(p);
     os.def.name = r.string(o, p, "name");
@@ -205,7 +199,10 @@ struct ScenarioReader {
       os.def.shape = ObstacleShape::Cylinder;
     } else {
       diags.add("E108", at(p + "/shape"), "unknown obstacle shape '" + shape + "'",
-                did_you_mean(shape, {"box", "cylinder"}, "one of"));
+                did_you_mean(shape,
+                             {std::begin(scenario_keys::kObstacleShapes),
+                              std::end(scenario_keys::kObstacleShapes)},
+                             "one of"));
       return std::nullopt;
     }
     bool ok = true;
@@ -242,7 +239,7 @@ struct ScenarioReader {
   }
 
   void world(const JsonNode& w) {
-    r.check_keys(w, "/world", {"step", "ground_friction", "obstacles", "doc"}, "'world'");
+    r.check_keys(w, "/world", scenario_keys::kWorld, "'world'");
     if (auto step = number(w, "/world", "step", Range::Positive)) spec.world.step = *step;
     if (auto f = number(w, "/world", "ground_friction", Range::NonNegative)) {
       spec.world.ground_friction = *f;
@@ -273,9 +270,7 @@ struct ScenarioReader {
   std::optional<RobotSpec> robot(const JsonNode& j, size_t i) {
     std::string p = "/robots/" + std::to_string(i);
     if (!object(j, p, "a robot")) return std::nullopt;
-    r.check_keys(
-        j, p, {"name", "model", "start", "colour", "color", "diagram", "params", "sensors", "doc"},
-        "a robot");
+    r.check_keys(j, p, scenario_keys::kRobot, "a robot");
     RobotSpec rs;
     rs.loc = at(p);
     rs.def.name = r.string(j, p, "name");
@@ -287,7 +282,11 @@ struct ScenarioReader {
     rs.model = r.string(j, p, "model", "pioneer3dx");
     if (rs.model != "pioneer3dx") {
       diags.add("E100", at(p + "/model"), "unknown robot model '" + rs.model + "'",
-                did_you_mean(rs.model, {"pioneer3dx"}, "one of"), rs.def.name);
+                did_you_mean(rs.model,
+                             {std::begin(scenario_keys::kRobotModels),
+                              std::end(scenario_keys::kRobotModels)},
+                             "one of"),
+                rs.def.name);
       return std::nullopt;
     }
     if (auto start = j.find("start")) rs.def.start = pose(*start, p + "/start");
@@ -343,7 +342,7 @@ struct ScenarioReader {
 
   std::optional<OperatorStep> timeline_step(const JsonNode& e, const std::string& p) {
     if (!object(e, p, "a timeline step")) return std::nullopt;
-    r.check_keys(e, p, {"at", "axes", "buttons", "doc"}, "a timeline step");
+    r.check_keys(e, p, scenario_keys::kTimelineStep, "a timeline step");
     OperatorStep step;
     step.at = seconds(e, p, "at", 0, false);
     if (auto axes = object_member(e, p, "axes", "'axes'")) {
@@ -374,7 +373,7 @@ struct ScenarioReader {
   }
 
   void operator_timeline(const JsonNode& op) {
-    r.check_keys(op, "/operator", {"robot", "timeline", "doc"}, "'operator'");
+    r.check_keys(op, "/operator", scenario_keys::kOperator, "'operator'");
     spec.operator_robot = r.string(op, "/operator", "robot");
     if (!spec.operator_robot.empty() && !robot_names.count(spec.operator_robot)) {
       diags.add(
@@ -396,7 +395,7 @@ struct ScenarioReader {
   std::optional<ScenarioEvent> event(const JsonNode& e, size_t i) {
     std::string p = "/events/" + std::to_string(i);
     if (!object(e, p, "an event")) return std::nullopt;
-    r.check_keys(e, p, {"at", "do", "robot", "obstacle", "pose", "doc"}, "an event");
+    r.check_keys(e, p, scenario_keys::kEvent, "an event");
     ScenarioEvent ev;
     ev.loc = at(p);
     ev.at = seconds(e, p, "at", 0, false);
@@ -437,7 +436,7 @@ struct ScenarioReader {
   // {"robot": "r1", "x": 3, "z": 2, "within": 0.1, "by": 20}
   void reach(const JsonNode& e, const std::string& p) {
     if (!object(e, p, "a reach expectation")) return;
-    r.check_keys(e, p, {"robot", "x", "z", "within", "by", "doc"}, "a reach expectation");
+    r.check_keys(e, p, scenario_keys::kReach, "a reach expectation");
     ReachExpectation reach;
     reach.robot = r.string(e, p, "robot");
     if (!robot_names.count(reach.robot)) {
@@ -465,11 +464,7 @@ struct ScenarioReader {
   }
 
   void expectations(const JsonNode& ex) {
-    r.check_keys(ex, "/expect",
-                 {"max_collisions", "min_clearance", "max_formation_error", "max_formation_rms",
-                  "formations_seen", "steady_after", "settle_after_switch", "doc",
-                  "filter_improves", "switches", "reach"},
-                 "'expect'");
+    r.check_keys(ex, "/expect", scenario_keys::kExpect, "'expect'");
     spec.expect.raw = ex.to_json();
     if (auto m = ex.find("max_collisions"); m && m->type() == json::value_t::number_integer) {
       spec.expect.max_collisions = m->to_json().get<int>();
@@ -492,10 +487,7 @@ struct ScenarioReader {
   }
 
   void read(const JsonNode& root) {
-    r.check_keys(root, "",
-                 {"format", "name", "doc", "duration", "seed", "control_period", "world", "robots",
-                  "operator", "events", "expect"},
-                 "a scenario");
+    r.check_keys(root, "", scenario_keys::kScenario, "a scenario");
     header(root);
     if (auto w = object_member(root, "", "world", "'world'")) world(*w);
     if (auto robots = list_member(root, "", "robots", "'robots'")) {
@@ -520,6 +512,12 @@ struct ScenarioReader {
 };
 
 }  // namespace
+
+std::vector<EventTarget> event_targets() {
+  std::vector<EventTarget> list;
+  for (const auto& e : kEvents) list.push_back({e.name, e.robot});
+  return list;
+}
 
 const char* to_string(EventKind kind) {
   for (const auto& e : kEvents) {

@@ -7,6 +7,7 @@
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "engine/core/diagnostics.h"
@@ -18,6 +19,48 @@
 namespace formica::sim {
 
 inline constexpr const char* kScenarioFormat = "formica-scenario/1";
+
+/// The keys each object of a scenario file may have: the loader reports any other as E009,
+/// and `formica schema` (cli/schema.cpp) allows exactly these, each with its type and doc.
+namespace scenario_keys {
+inline constexpr std::string_view kScenario[] = {"format",   "name",           "doc",   "duration",
+                                                 "seed",     "control_period", "world", "robots",
+                                                 "operator", "events",         "expect"};
+inline constexpr std::string_view kWorld[] = {"step", "ground_friction", "obstacles", "doc"};
+inline constexpr std::string_view kObstacle[] = {"name",   "shape",    "length", "width",
+                                                 "height", "radius",   "pose",   "movable",
+                                                 "mass",   "friction", "doc"};
+inline constexpr std::string_view kPose[] = {"x", "z", "heading", "heading_deg"};
+inline constexpr std::string_view kRobot[] = {"name",    "model",  "start",   "colour", "color",
+                                              "diagram", "params", "sensors", "doc"};
+inline constexpr std::string_view kSensors[] = {"gps", "compass", "laser", "bumpers", "drive"};
+inline constexpr std::string_view kGps[] = {"fitted",      "period",    "first",  "noise_sigma",
+                                            "drift_sigma", "drift_tau", "dropout"};
+inline constexpr std::string_view kCompass[] = {"fitted", "period", "first", "noise_sigma"};
+inline constexpr std::string_view kLaser[] = {"fitted",      "period",    "first",
+                                              "noise_sigma", "max_range", "rays"};
+inline constexpr std::string_view kBumpers[] = {"fitted"};
+inline constexpr std::string_view kDrive[] = {"max_wheel_speed", "max_wheel_accel",
+                                              "max_wheel_torque"};
+inline constexpr std::string_view kOperator[] = {"robot", "timeline", "doc"};
+inline constexpr std::string_view kTimelineStep[] = {"at", "axes", "buttons", "doc"};
+inline constexpr std::string_view kEvent[] = {"at", "do", "robot", "obstacle", "pose", "doc"};
+inline constexpr std::string_view kExpect[] = {"max_collisions",
+                                               "min_clearance",
+                                               "max_formation_error",
+                                               "max_formation_rms",
+                                               "formations_seen",
+                                               "steady_after",
+                                               "settle_after_switch",
+                                               "doc",
+                                               "filter_improves",
+                                               "switches",
+                                               "reach"};
+inline constexpr std::string_view kReach[] = {"robot", "x", "z", "within", "by", "doc"};
+/// The values of "shape" and "model" the loader knows.
+inline constexpr std::string_view kObstacleShapes[] = {"box", "cylinder"};
+inline constexpr std::string_view kRobotModels[] = {"pioneer3dx"};
+}  // namespace scenario_keys
 
 struct RobotSpec {
   RobotDef def;
@@ -100,5 +143,12 @@ struct ScenarioSpec {
 std::optional<ScenarioSpec> load_scenario_file(const std::string& path, Diagnostics& diags);
 
 const char* to_string(EventKind kind);
+/// What an event's "do" may say, in the loader's order ("remove_obstacle", ...), and whether
+/// that event names a "robot" (else an "obstacle").
+struct EventTarget {
+  std::string_view name;
+  bool robot;
+};
+std::vector<EventTarget> event_targets();
 
 }  // namespace formica::sim

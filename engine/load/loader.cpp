@@ -172,10 +172,12 @@ struct DiagramReader {
     }
   }
 
-  // params, inputs, outputs, variables: objects of name -> declaration.
+  // params, inputs, outputs, variables: objects of name -> declaration, each with the keys
+  // of its table (value_key, when there is one, among them).
+  template <size_t N>
   std::vector<DeclSpec> declarations(const JsonNode& root, const char* section,
-                                     const char* value_key, const char* bad_code,
-                                     bool value_required) {
+                                     const std::string_view (&keys)[N], const char* value_key,
+                                     const char* bad_code, bool value_required) {
     std::vector<DeclSpec> out;
     auto found = root.find(section);
     if (!found) return out;
@@ -191,12 +193,7 @@ struct DiagramReader {
         continue;
       }
       if (!r.expect(decl, JsonKind::Object, pointer, "a declaration")) continue;
-      if (value_key) {
-        r.check_keys(decl, pointer, {"type", "doc", "unit", "min", "max", value_key},
-                     "a declaration");
-      } else {
-        r.check_keys(decl, pointer, {"type", "doc", "unit", "min", "max"}, "a declaration");
-      }
+      r.check_keys(decl, pointer, keys, "a declaration");
       DeclSpec d;
       d.name = name;
       // Not a ref: pointer leaves out the diagram's base pointer (see diagram_from_json), so
@@ -266,8 +263,7 @@ struct DiagramReader {
                                  std::unordered_set<std::string_view>& seen) {
     const auto pointer = [&] { return base + "/blocks/" + std::to_string(i); };
     if (!r.expect(b, JsonKind::Object, pointer, "a block")) return std::nullopt;
-    const auto [id, type, block_doc, params] =
-        r.check_keys(b, pointer, {"id", "type", "doc", "params"}, "a block");
+    const auto [id, type, block_doc, params] = r.check_keys(b, pointer, kBlockKeys, "a block");
     BlockSpec block;
     block.loc = b.ref();
     block.id = r.string(id, pointer, "id");
@@ -371,7 +367,7 @@ struct DiagramReader {
       const JsonNode w = wires[i];
       const auto pointer = [&] { return base + "/wires/" + std::to_string(i); };
       if (!r.expect(w, JsonKind::Object, pointer, "a wire")) continue;
-      const auto [from, to, wire_doc] = r.check_keys(w, pointer, {"from", "to", "doc"}, "a wire");
+      const auto [from, to, wire_doc] = r.check_keys(w, pointer, kWireKeys, "a wire");
       WireSpec wire;
       // Both ends, so that both are reported when both are malformed.
       const bool from_ok = wire_end(w, i, from, "from", wire.from, wire.from_loc);
@@ -411,17 +407,14 @@ std::optional<DiagramSpec> diagram_from_json(const JsonDocument& doc, std::strin
   DiagramSpec spec;
   spec.file = doc.file;
   spec.loc = root.ref();
-  d.r.check_keys(root, d.base,
-                 {"format", "name", "doc", "params", "inputs", "outputs", "variables", "blocks",
-                  "wires", "view"},
-                 "a diagram");
+  d.r.check_keys(root, d.base, kDiagramKeys, "a diagram");
   d.format(root, spec);
   spec.name = d.r.string(root, d.base, "name");
   spec.doc = d.r.string(root, d.base, "doc");
-  spec.params = d.declarations(root, "params", "default", "E035", true);
-  spec.inputs = d.declarations(root, "inputs", nullptr, "E061", false);
-  spec.outputs = d.declarations(root, "outputs", nullptr, "E061", false);
-  spec.variables = d.declarations(root, "variables", "initial", "E071", true);
+  spec.params = d.declarations(root, "params", kParamDeclKeys, "default", "E035", true);
+  spec.inputs = d.declarations(root, "inputs", kPortDeclKeys, nullptr, "E061", false);
+  spec.outputs = d.declarations(root, "outputs", kPortDeclKeys, nullptr, "E061", false);
+  spec.variables = d.declarations(root, "variables", kVariableDeclKeys, "initial", "E071", true);
   if (auto blocks = root.find("blocks")) d.blocks(*blocks, spec);
   if (auto wires = root.find("wires")) d.wires(*wires, spec);
   if (auto view = root.find("view")) d.view(*view, spec);

@@ -5,6 +5,7 @@
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
+#include <string_view>
 
 #include "engine/core/diagnostics.h"
 #include "engine/core/ids.h"
@@ -12,6 +13,20 @@
 #include "engine/load/diagram_spec.h"
 
 namespace formica {
+
+/// The keys each object of a diagram file may have: the loader reports any other as E009,
+/// and `formica schema` (cli/schema.cpp) allows exactly these, so the two cannot differ.
+inline constexpr std::string_view kDiagramKeys[] = {
+    "format", "name", "doc", "params", "inputs", "outputs", "variables", "blocks", "wires", "view"};
+inline constexpr std::string_view kBlockKeys[] = {"id", "type", "doc", "params"};
+inline constexpr std::string_view kWireKeys[] = {"from", "to", "doc"};
+/// A declaration in "params" (with its "default"), "inputs" and "outputs", "variables"
+/// (with its "initial").
+inline constexpr std::string_view kParamDeclKeys[] = {"type", "doc", "unit",
+                                                      "min",  "max", "default"};
+inline constexpr std::string_view kPortDeclKeys[] = {"type", "doc", "unit", "min", "max"};
+inline constexpr std::string_view kVariableDeclKeys[] = {"type", "doc", "unit",
+                                                         "min",  "max", "initial"};
 
 /// Reads and parses a diagram file. Returns nothing only when the file is not a readable
 /// JSON object; otherwise a spec is returned even with errors (check diags).
