@@ -6,6 +6,7 @@
 
 #include "engine/compile/compiler.h"
 #include "engine/core/format_version.h"
+#include "engine/json/json_reader.h"
 #include "engine/json/json_source.h"
 #include "engine/load/loader.h"
 #include "engine/run/runtime.h"
@@ -48,6 +49,29 @@ bool values_match(const Value& got, const Value& want, double tolerance) {
   return got == want;
 }
 
+// E009 for every key of the file, its cases and their steps that the tables do not name (a
+// misspelt "expect" would otherwise expect nothing, and pass).
+void check_case_keys(const JsonDocument& doc, Diagnostics& diags) {
+  JsonReader r(doc, diags);
+  const JsonNode root = doc.node();
+  r.check_keys(root, "", kCaseFileKeys, "a case file");
+  auto cases = root.find("cases");
+  if (!cases || !cases->is_array()) return;
+  for (size_t i = 0; i < cases->size(); ++i) {
+    const JsonNode c = (*cases)[i];
+    const std::string at = "/cases/" + std::to_string(i);
+    if (!c.is_object()) continue;
+    r.check_keys(c, at, kCaseKeys, "a case");
+    auto steps = c.find("steps");
+    if (!steps || !steps->is_array()) continue;
+    for (size_t k = 0; k < steps->size(); ++k) {
+      const JsonNode step = (*steps)[k];
+      if (step.is_object())
+        r.check_keys(step, at + "/steps/" + std::to_string(k), kCaseStepKeys, "a step");
+    }
+  }
+}
+
 // A case file read and its diagram compiled; no schedule when there were errors.
 struct CaseFile {
   std::optional<JsonDocument> doc;
@@ -71,6 +95,7 @@ CaseFile load_case_file(const std::string& path, const BlockRegistry& registry,
     }
     return loaded;
   }
+  check_case_keys(*doc, diags);
   std::optional<DiagramSpec> spec;
   if (root.contains("diagram") && root["diagram"].is_string()) {
     auto file = std::filesystem::path(path).parent_path() / root["diagram"].get<std::string>();

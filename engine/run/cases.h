@@ -20,12 +20,20 @@
 #pragma once
 
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "engine/block/block_info.h"
 #include "engine/core/diagnostics.h"
 
 namespace formica {
+
+/// The keys of a case file, of a case and of a step: the loader reports any other as E009,
+/// and `formica schema` (cli/schema.cpp) allows exactly these.
+inline constexpr std::string_view kCaseFileKeys[] = {"format", "doc", "diagram", "params", "cases"};
+inline constexpr std::string_view kCaseKeys[] = {"name", "doc", "steps"};
+inline constexpr std::string_view kCaseStepKeys[] = {"at",         "send",      "expect",
+                                                     "expect_all", "tolerance", "doc"};
 
 struct CaseResult {
   std::string file;
