@@ -177,6 +177,31 @@ Command dot_command(CLI::App& formica, Io io) {
   return {c, [file, io] { return dot(*file, io.out, io.err); }};
 }
 
+Command schema_command(CLI::App& formica, Io io) {
+  auto o = std::make_shared<SchemaOptions>();
+  CLI::App* c = formica.add_subcommand(
+      "schema", "Print or write JSON Schema for diagram, scenario and case files (for editors)");
+  c->add_option("KIND", o->kind,
+                "diagram, scenario or cases (default: the diagram's; all three with --out)")
+      ->check(CLI::Validator(
+          [](std::string& kind) -> std::string {
+            if (kind == "diagram" || kind == "scenario" || kind == "cases") return {};
+            return "'" + kind + "' is not diagram, scenario or cases";
+          },
+          "", "kind"))
+      ->type_name("");
+  c->add_option("--out,-o", o->out_dir,
+                "write formica-diagram-1.schema.json, formica-scenario-1.schema.json and "
+                "formica-cases-1.schema.json (or KIND's) here")
+      ->type_name("DIR");
+  c->footer(examples({
+      "formica schema > diagram.schema.json",
+      "formica schema scenario",
+      "formica schema --out docs/schema",
+  }));
+  return {c, [o, io] { return schema(*o, io.out, io.err); }};
+}
+
 // What CLI11 says, as the part of our one line after "formica: ".
 std::string what_went_wrong(const CLI::ParseError& e) {
   std::string what = e.what();
@@ -227,6 +252,7 @@ int run_command_line(const std::vector<std::string>& args, std::ostream& out, st
   std::vector<Command> commands = {
       check_command(app, io),  run_command(app, io),         test_command(app, io),
       blocks_command(app, io), diagnostics_command(app, io), dot_command(app, io),
+      schema_command(app, io),
   };
   std::vector<std::string> names;
   for (auto& c : commands) {

@@ -101,6 +101,35 @@ int diagnostics(bool markdown, std::ostream& out);
 std::string diagnostics_text();
 std::string diagnostics_markdown();
 
+// `formica schema` -------------------------------------------------------------------------
+
+/// Where the schemas' "$id"s live: an identifier of ours, never fetched (docs/cli.md).
+inline constexpr const char* kSchemaIdBase = "https://formica.dev/schema/";
+
+/// JSON Schema (draft 2020-12) of each file format, from the block catalog and the loaders'
+/// key tables: editors complete and check files with them (docs/diagram-format.md).
+nlohmann::ordered_json diagram_schema();
+nlohmann::ordered_json scenario_schema();
+nlohmann::ordered_json cases_schema();
+
+struct SchemaFile {
+  std::string kind;  // "diagram", "scenario", "cases"
+  std::string file;  // "formica-diagram-1.schema.json", as docs/schema/ holds it
+  nlohmann::ordered_json schema;
+};
+/// The three, in that order.
+std::vector<SchemaFile> schema_files();
+/// A schema as its file holds it: dump(2) and a newline.
+std::string schema_text(const nlohmann::ordered_json& schema);
+
+struct SchemaOptions {
+  std::string kind;     // one of SchemaFile::kind, or empty
+  std::string out_dir;  // empty: print one schema to out
+};
+/// `formica schema [KIND] [--out DIR]`: with --out, writes KIND's file, or all three, into
+/// DIR and prints their paths; without, prints KIND's schema (the diagram's by default).
+int schema(const SchemaOptions& options, std::ostream& out, std::ostream& err);
+
 // `formica dot` ----------------------------------------------------------------------------
 
 /// `formica dot DIAGRAM`: the compiled diagram as GraphViz DOT.

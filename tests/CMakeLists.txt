@@ -32,3 +32,19 @@ formica_tests(cli formica_cli)
 add_dependencies(formica_cli_tests formica)
 # The docs and comments against the tree (reads files only, links no library).
 formica_tests(docs "")
+
+# The JSON Schemas of docs/schema/ (formica schema) against every shipped file, with a real
+# validator (Debian's python3-jsonschema): scripts/validate-schemas.py says what it checks.
+find_package(Python3 COMPONENTS Interpreter)
+if(Python3_Interpreter_FOUND)
+  add_test(NAME schema_validates_shipped_files
+           COMMAND Python3::Interpreter ${PROJECT_SOURCE_DIR}/scripts/validate-schemas.py
+           WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+  # The validator fails when a file breaks the schema: an unknown parameter, named as a file
+  # that must validate.
+  add_test(NAME schema_validator_fails_on_a_broken_file
+           COMMAND Python3::Interpreter ${PROJECT_SOURCE_DIR}/scripts/validate-schemas.py
+                   tests/data/bad/E030-unknown-parameter.diagram.json
+           WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+  set_tests_properties(schema_validator_fails_on_a_broken_file PROPERTIES WILL_FAIL TRUE)
+endif()
