@@ -298,6 +298,14 @@ TEST(CliSchema, WithoutOutPrintsTheDiagramsOrTheKindAsked) {
   EXPECT_FALSE(std::filesystem::exists(dir / "formica-diagram-1.schema.json"));
 }
 
+TEST(CliSchema, AFolderThatCannotBeWrittenFailsWithOneNotTwo) {
+  const auto dir = testing::scratch_dir("schema-unwritable");
+  std::ofstream(dir / "a-file") << "not a folder";
+  Ran r = run_formica({"schema", "--out", (dir / "a-file" / "schema").string()});
+  EXPECT_EQ(r.code, cli::kExitFailed);
+  EXPECT_NE(r.err.find("cannot write"), std::string::npos) << r.err;
+}
+
 TEST(CliSchema, AnUnknownKindIsBadUsage) {
   Ran r = run_formica({"schema", "scenarios"});
   EXPECT_EQ(r.code, cli::kExitUsage);
