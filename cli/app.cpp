@@ -4,6 +4,7 @@
 #include <CLI/CLI.hpp>
 #include <charconv>
 #include <functional>
+#include <iostream>
 #include <memory>
 #include <ostream>
 
@@ -132,6 +133,25 @@ Command test_command(CLI::App& formica, Io io) {
   return {c, [files, io] { return test_cases(*files, io.out); }};
 }
 
+Command fmt_command(CLI::App& formica, Io io) {
+  auto o = std::make_shared<FmtOptions>();
+  CLI::App* c = formica.add_subcommand(
+      "fmt", "Rewrite diagram, scenario and case files in their canonical form");
+  c->add_option("FILE", o->files, "files to format; - reads stdin and prints to stdout")
+      ->required()
+      ->type_name("");
+  CLI::Option* check = c->add_flag(
+      "--check", o->check, "change nothing: name each file that would change, and exit 1 if any");
+  c->add_flag("--stdout", o->to_stdout, "print the canonical text instead of rewriting the files")
+      ->excludes(check);
+  c->footer(examples({
+      "formica fmt diagrams/*.diagram.json diagrams/scenarios/*.scenario.json",
+      "formica fmt --check diagrams/follower.diagram.json   # in CI: exit 1 if it would change",
+      "formica fmt --stdout diagrams/leader.diagram.json | diff diagrams/leader.diagram.json -",
+  }));
+  return {c, [o, io] { return fmt(*o, std::cin, io.out, io.err); }};
+}
+
 Command blocks_command(CLI::App& formica, Io io) {
   auto markdown = std::make_shared<bool>(false);
   auto json = std::make_shared<bool>(false);
@@ -227,6 +247,7 @@ int run_command_line(const std::vector<std::string>& args, std::ostream& out, st
   std::vector<Command> commands = {
       check_command(app, io),  run_command(app, io),         test_command(app, io),
       blocks_command(app, io), diagnostics_command(app, io), dot_command(app, io),
+      fmt_command(app, io),
   };
   std::vector<std::string> names;
   for (auto& c : commands) {

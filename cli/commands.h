@@ -84,6 +84,20 @@ int run_scenario(const RunOptions& options, std::ostream& out, std::ostream& err
 /// `formica test CASES...`: runs table-driven cases (format formica-cases/1).
 int test_cases(const std::vector<std::string>& files, std::ostream& out);
 
+// `formica fmt` ----------------------------------------------------------------------------
+
+struct FmtOptions {
+  std::vector<std::string> files;  // "-" reads stdin and prints its canonical text
+  bool check = false;              // only say which files would change
+  bool to_stdout = false;          // print the canonical text instead of rewriting
+};
+/// `formica fmt FILE...`: rewrites each file that is not in its canonical form
+/// (docs/diagram-format.md) in place, atomically, and says so ("reformatted FILE"); a file
+/// already canonical is not touched. Returns kExitFailed when a file cannot be read or is
+/// not JSON with a format that has a canonical form (diagnostics on err), and with check
+/// when a file would change ("would reformat FILE").
+int fmt(const FmtOptions& options, std::istream& in, std::ostream& out, std::ostream& err);
+
 // `formica blocks`, `formica diagnostics` --------------------------------------------------
 
 enum class CatalogFormat { Text, Markdown, Json };

@@ -1106,8 +1106,8 @@ std::optional<JsonDocument> parse_json(std::string_view text, const std::string&
   return JsonParser(text, file, diags, limits, tree).run();
 }
 
-std::optional<JsonDocument> read_json_file(const std::string& path, Diagnostics& diags,
-                                           const JsonLimits& limits, JsonTree tree) {
+std::optional<std::string> read_json_text(const std::string& path, Diagnostics& diags,
+                                          const JsonLimits& limits) {
   const SourceLoc where{path, 0, 0, ""};
   std::error_code ec;
   const auto status = std::filesystem::status(path, ec);
@@ -1161,7 +1161,14 @@ std::optional<JsonDocument> read_json_file(const std::string& path, Diagnostics&
               "split the file, or check that it is the file you meant");
     return std::nullopt;
   }
-  return parse_json(text, path, diags, limits, tree);
+  return text;
+}
+
+std::optional<JsonDocument> read_json_file(const std::string& path, Diagnostics& diags,
+                                           const JsonLimits& limits, JsonTree tree) {
+  auto text = read_json_text(path, diags, limits);
+  if (!text) return std::nullopt;
+  return parse_json(*text, path, diags, limits, tree);
 }
 
 std::string json_pointer_escape(std::string_view key) {

@@ -185,6 +185,10 @@ std::optional<JsonDocument> read_json_file(const std::string& path, Diagnostics&
                                            const JsonLimits& limits = {},
                                            JsonTree tree = JsonTree::Build);
 
+/// Only the reading of read_json_file: the file's bytes, or nullopt after E007 or E006.
+std::optional<std::string> read_json_text(const std::string& path, Diagnostics& diags,
+                                          const JsonLimits& limits = {});
+
 /// Parses text as if read from file (used only in positions and messages).
 std::optional<JsonDocument> parse_json(std::string_view text, const std::string& file,
                                        Diagnostics& diags, const JsonLimits& limits = {},
