@@ -93,7 +93,7 @@ TEST(CliFmt, BrokenJsonExitsOneWithItsLineAndColumnAndIsLeftAsItIs) {
   write_text(good, messy(read_text(kCounter)));
   Ran r = run_formica({"fmt", bad.string(), (dir / "missing.json").string(), good.string()});
   EXPECT_EQ(r.code, kExitFailed);
-  EXPECT_NE(r.err.find(bad.string() + ":3:16: error[E001]: expected a value"), std::string::npos)
+  EXPECT_NE(r.err.find(bad.string() + ":3:15: error[E001]: trailing comma"), std::string::npos)
       << r.err;
   EXPECT_NE(r.err.find("error[E007]: cannot read"), std::string::npos) << r.err;
   EXPECT_EQ(read_text(bad), text);

@@ -303,11 +303,11 @@ TEST(CanonicalForm, BrokenJsonIsRefusedWithItsLineAndColumn) {
   };
   const std::vector<Broken> broken = {
       {"{\n  \"format\": \"formica-diagram/1\",\n  \"name\" \"x\"\n}\n", "3:10: expected ':'"},
-      {"{\n  \"blocks\": [1, 2,]\n}", "2:20: expected a value"},
+      {"{\n  \"blocks\": [1, 2,]\n}", "2:18: trailing comma"},
       {"{\"doc\": \"unterminated\n}", "1:"},
       {"{\"a\": 1, \"a\": 2}", "1:"},
-      {"", "0:0: "},
-      {"  \n", "0:0: "},
+      {"", "1:1: file is empty"},
+      {"  \n", "1:1: file holds only whitespace"},
   };
   for (const auto& b : broken) {
     std::string error;
