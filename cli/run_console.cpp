@@ -76,7 +76,8 @@ void RunConsole::row(const sim::TrajectoryRow& row) {
   if (StopSignals::received() != 0) runner_.request_stop();
   if (!options_.progress || row.t == last_t_) return;  // one look at the clock a tick
   last_t_ = row.t;
-  if (Clock::now() >= next_show_) show(to_seconds(row.t));
+  // The first line at the first tick after the start, so that every run shows one.
+  if (Clock::now() >= next_show_ || (shown_t_ < 0 && row.t > 0)) show(to_seconds(row.t));
 }
 
 void RunConsole::event(const sim::RunEvent& event) {
@@ -84,6 +85,13 @@ void RunConsole::event(const sim::RunEvent& event) {
   clear();
   err_ << "event " << event.json.dump() << "\n";
   err_.flush();
+}
+
+void RunConsole::end() {
+  if (options_.progress && !options_.rewrite && last_t_ >= 0 && to_seconds(last_t_) != shown_t_) {
+    show(to_seconds(last_t_));
+  }
+  clear();
 }
 
 void RunConsole::clear() {
@@ -97,6 +105,7 @@ void RunConsole::show(double t) {
   const auto now = Clock::now();
   const double wall = std::chrono::duration<double>(now - start_).count();
   const std::string line = progress_line(t, duration_, wall);
+  shown_t_ = t;
   if (options_.rewrite) {
     err_ << kEraseLine << line;
     showing_ = true;

@@ -56,7 +56,9 @@ class RunConsole : public sim::RunSink {
   void begin(const sim::RunHeader& header) override;
   void row(const sim::TrajectoryRow& row) override;
   void event(const sim::RunEvent& event) override;
-  void end() override { clear(); }
+  /// On a terminal, erases the line; in a log, writes the last one (the time reached and
+  /// the run's real-time factor), so that even a run shorter than a second leaves one.
+  void end() override;
 
   /// Erases the progress line, if one is showing.
   void clear();
@@ -72,6 +74,7 @@ class RunConsole : public sim::RunSink {
   ConsoleOptions options_;
   double duration_ = 0;
   Time last_t_ = -1;
+  double shown_t_ = -1;  // the time of the last line written
   Clock::time_point start_;
   Clock::time_point next_show_;
   bool showing_ = false;

@@ -41,9 +41,11 @@ inline std::string shell_quoted(const std::string& arg) {
   return q + "'";
 }
 
-/// A folder of its own for one test's files, emptied first.
+/// A folder of its own for one test's files, emptied first. The process id keeps tests that
+/// share a name (ctest -j runs each test in a process of its own) out of each other's way.
 inline std::filesystem::path scratch_dir(const std::string& name) {
-  auto dir = std::filesystem::temp_directory_path() / ("formica-cli-" + name);
+  auto dir = std::filesystem::temp_directory_path() /
+             ("formica-cli-" + name + "-" + std::to_string(::getpid()));
   std::filesystem::remove_all(dir);
   std::filesystem::create_directories(dir);
   return dir;
