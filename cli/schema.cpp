@@ -13,8 +13,8 @@
 #include "blocks/library.h"
 #include "cli/commands.h"
 #include "engine/load/loader.h"
-#include "sim/run_sink.h"
 #include "engine/run/cases.h"
+#include "sim/run_sink.h"
 #include "sim/scenario.h"
 
 namespace formica::cli {
@@ -536,8 +536,9 @@ json event_expectation_schema() {
                                               " must equal this (a message: contain it)"}};
     }
     std::string what = std::string("an expectation on '") + kind.kind + "' events";
-    rules.push_back({{"if", {{"properties", {{"kind", {{"const", kind.kind}}}}},
-                             {"required", json::array({"kind"})}}},
+    rules.push_back({{"if",
+                      {{"properties", {{"kind", {{"const", kind.kind}}}}},
+                       {"required", json::array({"kind"})}}},
                      {"then", closed(keys, described, what, what)}});
   }
   return {{"type", "object"},
@@ -595,9 +596,8 @@ json expect_schema() {
       {"events_seen",
        list_of(event_expectation_schema(), "events the run must log, each at least once")},
       {"events_never", list_of(event_expectation_schema(), "events the run must never log")},
-      {"max_faults",
-       quantity("unhandled block faults at most (default 0)", "", Bound::NonNegative, {},
-                "integer")},
+      {"max_faults", quantity("unhandled block faults at most (default 0)", "", Bound::NonNegative,
+                              {}, "integer")},
   };
   return closed(sk::kExpect, described, "'expect'", "what the run must show (docs/runs.md)");
 }

@@ -46,10 +46,10 @@ inline constexpr std::string_view kOperator[] = {"robot", "timeline", "doc"};
 inline constexpr std::string_view kTimelineStep[] = {"at", "axes", "buttons", "doc"};
 inline constexpr std::string_view kEvent[] = {"at", "do", "robot", "obstacle", "pose", "doc"};
 inline constexpr std::string_view kExpect[] = {
-    "max_collisions",      "min_clearance", "max_formation_error", "max_formation_rms",
-    "formations_seen",     "steady_after",  "settle_after_switch", "doc",
-    "filter_improves",     "reach",         "max_distance_at_end", "events_seen",
-    "events_never",        "max_faults"};
+    "max_collisions",  "min_clearance", "max_formation_error", "max_formation_rms",
+    "formations_seen", "steady_after",  "settle_after_switch", "doc",
+    "filter_improves", "reach",         "max_distance_at_end", "events_seen",
+    "events_never",    "max_faults"};
 inline constexpr std::string_view kReach[] = {"robot", "x", "z", "within", "by", "doc"};
 inline constexpr std::string_view kEndDistance[] = {"from", "within", "robots", "doc"};
 /// An event expectation's own keys; the rest are the fields of its kind (run_event_kinds()).
