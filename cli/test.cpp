@@ -13,6 +13,7 @@
 
 #include "blocks/library.h"
 #include "cli/commands.h"
+#include "engine/core/xml.h"
 #include "engine/run/cases.h"
 #include "sim/expectations.h"
 #include "sim/run_files.h"
@@ -218,31 +219,6 @@ std::vector<FileResult> test_files(const TestOptions& options, std::ostream& out
 }
 
 // JUnit XML -------------------------------------------------------------------------------
-
-std::string xml_escaped(std::string_view text) {
-  std::string s;
-  for (char ch : text) {
-    const auto c = static_cast<unsigned char>(ch);
-    switch (ch) {
-      case '&':
-        s += "&amp;";
-        break;
-      case '<':
-        s += "&lt;";
-        break;
-      case '>':
-        s += "&gt;";
-        break;
-      case '"':
-        s += "&quot;";
-        break;
-      default:
-        // XML 1.0 has no way to write other control characters.
-        if (c >= 0x20 || ch == '\n' || ch == '\t' || ch == '\r') s += ch;
-    }
-  }
-  return s;
-}
 
 std::string junit_seconds(double s) {
   char buf[32];

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <filesystem>
 
+#include "engine/core/xml.h"
 #include "sim/run_files.h"
 
 namespace formica::sim {
@@ -25,29 +26,6 @@ std::string num(double v) {
   char b[32];
   std::snprintf(b, sizeof b, "%.2f", v);
   return b;
-}
-
-std::string escaped(const std::string& text) {
-  std::string out;
-  for (char c : text) {
-    switch (c) {
-      case '&':
-        out += "&amp;";
-        break;
-      case '<':
-        out += "&lt;";
-        break;
-      case '>':
-        out += "&gt;";
-        break;
-      case '"':
-        out += "&quot;";
-        break;
-      default:
-        out += c;
-    }
-  }
-  return out;
 }
 
 // 1, 2 or 5 times a power of ten, at least `raw`.
@@ -229,7 +207,7 @@ std::string markers(const Frame& f, const std::vector<TrajectorySvgSink::Marker>
     double lx = 0, ly = 0;
     if (!m.label.empty() && space.place(x, y, r, m.label, lx, ly)) {
       labels +=
-          "<text x=\"" + num(lx) + "\" y=\"" + num(ly) + "\">" + escaped(m.label) + "</text>\n";
+          "<text x=\"" + num(lx) + "\" y=\"" + num(ly) + "\">" + xml_escaped(m.label) + "</text>\n";
     }
   }
   return s + labels + "</g>\n";
@@ -275,11 +253,11 @@ std::string legend(const std::vector<RunRobot>& robots, const Legend& l, double 
   for (size_t i = 0; i < robots.size(); ++i) {
     const double cx = x + l.column_width * static_cast<double>(i / l.rows);
     const double cy = y + 18 + kLegendRow * static_cast<double>(i % l.rows) + 8;
-    const std::string colour = escaped(robots[i].colour);
+    const std::string colour = xml_escaped(robots[i].colour);
     s += "<line x1=\"" + num(cx) + "\" y1=\"" + num(cy - 4) + "\" x2=\"" + num(cx + 20) +
          "\" y2=\"" + num(cy - 4) + "\" stroke=\"" + colour + "\" stroke-width=\"4\"/><text " +
          "class=\"legend-entry\" x=\"" + num(cx + 26) + "\" y=\"" + num(cy) + "\">" +
-         escaped(robots[i].name) + "</text>\n";
+         xml_escaped(robots[i].name) + "</text>\n";
   }
   return s + "</g>\n";
 }
@@ -441,7 +419,7 @@ std::string TrajectorySvgSink::svg() const {
                     num(height) + "\" font-family=\"sans-serif\" font-size=\"12\">\n";
   svg += "<rect width=\"100%\" height=\"100%\" fill=\"#fff\"/>\n";
   std::string title =
-      escaped(header_.scenario) + ": " + std::to_string(header_.robots.size()) + " robots";
+      xml_escaped(header_.scenario) + ": " + std::to_string(header_.robots.size()) + " robots";
   if (ended_at_) {
     title += ", " + metres(std::round(*ended_at_ * 10) / 10) + " s" +
              (stopped_early_ ? " (stopped early)" : "");
@@ -458,7 +436,7 @@ std::string TrajectorySvgSink::svg() const {
   svg += axes(f) + obstacles(f, header_.obstacles);
   for (size_t i = 0; i < robots_.size(); ++i) {
     const Track& track = robots_[i];
-    const std::string colour = escaped(header_.robots[i].colour);
+    const std::string colour = xml_escaped(header_.robots[i].colour);
     std::string points;
     for (const Point& p : track.points) points += num(f.px(p.x)) + "," + num(f.pz(p.z)) + " ";
     if (track.seen > 0 && !track.last_kept) {
