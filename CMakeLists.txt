@@ -13,6 +13,7 @@ option(FORMICA_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSaniti
 option(FORMICA_BENCH "Build the benchmarks in bench/" ON)
 option(FORMICA_TESTS "Build the tests in tests/" ON)
 option(FORMICA_CHECKED "Compile FORMICA_ASSERT and the blocks' own invariant checks in" OFF)
+option(FORMICA_STUDIO_WEB "Build the studio's web application (npm, Vite) and its browser tests" ON)
 option(FORMICA_FUZZ "Build the libFuzzer targets in tests/fuzz (clang)" OFF)
 
 # Warnings are errors in our own code only; third-party headers come in as SYSTEM.
@@ -60,6 +61,7 @@ endfunction()
 add_subdirectory(engine)
 add_subdirectory(blocks)
 add_subdirectory(sim)
+add_subdirectory(studio)
 add_subdirectory(cli)
 if(FORMICA_TESTS)
   enable_testing()

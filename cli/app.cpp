@@ -293,6 +293,26 @@ Command schema_command(CLI::App& formica, Io io) {
   return {c, [o, io] { return schema(*o, io.out, io.err); }};
 }
 
+Command studio_command(CLI::App& formica, Io io) {
+  auto o = std::make_shared<StudioCommandOptions>();
+  CLI::App* c = formica.add_subcommand(
+      "studio", "Open Formica Studio in the browser: watch, drive and replay runs of DIR");
+  c->add_option("DIR", o->dir, "the project folder (default: the current folder)")->type_name("");
+  c->add_option("--port,-p", o->port, "the port (default 8765; 0: any free port, printed)")
+      ->check(CLI::Range(0, 65535))
+      ->type_name("N");
+  c->add_option("--host", o->host,
+                "the address to listen on (default 127.0.0.1; any other is open to the "
+                "network, and says so)")
+      ->type_name("H");
+  c->add_flag("!--no-open", o->open, "print the URL only; do not start a browser");
+  c->footer(examples({
+      "formica studio",
+      "formica studio diagrams --port 0 --no-open",
+  }));
+  return {c, [o, io] { return studio(*o, io.out, io.err); }};
+}
+
 // What CLI11 says, as the part of our one line after "formica: ".
 std::string what_went_wrong(const CLI::ParseError& e) {
   std::string what = e.what();
@@ -345,6 +365,7 @@ int run_command_line(const std::vector<std::string>& args, std::ostream& out, st
       check_command(app, io),  run_command(app, io),         test_command(app, io),
       blocks_command(app, io), diagnostics_command(app, io), dot_command(app, io),
       graph_command(app, io),  schema_command(app, io),      fmt_command(app, io),
+      studio_command(app, io),
   };
   std::vector<std::string> names;
   for (auto& c : commands) {

@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "engine/core/diagnostics.h"
+#include "sim/file_check.h"
 
 namespace formica::cli {
 
@@ -37,10 +38,12 @@ std::string version_text();
 
 // `formica check` --------------------------------------------------------------------------
 
-/// What a file holds, by its "format" ("formica-scenario/1"), or by its name when it has
-/// none that Formica knows (x.scenario.json, x.cases.json, anything else is a diagram).
-enum class FileKind { Diagram, Scenario, Cases };
-FileKind file_kind(const std::string& path);
+// What a file is and what the checker says of it (sim/file_check.h), under the names the
+// subcommands have always used.
+using sim::check_file;
+using sim::diagnostic_json;
+using sim::file_kind;
+using sim::FileKind;
 
 struct CheckOptions {
   std::vector<std::string> files;
@@ -51,11 +54,6 @@ struct CheckOptions {
 /// scenario and every robot's diagram with the robot's parameters; a case file and its
 /// diagram. Returns kExitFailed on any error (or warning, with werror).
 int check(const CheckOptions& options, std::ostream& out);
-/// The diagnostics of one file, as check() finds them.
-Diagnostics check_file(const std::string& path);
-/// {"code", "severity", "file", "line", "column", "pointer", "block", "message", "hint"}:
-/// every key always, 0 for an unknown line or column, "" for what is unknown or empty.
-nlohmann::ordered_json diagnostic_json(const Diagnostic& d);
 
 // `formica run` ----------------------------------------------------------------------------
 
@@ -164,6 +162,19 @@ int schema(const SchemaOptions& options, std::ostream& out, std::ostream& err);
 
 /// `formica dot DIAGRAM`: the compiled diagram as GraphViz DOT.
 int dot(const std::string& file, std::ostream& out, std::ostream& err);
+
+// `formica studio` -------------------------------------------------------------------------
+
+struct StudioCommandOptions {
+  std::string dir = ".";  // the project folder
+  int port = 8765;        // 0: any free port
+  std::string host = "127.0.0.1";
+  bool open = true;  // open the URL in the desktop's browser (xdg-open), where there is one
+};
+/// `formica studio [DIR]`: serves Formica Studio for the folder until SIGINT or SIGTERM
+/// (docs/studio.md). Prints the URL, with its access token, on `out`. kExitFailed for a
+/// port that cannot be had, kExitUsage for a DIR that is not a folder.
+int studio(const StudioCommandOptions& options, std::ostream& out, std::ostream& err);
 
 // `formica graph` --------------------------------------------------------------------------
 

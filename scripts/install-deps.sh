@@ -6,7 +6,14 @@ packages=(
   nlohmann-json3-dev libgtest-dev libgmock-dev libbenchmark-dev
   libode-dev libeigen3-dev libcli11-dev libpugixml-dev zlib1g-dev
   clang-format clang-tidy graphviz python3-jsonschema
+  libcpp-httplib-dev chromium
 )
+# Node and npm build the studio's web application. Where a node is already there (ours come
+# with npm of their own), Debian's npm package would conflict with it: only a machine with
+# neither gets Debian's nodejs and npm.
+if ! command -v node >/dev/null || ! command -v npm >/dev/null; then
+  packages+=(nodejs npm)
+fi
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

@@ -1,0 +1,341 @@
+#include "studio/server/studio_server.h"
+
+#include <httplib.h>
+
+#include <atomic>
+#include <cstdlib>
+#include <fstream>
+#include <map>
+#include <mutex>
+
+#include "sim/file_check.h"
+#include "studio/server/access.h"
+#include "studio/server/live_run.h"
+#include "studio/server/project_dir.h"
+
+namespace formica::studio {
+
+namespace fs = std::filesystem;
+
+std::filesystem::path default_web_dir() {
+  if (const char* env = std::getenv("FORMICA_STUDIO_WEB"); env && *env) return env;
+#ifdef FORMICA_STUDIO_WEB_DIR
+  return FORMICA_STUDIO_WEB_DIR;
+#else
+  return {};
+#endif
+}
+
+namespace {
+
+constexpr size_t kMaxRuns = 8;
+
+void reply(httplib::Response& res, int status, const nlohmann::ordered_json& body) {
+  res.status = status;
+  res.set_content(body.dump(), "application/json");
+}
+
+void fail(httplib::Response& res, int status, const std::string& what) {
+  reply(res, status, {{"error", what}});
+}
+
+std::string read_text(const fs::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  return std::string(std::istreambuf_iterator<char>(in), {});
+}
+
+const char* content_type(const fs::path& path) {
+  std::string ext = path.extension().string();
+  if (ext == ".json") return "application/json";
+  if (ext == ".svg") return "image/svg+xml";
+  if (ext == ".html") return "text/html";
+  return "text/plain; charset=utf-8";
+}
+
+// The body as a JSON object, or a 400 saying why not.
+std::optional<nlohmann::json> body_json(const httplib::Request& req, httplib::Response& res) {
+  auto body = nlohmann::json::parse(req.body.empty() ? "{}" : req.body, nullptr, false);
+  if (body.is_discarded() || !body.is_object()) {
+    fail(res, 400, "the request's body must be a JSON object");
+    return std::nullopt;
+  }
+  return body;
+}
+
+}  // namespace
+
+struct StudioServer::Impl {
+  StudioOptions options;
+  ProjectDir project;
+  std::unique_ptr<Access> access;
+  httplib::Server server;
+  std::atomic<bool> stopping{false};
+  int port = 0;
+
+  std::mutex runs_mutex;
+  std::map<int, std::shared_ptr<LiveRun>> runs;
+  int next_run = 1;
+
+  explicit Impl(StudioOptions o) : options(std::move(o)), project(options.dir) {
+    if (options.web_dir.empty()) options.web_dir = default_web_dir();
+    if (options.token.empty()) options.token = random_token();
+  }
+
+  std::shared_ptr<LiveRun> find_run(const std::string& id) {
+    std::lock_guard lock(runs_mutex);
+    auto it = runs.find(std::atoi(id.c_str()));
+    return it == runs.end() ? nullptr : it->second;
+  }
+
+  httplib::Server::HandlerResponse guard(const httplib::Request& req, httplib::Response& res);
+  void routes();
+  void project_routes();
+  void run_routes();
+  void create_run(const httplib::Request& req, httplib::Response& res);
+  void control(const httplib::Request& req, httplib::Response& res);
+  void stream(const httplib::Request& req, httplib::Response& res);
+};
+
+// Host and Origin first (a rebinding page never gets as far as the token), then the token.
+httplib::Server::HandlerResponse StudioServer::Impl::guard(const httplib::Request& req,
+                                                           httplib::Response& res) {
+  using R = httplib::Server::HandlerResponse;
+  if (!access->host_ok(req.get_header_value("Host"))) {
+    fail(res, 403, "this server answers only to its own address (Host)");
+    return R::Handled;
+  }
+  if (!access->origin_ok(req.get_header_value("Origin"))) {
+    fail(res, 403, "cross-origin requests are refused (Origin)");
+    return R::Handled;
+  }
+  std::string query = req.get_param_value("token");
+  if (!access->token_ok(query, req.get_header_value(Access::kHeader),
+                        req.get_header_value("Cookie"))) {
+    fail(res, 403, "no valid access token: open the URL formica studio printed");
+    return R::Handled;
+  }
+  if (!query.empty()) {
+    res.set_header("Set-Cookie", std::string(Access::kCookie) + "=" + access->token() +
+                                     "; Path=/; HttpOnly; SameSite=Strict");
+  }
+  res.set_header("Cache-Control", "no-store");
+  return R::Unhandled;
+}
+
+void StudioServer::Impl::routes() {
+  server.new_task_queue = [] { return new httplib::ThreadPool(32); };
+  server.set_pre_routing_handler(
+      [this](const httplib::Request& req, httplib::Response& res) { return guard(req, res); });
+  if (!options.web_dir.empty() && fs::is_directory(options.web_dir)) {
+    server.set_mount_point("/", options.web_dir.string());
+  }
+  server.Get("/", [this](const httplib::Request&, httplib::Response& res) {
+    // Only when the mount has no index.html: the bundle was not built.
+    res.set_content(
+        "<!doctype html><title>Formica Studio</title><p>The web application was "
+        "not built (looked in " +
+            options.web_dir.string() + "). Run scripts/build-studio.sh, or ./setup.sh, and reload.",
+        "text/html");
+  });
+  project_routes();
+  run_routes();
+}
+
+void StudioServer::Impl::project_routes() {
+  server.Get("/api/project", [this](const httplib::Request&, httplib::Response& res) {
+    reply(res, 200, project.listing());
+  });
+  server.Get("/api/run-folders", [this](const httplib::Request&, httplib::Response& res) {
+    reply(res, 200, project.run_folders());
+  });
+  server.Get("/api/file", [this](const httplib::Request& req, httplib::Response& res) {
+    std::string rel = req.get_param_value("path");
+    auto path = project.resolve(rel);
+    if (!path) return fail(res, 403, "'" + rel + "' is not inside the project folder");
+    std::error_code ec;
+    if (!fs::is_regular_file(*path, ec)) return fail(res, 404, "no file '" + rel + "'");
+    res.set_content(read_text(*path), content_type(*path));
+  });
+}
+
+void StudioServer::Impl::run_routes() {
+  server.Get("/api/runs", [this](const httplib::Request&, httplib::Response& res) {
+    nlohmann::ordered_json list = nlohmann::ordered_json::array();
+    std::lock_guard lock(runs_mutex);
+    for (auto& [id, run] : runs) list.push_back(run->status());
+    reply(res, 200, list);
+  });
+  server.Post("/api/runs", [this](const httplib::Request& req, httplib::Response& res) {
+    create_run(req, res);
+  });
+  server.Post(R"(/api/runs/(\d+)/control)",
+              [this](const httplib::Request& req, httplib::Response& res) { control(req, res); });
+  server.Get(R"(/api/runs/(\d+)/stream)",
+             [this](const httplib::Request& req, httplib::Response& res) { stream(req, res); });
+  server.Get(R"(/api/runs/(\d+))", [this](const httplib::Request& req, httplib::Response& res) {
+    auto run = find_run(req.matches[1]);
+    if (!run) return fail(res, 404, "no run " + std::string(req.matches[1]));
+    auto status = run->status();
+    status["header"] = run->header();
+    reply(res, 200, status);
+  });
+  server.Delete(R"(/api/runs/(\d+))", [this](const httplib::Request& req, httplib::Response& res) {
+    std::shared_ptr<LiveRun> run;
+    {
+      std::lock_guard lock(runs_mutex);
+      auto it = runs.find(std::atoi(std::string(req.matches[1]).c_str()));
+      if (it == runs.end()) return fail(res, 404, "no run " + std::string(req.matches[1]));
+      run = std::move(it->second);
+      runs.erase(it);
+    }
+    run->stop();
+    run->sync();
+    reply(res, 200, {{"deleted", run->id()}});
+  });
+}
+
+void StudioServer::Impl::create_run(const httplib::Request& req, httplib::Response& res) {
+  auto body = body_json(req, res);
+  if (!body) return;
+  std::string rel = body->value("scenario", "");
+  auto path = project.resolve(rel);
+  if (!path) return fail(res, 403, "'" + rel + "' is not inside the project folder");
+  std::error_code ec;
+  if (!fs::is_regular_file(*path, ec)) return fail(res, 404, "no file '" + rel + "'");
+  if (sim::file_kind(path->string()) != sim::FileKind::Scenario) {
+    return fail(res, 422, "'" + rel + "' is not a scenario");
+  }
+  int id;
+  {
+    std::lock_guard lock(runs_mutex);
+    if (runs.size() >= kMaxRuns) {
+      return fail(res, 429, "at most " + std::to_string(kMaxRuns) + " runs at once: stop one");
+    }
+    id = next_run++;
+  }
+  std::string stem = path->filename().string();
+  stem = stem.substr(0, stem.find('.'));
+  fs::path out = project.root() / "out" / "studio" / (stem + "-" + std::to_string(id));
+  Diagnostics diags;
+  auto run = LiveRun::create(id, path->string(), out.string(), diags);
+  if (!run) {
+    nlohmann::ordered_json items = nlohmann::ordered_json::array();
+    for (const auto& d : diags.items()) items.push_back(sim::diagnostic_json(d));
+    return reply(res, 422, {{"error", "'" + rel + "' does not build"}, {"diagnostics", items}});
+  }
+  if (body->contains("speed") && (*body)["speed"].is_number()) run->set_speed((*body)["speed"]);
+  if (body->value("play", false)) run->play();
+  std::lock_guard lock(runs_mutex);
+  runs[id] = std::move(run);
+  reply(res, 201, {{"id", id}, {"out", project.relative(out)}});
+}
+
+void StudioServer::Impl::control(const httplib::Request& req, httplib::Response& res) {
+  auto run = find_run(req.matches[1]);
+  if (!run) return fail(res, 404, "no run " + std::string(req.matches[1]));
+  auto body = body_json(req, res);
+  if (!body) return;
+  std::string action = body->value("action", "");
+  if (action == "play") {
+    run->play();
+  } else if (action == "pause") {
+    run->pause();
+  } else if (action == "step") {
+    double dt = body->value("seconds", 0.1);
+    if (!(dt > 0 && dt <= 3600)) return fail(res, 400, "step: seconds must be in (0, 3600]");
+    run->step(from_seconds(dt));
+  } else if (action == "speed") {
+    auto value = body->find("value");
+    if (value == body->end() || !value->is_number() || double(*value) < 0) {
+      return fail(res, 400, "speed: value must be a number, 0 (as fast as it goes) or more");
+    }
+    run->set_speed(*value);
+  } else if (action == "stop") {
+    run->stop();
+  } else {
+    return fail(res, 400,
+                "unknown action '" + action + "' (one of play, pause, step, speed, stop)");
+  }
+  run->sync();
+  reply(res, 200, run->status());
+}
+
+void StudioServer::Impl::stream(const httplib::Request& req, httplib::Response& res) {
+  auto run = find_run(req.matches[1]);
+  if (!run) return fail(res, 404, "no run " + std::string(req.matches[1]));
+  auto stream = run->subscribe(req.get_param_value("robot"));
+  res.set_header("X-Accel-Buffering", "no");
+  res.set_chunked_content_provider(
+      "text/event-stream",
+      [this, stream](size_t, httplib::DataSink& sink) {
+        if (stopping) return false;
+        std::string text = stream->next(std::chrono::milliseconds(250));
+        // A comment when there is nothing: it keeps proxies open, and a write is how a
+        // client that went away is noticed.
+        if (text.empty()) text = ": keepalive\n\n";
+        if (!sink.write(text.data(), text.size())) return false;
+        if (stream->closed()) sink.done();
+        return true;
+      },
+      [run, stream](bool) { run->unsubscribe(stream); });
+}
+
+StudioServer::StudioServer(StudioOptions options)
+    : impl_(std::make_unique<Impl>(std::move(options))) {}
+
+StudioServer::~StudioServer() {
+  stop();
+  std::lock_guard lock(impl_->runs_mutex);
+  impl_->runs.clear();
+}
+
+bool StudioServer::listen(std::string& error) {
+  Impl& s = *impl_;
+  if (s.options.port == 0) {
+    s.port = s.server.bind_to_any_port(s.options.host);
+  } else if (s.server.bind_to_port(s.options.host, s.options.port)) {
+    s.port = s.options.port;
+  } else {
+    s.port = -1;
+  }
+  if (s.port <= 0) {
+    error = "cannot listen on " + s.options.host + ":" + std::to_string(s.options.port) +
+            (s.options.port ? " (the port is busy? try --port 0 for any free one)" : "");
+    return false;
+  }
+  std::string port = std::to_string(s.port);
+  std::vector<std::string> hosts = {s.options.host + ":" + port, "127.0.0.1:" + port,
+                                    "localhost:" + port};
+  s.access = std::make_unique<Access>(s.options.token, std::move(hosts));
+  s.routes();
+  return true;
+}
+
+int StudioServer::port() const {
+  return impl_->port;
+}
+const std::string& StudioServer::token() const {
+  return impl_->options.token;
+}
+
+std::string StudioServer::url() const {
+  return "http://" + impl_->options.host + ":" + std::to_string(impl_->port) +
+         "/?token=" + impl_->options.token;
+}
+
+void StudioServer::serve() {
+  impl_->server.listen_after_bind();
+}
+
+void StudioServer::stop() {
+  impl_->stopping = true;
+  impl_->server.stop();
+}
+
+bool StudioServer::has_web_app() const {
+  std::error_code ec;
+  return !impl_->options.web_dir.empty() &&
+         fs::is_regular_file(impl_->options.web_dir / "index.html", ec);
+}
+
+}  // namespace formica::studio
