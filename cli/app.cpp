@@ -77,6 +77,18 @@ Command check_command(CLI::App& formica, Io io) {
   return {c, [o, io] { return check(*o, io.out); }};
 }
 
+// A value that must be one of a few words.
+CLI::Validator one_of(std::vector<std::string> words) {
+  return CLI::Validator(
+      [words](std::string& text) -> std::string {
+        if (std::find(words.begin(), words.end(), text) != words.end()) return {};
+        std::string list;
+        for (const auto& w : words) list += (list.empty() ? "" : ", ") + w;
+        return "'" + text + "' is not one of " + list;
+      },
+      "", "one of");
+}
+
 Command run_command(CLI::App& formica, Io io) {
   auto o = std::make_shared<RunOptions>();
   auto seed = std::make_shared<uint64_t>(0);
@@ -102,11 +114,17 @@ Command run_command(CLI::App& formica, Io io) {
                 "scenarios: trace only this robot's waves (repeatable; default every robot)")
       ->type_name("ROBOT");
   c->add_option("--out,-o", o->out_dir,
-                "scenarios: write trajectory.csv, events.jsonl, summary.json, trajectory.svg here")
+                "scenarios: write the run folder here: run.json, trajectory.csv, obstacles.csv, "
+                "events.jsonl, inputs.jsonl, summary.json, trajectory.svg")
       ->type_name("DIR");
   CLI::Option* seeded = c->add_option("--seed", *seed, "scenarios: instead of the file's seed")
                             ->check(seed_number())
                             ->type_name("SEED");
+  c->add_option("--record", o->record,
+                "scenarios, with --out: also record laser (laser.jsonl: every 10th scan of each "
+                "robot, ranges in mm); repeatable")
+      ->check(one_of({"laser"}))
+      ->type_name("WHAT");
   auto progress = std::make_shared<bool>(false);
   CLI::Option* progressed = c->add_flag(
       "--progress,!--no-progress", *progress,
@@ -118,7 +136,7 @@ Command run_command(CLI::App& formica, Io io) {
       ->excludes(quiet);
   c->footer(examples({
       "formica run diagrams/examples/counter.diagram.json --duration 3 --param period=0.25",
-      "formica run diagrams/scenarios/paper.scenario.json --out out/paper",
+      "formica run diagrams/scenarios/paper.scenario.json --out out/paper --record laser",
       "formica run diagrams/scenarios/wander.scenario.json --param r1.cruise=0.3 "
       "--trace r1.tsv --trace-robot r1",
   }));
@@ -141,6 +159,26 @@ CLI::Validator job_count() {
         return {};
       },
       "", "jobs");
+}
+
+Command replay_command(CLI::App& formica, Io io) {
+  auto o = std::make_shared<ReplayOptions>();
+  CLI::App* c = formica.add_subcommand(
+      "replay", "Run a recorded scenario run again, with its inputs, and say if it is identical");
+  c->add_option("RUN_DIR", o->run_dir, "a run folder (formica run --out, or the studio's)")
+      ->required()
+      ->type_name("");
+  c->add_option("--out,-o", o->out_dir, "write the replay's own run folder here")->type_name("DIR");
+  c->add_flag("--quiet,-q", o->quiet, "print nothing when identical: the exit code says it");
+  c->footer(
+      "\nExits 0 when identical, 1 when the replay differs (the line says what, and the first "
+      "time trajectory.csv differs), 2 when RUN_DIR is not a finished run.\n" +
+      examples({
+          "formica replay out/paper   # after formica run ... --out out/paper",
+          "formica replay out/studio/drive --out out/drive-again",
+          "formica replay -q out/paper || echo 'not reproducible'",
+      }));
+  return {c, [o, io] { return replay(*o, io.out, io.err); }};
 }
 
 Command test_command(CLI::App& formica, Io io) {
@@ -230,18 +268,6 @@ Command dot_command(CLI::App& formica, Io io) {
       "formica dot diagrams/leader.diagram.json | dot -Tsvg > leader.svg",
   }));
   return {c, [file, io] { return dot(*file, io.out, io.err); }};
-}
-
-// A value that must be one of a few words.
-CLI::Validator one_of(std::vector<std::string> words) {
-  return CLI::Validator(
-      [words](std::string& text) -> std::string {
-        if (std::find(words.begin(), words.end(), text) != words.end()) return {};
-        std::string list;
-        for (const auto& w : words) list += (list.empty() ? "" : ", ") + w;
-        return "'" + text + "' is not one of " + list;
-      },
-      "", "one of");
 }
 
 Command graph_command(CLI::App& formica, Io io) {
@@ -342,9 +368,10 @@ int run_command_line(const std::vector<std::string>& args, std::ostream& out, st
   // Unknown arguments are ours to report, with the command they were given to.
   app.allow_extras();
   std::vector<Command> commands = {
-      check_command(app, io),  run_command(app, io),         test_command(app, io),
-      blocks_command(app, io), diagnostics_command(app, io), dot_command(app, io),
-      graph_command(app, io),  schema_command(app, io),      fmt_command(app, io),
+      check_command(app, io), run_command(app, io),    replay_command(app, io),
+      test_command(app, io),  blocks_command(app, io), diagnostics_command(app, io),
+      dot_command(app, io),   graph_command(app, io),  schema_command(app, io),
+      fmt_command(app, io),
   };
   std::vector<std::string> names;
   for (auto& c : commands) {

@@ -15,6 +15,10 @@
 
 #include "engine/core/diagnostics.h"
 
+namespace formica::sim {
+struct ScenarioSpec;
+}
+
 namespace formica::cli {
 
 /// What every subcommand exits with.
@@ -72,6 +76,7 @@ struct RunOptions {
   bool verbose = false;                   // what was loaded, events as they happen, files
   std::optional<bool> progress;           // scenarios: the progress line; unset: if err is a
                                           // terminal (std::cerr on a tty)
+  std::vector<std::string> record;        // scenarios, with out_dir: "laser" (laser.jsonl)
 };
 /// `formica run FILE`: a scenario or a diagram, by file_kind(). An option that does not
 /// apply to the kind of file is refused (kExitUsage), never ignored.
@@ -83,6 +88,25 @@ int run_diagram(const RunOptions& options, std::ostream& out, std::ostream& err)
 /// SIGINT or SIGTERM stops the run at a wave boundary and finishes it as it stands
 /// (kExitInterrupted, kExitTerminated).
 int run_scenario(const RunOptions& options, std::ostream& out, std::ostream& err);
+
+/// Applies `formica run`'s scenario --param overrides ("robot.name=value") to the robots'
+/// parameters, each checked against the robot's diagram; false with the reason in `why`.
+bool apply_scenario_params(sim::ScenarioSpec& spec, const std::vector<std::string>& params,
+                           std::string& why);
+
+// `formica replay` -------------------------------------------------------------------------
+
+struct ReplayOptions {
+  std::string run_dir;  // a folder `formica run --out` (or the studio) wrote
+  std::string out_dir;  // the replay's own files, if given
+  bool quiet = false;   // nothing on stdout: the exit code says it
+};
+/// `formica replay RUN_DIR`: runs the scenario of RUN_DIR/run.json again, headless, with its
+/// overrides and RUN_DIR/inputs.jsonl given back at their exact times, to the duration the
+/// run reached, and compares the trajectory and world hashes with RUN_DIR/summary.json.
+/// kExitOk when identical, kExitFailed when not (or the scenario no longer builds),
+/// kExitUsage for a folder that is not a finished run.
+int replay(const ReplayOptions& options, std::ostream& out, std::ostream& err);
 
 // `formica test` ---------------------------------------------------------------------------
 

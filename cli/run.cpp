@@ -183,6 +183,7 @@ int run_diagram(const RunOptions& options, std::ostream& out, std::ostream& err)
   if (options.seed) return refuse(err, "--seed", reason);
   if (!options.trace_robots.empty()) return refuse(err, "--trace-robot", reason);
   if (options.progress.value_or(false)) return refuse(err, "--progress", reason);
+  if (!options.record.empty()) return refuse(err, "--record", reason);
 
   Diagnostics diags;
   auto spec = load_diagram_file(options.file, diags);
@@ -303,9 +304,10 @@ std::string robot_problem(const sim::ScenarioSpec& spec, const std::string& name
   return {};
 }
 
-// Applies the --param overrides to the robots; a usage error in `why` otherwise.
-bool apply_params(sim::ScenarioSpec& spec, const std::vector<std::string>& params,
-                  std::string& why) {
+}  // namespace
+
+bool apply_scenario_params(sim::ScenarioSpec& spec, const std::vector<std::string>& params,
+                           std::string& why) {
   std::map<std::string, std::optional<DiagramSpec>> diagrams;  // by file, loaded once
   for (const auto& text : params) {
     auto p = parse_param(text, true, why);
@@ -326,6 +328,8 @@ bool apply_params(sim::ScenarioSpec& spec, const std::vector<std::string>& param
   }
   return true;
 }
+
+namespace {
 
 // Whether `err` is the process's stderr and that is a terminal.
 bool is_terminal(const std::ostream& err) {
@@ -360,8 +364,11 @@ int report_scenario(sim::ScenarioRunner& runner, const RunOptions& options,
   }
   if (!options.quiet) out << runner.summary().dump(2) << "\n";
   if (!options.out_dir.empty() && !options.quiet) {
+    const bool laser = !options.record.empty();
     out << "wrote " << options.out_dir
-        << "/{trajectory.csv, events.jsonl, summary.json, trajectory.svg}\n";
+        << "/{run.json, trajectory.csv, obstacles.csv, events.jsonl, inputs.jsonl, "
+           "summary.json, trajectory.svg"
+        << (laser ? ", laser.jsonl" : "") << "}\n";
   }
   if (options.verbose && !options.quiet && !options.out_dir.empty()) {
     err << "wrote " << runner.rows_recorded() << " rows to "
@@ -386,13 +393,16 @@ int run_scenario(const RunOptions& options, std::ostream& out, std::ostream& err
   if (!options.trace_robots.empty() && options.trace_path.empty()) {
     return refuse(err, "--trace-robot", "needs --trace FILE");
   }
+  if (!options.record.empty() && options.out_dir.empty()) {
+    return refuse(err, "--record", "needs --out DIR: the recording is a file of the run folder");
+  }
   Diagnostics diags;
   auto spec = sim::load_scenario_file(options.file, diags);
   if (!spec || diags.has_errors()) {
     err << format_diagnostics(diags);
     return kExitFailed;
   }
-  if (std::string why; !apply_params(*spec, options.params, why)) {
+  if (std::string why; !apply_scenario_params(*spec, options.params, why)) {
     return usage_error(err, kRun, why);
   }
   for (const auto& name : options.trace_robots) {
@@ -420,17 +430,24 @@ int run_scenario(const RunOptions& options, std::ostream& out, std::ostream& err
   }
   // The files are written as the run goes; the picture is drawn from what a sink keeps of
   // the rows (sim/run_files.h).
+  runner.set_overrides({options.params, options.seed, options.duration});
   std::optional<sim::RunFileSink> files;
   std::optional<sim::TrajectorySvgSink> picture;
+  std::optional<sim::LaserFileSink> laser;
   if (!options.out_dir.empty()) {
     files.emplace(options.out_dir);
     picture.emplace((std::filesystem::path(options.out_dir) / "trajectory.svg").string());
-    runner.add_sink(*files);
+    runner.add_sink(*files);  // first: its begin() makes the folder
     runner.add_sink(*picture);
+  }
+  if (std::count(options.record.begin(), options.record.end(), "laser")) {
+    laser.emplace((std::filesystem::path(options.out_dir) / "laser.jsonl").string());
+    runner.add_sink(*laser);
   }
   auto problem = [&] {
     if (files && !files->error().empty()) return files->error();
     if (picture && !picture->error().empty()) return picture->error();
+    if (laser && !laser->error().empty()) return laser->error();
     return std::string();
   };
   if (options.verbose) describe_robots(*spec, err);

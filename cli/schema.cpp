@@ -476,6 +476,9 @@ json operator_schema() {
   };
   const json described = {
       {"robot", text("the robot the operator drives (E106)")},
+      {"live", flag("a human drives the robot while the run goes (Formica Studio); the timeline "
+                    "holds until a live input replaces a value, and every input is recorded in "
+                    "inputs.jsonl (docs/runs.md); default false")},
       {"timeline", list_of(closed(sk::kTimelineStep, step, "a timeline step",
                                   "what the operator holds from `at` on"),
                            "the operator's steps, by time")},

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <stdexcept>
 #include <system_error>
 
 namespace formica::sim {
@@ -42,6 +43,8 @@ RunFileSink::RunFileSink(std::string dir) : dir_(std::move(dir)) {}
 RunFileSink::~RunFileSink() {
   close(csv_);
   close(jsonl_);
+  close(obstacles_);
+  close(inputs_);
 }
 
 void RunFileSink::fail(const std::string& what) {
@@ -79,6 +82,8 @@ void RunFileSink::close(File& file) {
 void RunFileSink::flush() {
   write(csv_);
   write(jsonl_);
+  write(obstacles_);
+  write(inputs_);
 }
 
 void RunFileSink::begin(const RunHeader& header) {
@@ -89,12 +94,38 @@ void RunFileSink::begin(const RunHeader& header) {
     fail("cannot create " + dir_ + ": " + ec.message());
     return;
   }
-  // A summary from an earlier run would describe other rows than the ones coming.
+  // A summary or scans from an earlier run would describe another run than the one coming.
   fs::remove(fs::path(dir_) / "summary.json", ec);
-  if (!open(csv_, "trajectory.csv") || !open(jsonl_, "events.jsonl")) return;
+  fs::remove(fs::path(dir_) / "laser.jsonl", ec);
+  std::string problem;
+  if (!write_file_atomically((fs::path(dir_) / "run.json").string(),
+                             run_json(header).dump(2) + "\n", problem)) {
+    fail(problem);
+    return;
+  }
+  if (!open(csv_, "trajectory.csv") || !open(jsonl_, "events.jsonl") ||
+      !open(obstacles_, "obstacles.csv") || !open(inputs_, "inputs.jsonl")) {
+    return;
+  }
   csv_.pending = trajectory_csv_header();
   write(csv_);
+  obstacles_.pending = obstacles_csv_header();
+  write(obstacles_);
   next_flush_ = kSecond;
+}
+
+void RunFileSink::obstacle(const ObstacleRow& row) {
+  if (!obstacles_.f) return;
+  obstacles_.pending += obstacles_csv_line(header_, row);
+  // Flushed with trajectory.csv, whose row() of the same tick came first.
+  if (obstacles_.pending.size() >= kFlushBytes) write(obstacles_);
+}
+
+void RunFileSink::input(const RunInput& input) {
+  if (!inputs_.f) return;
+  // At once: inputs are few, and a run that dies keeps every one it had.
+  inputs_.pending += inputs_jsonl_line(input);
+  write(inputs_);
 }
 
 void RunFileSink::row(const TrajectoryRow& row) {
@@ -126,6 +157,57 @@ void RunFileSink::summary(const RunSummary& summary) {
 void RunFileSink::end() {
   close(csv_);
   close(jsonl_);
+  close(obstacles_);
+  close(inputs_);
+}
+
+// LaserFileSink ----------------------------------------------------------------------------
+
+LaserFileSink::LaserFileSink(std::string path, int every) : path_(std::move(path)), every_(every) {
+  if (every_ < 1) {
+    throw std::invalid_argument("LaserFileSink: every is " + std::to_string(every) +
+                                "; it keeps one scan in `every`, so it must be 1 or more");
+  }
+}
+
+LaserFileSink::~LaserFileSink() {
+  end();
+}
+
+void LaserFileSink::begin(const RunHeader& header) {
+  header_ = header;
+  seen_.assign(header.robots.size(), 0);
+  f_ = std::fopen(path_.c_str(), "wb");
+  if (!f_) {
+    error_ = "cannot write " + path_;
+    return;
+  }
+  std::setvbuf(f_, nullptr, _IONBF, 0);
+}
+
+void LaserFileSink::write() {
+  if (!f_ || pending_.empty()) return;
+  if (std::fwrite(pending_.data(), 1, pending_.size(), f_) != pending_.size()) {
+    if (error_.empty()) error_ = "cannot write to " + path_;
+    std::fclose(f_);
+    f_ = nullptr;
+  }
+  pending_.clear();
+}
+
+void LaserFileSink::scan(const RobotScan& scan) {
+  if (!f_) return;
+  size_t& seen = seen_.at(static_cast<size_t>(scan.robot));
+  if (seen++ % static_cast<size_t>(every_) != 0) return;
+  pending_ += laser_jsonl_line(header_, scan);
+  ++lines_;
+  if (pending_.size() >= RunFileSink::kFlushBytes) write();
+}
+
+void LaserFileSink::end() {
+  write();
+  if (f_ && std::fclose(f_) != 0 && error_.empty()) error_ = "cannot write to " + path_;
+  f_ = nullptr;
 }
 
 }  // namespace formica::sim

@@ -1,6 +1,6 @@
 // The files of a run (docs/runs.md), written while it runs.
 //
-//   RunFileSink files("out/paper");       // trajectory.csv, events.jsonl, summary.json
+//   RunFileSink files("out/paper");       // run.json, trajectory.csv, ..., summary.json
 //   TrajectorySvgSink picture("out/paper/trajectory.svg");
 //   runner.add_sink(files);
 //   runner.add_sink(picture);
@@ -29,7 +29,10 @@ namespace formica::sim {
 /// Writes text to path through path + ".tmp" and a rename. Returns false and sets error.
 bool write_file_atomically(const std::string& path, const std::string& text, std::string& error);
 
-/// trajectory.csv, events.jsonl and summary.json in a folder (made if missing).
+/// The files of a run folder (docs/runs.md): run.json at begin() (atomically); trajectory.csv,
+/// obstacles.csv, events.jsonl and inputs.jsonl as the run goes (each made at begin(), so
+/// an empty inputs.jsonl says "no inputs"); summary.json at the end. The folder is made if
+/// missing. begin() removes a summary.json or laser.jsonl left by an earlier run.
 class RunFileSink : public RunSink {
  public:
   explicit RunFileSink(std::string dir);
@@ -40,6 +43,8 @@ class RunFileSink : public RunSink {
   void begin(const RunHeader& header) override;
   void row(const TrajectoryRow& row) override;
   void event(const RunEvent& event) override;
+  void obstacle(const ObstacleRow& row) override;
+  void input(const RunInput& input) override;
   void summary(const RunSummary& summary) override;
   void end() override;
 
@@ -65,7 +70,45 @@ class RunFileSink : public RunSink {
   RunHeader header_;
   File csv_;
   File jsonl_;
+  File obstacles_;
+  File inputs_;
   Time next_flush_ = 0;
+  std::string error_;
+};
+
+/// laser.jsonl (`formica run --record laser`): one line a recorded scan,
+/// laser_jsonl_line(), ranges in whole millimetres. Of each robot's scans it keeps the
+/// first and every `every`-th after it (kDefaultEvery: with the default 250 ms laser, a
+/// scan every 2.5 s a robot, about 1.9 KB a line; a 64-robot, 10-minute run writes about
+/// 15 000 lines, 29 MB, about the size of its trajectory.csv). Written in whole lines, as
+/// trajectory.csv is.
+class LaserFileSink : public RunSink {
+ public:
+  static constexpr int kDefaultEvery = 10;
+  /// Throws std::invalid_argument if every < 1.
+  explicit LaserFileSink(std::string path, int every = kDefaultEvery);
+  ~LaserFileSink() override;
+  LaserFileSink(const LaserFileSink&) = delete;
+  LaserFileSink& operator=(const LaserFileSink&) = delete;
+
+  void begin(const RunHeader& header) override;
+  bool wants_scans() const override { return true; }
+  void scan(const RobotScan& scan) override;
+  void end() override;
+
+  const std::string& error() const { return error_; }
+  size_t lines() const { return lines_; }
+
+ private:
+  void write();
+
+  std::string path_;
+  int every_;
+  RunHeader header_;
+  std::vector<size_t> seen_;  // scans so far, per robot
+  std::FILE* f_ = nullptr;
+  std::string pending_;
+  size_t lines_ = 0;
   std::string error_;
 };
 

@@ -115,6 +115,142 @@ std::string events_jsonl_line(const RunEvent& event) {
   return event.json.dump() + "\n";
 }
 
+const char* formica_version() {
+  return FORMICA_VERSION;
+}
+
+std::string obstacles_csv_header() {
+  return "t,obstacle,x,z,heading\n";
+}
+
+std::string obstacles_csv_line(const RunHeader& header, const ObstacleRow& row) {
+  std::string line = csv_number(to_seconds(row.t));
+  line += ',';
+  line += header.obstacles[static_cast<size_t>(row.obstacle)].name;
+  for (double v : {row.pose.x, row.pose.z, row.pose.heading}) {
+    line += ',';
+    line += csv_number(v);
+  }
+  line += '\n';
+  return line;
+}
+
+std::string inputs_jsonl_line(const RunInput& input) {
+  return input.json.dump() + "\n";
+}
+
+RunInput operator_input_line(Time t, const std::string& robot,
+                             const std::map<std::string, double>& axes,
+                             const std::map<std::string, bool>& buttons) {
+  RunInput in;
+  in.t = t;
+  in.json = json::object();
+  in.json["t"] = to_seconds(t);
+  in.json["t_ns"] = t;
+  in.json["kind"] = "operator";
+  in.json["robot"] = robot;
+  in.json["axes"] = json::object();
+  for (const auto& [k, v] : axes) in.json["axes"][k] = v;
+  in.json["buttons"] = json::object();
+  for (const auto& [k, v] : buttons) in.json["buttons"][k] = v;
+  return in;
+}
+
+std::string laser_jsonl_line(const RunHeader& header, const RobotScan& scan) {
+  const LaserScan& s = *scan.scan;
+  const size_t n = s.ranges.size();
+  json line = json::object();
+  line["t"] = round6(to_seconds(scan.t));
+  line["robot"] = header.robots[static_cast<size_t>(scan.robot)].name;
+  line["angle_min"] = round6(s.first_angle);
+  line["angle_max"] = round6(s.first_angle + s.angle_step * double(n == 0 ? 0 : n - 1));
+  line["max_range"] = s.max_range;
+  json ranges = json::array();
+  for (double r : s.ranges) ranges.push_back(static_cast<int64_t>(std::llround(r * 1000.0)));
+  line["ranges"] = std::move(ranges);
+  return line.dump() + "\n";
+}
+
+namespace {
+
+json pose_json(const Pose& p) {
+  return json{{"x", p.x}, {"z", p.z}, {"heading", p.heading}};
+}
+
+json obstacle_json(const ObstacleDef& o) {
+  json j = json::object();
+  j["name"] = o.name;
+  const bool box = o.shape == ObstacleShape::Box;
+  j["shape"] = box ? "box" : "cylinder";
+  if (box) {
+    j["length"] = o.length;
+    j["width"] = o.width;
+  } else {
+    j["radius"] = o.radius;
+  }
+  j["height"] = o.height;
+  j["elevation"] = o.elevation;
+  j["pose"] = pose_json(o.pose);
+  j["movable"] = o.movable;
+  if (o.movable) j["mass"] = o.mass;
+  j["friction"] = o.friction;
+  return j;
+}
+
+json overrides_json(const RunOverrides& o) {
+  json j = json::object();
+  j["params"] = o.params;
+  j["seed"] = o.seed ? json(*o.seed) : json(nullptr);
+  j["duration"] = o.duration ? json(*o.duration) : json(nullptr);
+  return j;
+}
+
+}  // namespace
+
+json run_json(const RunHeader& h) {
+  json j = json::object();
+  j["format"] = kRunFormat;
+  j["formica"] = formica_version();
+  j["scenario"] = h.scenario;
+  j["file"] = h.file;
+  j["file_absolute"] = h.file_absolute;
+  j["seed"] = h.seed;
+  j["duration"] = to_seconds(h.duration);
+  j["duration_ns"] = h.duration;
+  j["control_period"] = to_seconds(h.control_period);
+  j["physics_step"] = h.physics_step;
+  j["physics_step_ns"] = h.physics_step_ns;
+  j["overrides"] = overrides_json(h.overrides);
+  j["operator"] = h.operator_robot.empty()
+                      ? json(nullptr)
+                      : json{{"robot", h.operator_robot}, {"live", h.operator_live}};
+  json robots = json::array();
+  for (const auto& r : h.robots) {
+    robots.push_back(json{{"name", r.name},
+                          {"colour", r.colour},
+                          {"diagram", r.diagram},
+                          {"start", pose_json(r.start)},
+                          {"params", r.params}});
+  }
+  j["robots"] = std::move(robots);
+  json obstacles = json::array();
+  for (const auto& o : h.obstacles) obstacles.push_back(obstacle_json(o));
+  j["obstacles"] = std::move(obstacles);
+  return j;
+}
+
+std::string MemorySink::obstacles_csv() const {
+  std::string out = obstacles_csv_header();
+  for (const auto& r : obstacle_rows) out += obstacles_csv_line(header, r);
+  return out;
+}
+
+std::string MemorySink::inputs_jsonl() const {
+  std::string out;
+  for (const auto& i : inputs) out += inputs_jsonl_line(i);
+  return out;
+}
+
 std::string MemorySink::trajectory_csv() const {
   std::string out = trajectory_csv_header();
   for (const auto& r : rows) out += trajectory_csv_line(header, r);
@@ -135,6 +271,23 @@ void FanOutSink::row(const TrajectoryRow& r) {
 }
 void FanOutSink::event(const RunEvent& e) {
   for (RunSink* s : sinks_) s->event(e);
+}
+void FanOutSink::obstacle(const ObstacleRow& r) {
+  for (RunSink* s : sinks_) s->obstacle(r);
+}
+void FanOutSink::input(const RunInput& i) {
+  for (RunSink* s : sinks_) s->input(i);
+}
+bool FanOutSink::wants_scans() const {
+  for (const RunSink* s : sinks_) {
+    if (s->wants_scans()) return true;
+  }
+  return false;
+}
+void FanOutSink::scan(const RobotScan& scan) {
+  for (RunSink* s : sinks_) {
+    if (s->wants_scans()) s->scan(scan);
+  }
 }
 void FanOutSink::summary(const RunSummary& sum) {
   for (RunSink* s : sinks_) s->summary(sum);

@@ -9,20 +9,23 @@
 //   runner.run();                      // begin(), then row() and event() as they happen
 //   runner.finish();                   // summary(), then end()
 //
-// The calls come in this order, on the thread that runs the scenario: begin once, rows and
-// events interleaved in time order (a row at t after every event up to t), then summary and
-// end once, when the caller finishes the run. A run that is abandoned (a stopped run never
+// The calls come in this order, on the thread that runs the scenario: begin once, rows,
+// events, inputs and scans interleaved in time order (a row at t after every event and
+// input up to t, the movable obstacles' rows after the robots'), then summary and end once,
+// when the caller finishes the run. A run that is abandoned (a stopped run never
 // finished, an exception) gives no summary and no end: a file sink's destructor still
 // flushes what it has, so the files hold the run so far.
 #pragma once
 
 #include <cmath>
+#include <map>
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
 #include <string_view>
 #include <vector>
 
+#include "blocks/services.h"
 #include "engine/core/time.h"
 #include "sim/drive.h"
 #include "sim/obstacle.h"
@@ -30,22 +33,44 @@
 
 namespace formica::sim {
 
+/// The run folder's description of itself (run.json), and its format.
+inline constexpr const char* kRunFormat = "formica-run/1";
+/// This build's version ("0.1.0"), as run.json records it.
+const char* formica_version();
+
 /// A robot of the run, by index (TrajectoryRow::robot).
 struct RunRobot {
   std::string name;
-  std::string colour;  // SVG colour name or #rrggbb
+  std::string colour;   // SVG colour name or #rrggbb
+  std::string diagram;  // its diagram file, as the scenario resolves it; empty for none
+  Pose start;
+  nlohmann::ordered_json params = nlohmann::ordered_json::object();  // with the overrides
 };
 
-/// What is known before the first step: enough to label rows and draw the world.
+/// What the caller changed from the scenario file (`formica run`'s --param, --seed,
+/// --duration): run.json keeps it so that `formica replay` makes the same run again.
+struct RunOverrides {
+  std::vector<std::string> params;  // "robot.name=value", as given
+  std::optional<uint64_t> seed;
+  std::optional<double> duration;  // s
+};
+
+/// What is known before the first step: enough to label rows, draw the world and run the
+/// scenario again (run.json).
 struct RunHeader {
   std::string scenario;                // ScenarioSpec::name
   std::string file;                    // the scenario file, as given
+  std::string file_absolute;           // the same, absolute
   uint64_t seed = 0;                   // WorldDef::seed
   double physics_step = 0.01;          // s, WorldDef::step
+  Time physics_step_ns = 0;            // the same, exact: World::step_length()
   Time control_period = 0;             // one trajectory row per robot this often
   Time duration = 0;                   // as planned; a stopped run ends earlier
   std::vector<RunRobot> robots;        // indexed by TrajectoryRow::robot
   std::vector<ObstacleDef> obstacles;  // at t = 0; timeline events move or remove them
+  std::string operator_robot;          // empty: no operator
+  bool operator_live = false;
+  RunOverrides overrides;
 };
 
 /// One robot at one control tick: one line of trajectory.csv. The last three fields are
@@ -60,6 +85,32 @@ struct TrajectoryRow {
   double target_x = NAN;
   double target_z = NAN;
   double formation_error = NAN;  // trajectory.csv's `error` column
+};
+
+/// A movable obstacle at one control tick: one line of obstacles.csv (`t,obstacle,x,z,heading`).
+/// Static obstacles never move and get no rows; a removed one gets none after its removal.
+struct ObstacleRow {
+  Time t = 0;
+  int obstacle = 0;  // index into RunHeader::obstacles
+  Pose pose;         // of the base centre
+};
+
+/// What came into the run from outside the scenario file: one line of inputs.jsonl, `json`
+/// the whole line. Kinds: "operator" (a live operator's axes and buttons,
+/// ScenarioRunner::operator_input); "param" and "diagram" are reserved (docs/runs.md).
+/// `t` is the physics step it took effect at, exact; the line has it as "t" (seconds) and
+/// "t_ns" (integer nanoseconds, what a replay reads).
+struct RunInput {
+  Time t = 0;
+  nlohmann::ordered_json json;
+  std::string kind() const { return json.value("kind", ""); }
+};
+
+/// A robot's laser scan as it is taken (RunSink::scan). Valid during the call only.
+struct RobotScan {
+  Time t = 0;
+  int robot = 0;
+  const LaserScan* scan = nullptr;
 };
 
 /// One line of events.jsonl: `json` is the whole line, {"t": s, "kind": .., ...} (the kinds
@@ -129,6 +180,14 @@ class RunSink {
   virtual void begin(const RunHeader& header) { (void)header; }
   virtual void row(const TrajectoryRow& row) { (void)row; }
   virtual void event(const RunEvent& event) { (void)event; }
+  /// Movable obstacles, after the robots' rows of the same tick.
+  virtual void obstacle(const ObstacleRow& row) { (void)row; }
+  /// An input, when it takes effect (before the waves of that time).
+  virtual void input(const RunInput& input) { (void)input; }
+  /// Every laser scan, to a sink that wants them (asked once, when the run starts): they
+  /// come often (each robot's every 250 ms by default), so only sinks that record them pay.
+  virtual bool wants_scans() const { return false; }
+  virtual void scan(const RobotScan& scan) { (void)scan; }
   virtual void summary(const RunSummary& summary) { (void)summary; }
   virtual void end() {}
 };
@@ -139,16 +198,22 @@ class MemorySink : public RunSink {
   void begin(const RunHeader& h) override { header = h; }
   void row(const TrajectoryRow& r) override { rows.push_back(r); }
   void event(const RunEvent& e) override { events.push_back(e); }
+  void obstacle(const ObstacleRow& r) override { obstacle_rows.push_back(r); }
+  void input(const RunInput& i) override { inputs.push_back(i); }
   void summary(const RunSummary& s) override { final_summary = s; }
   void end() override { ended = true; }
 
   /// The text the file sink writes for what this sink holds.
   std::string trajectory_csv() const;
   std::string events_jsonl() const;
+  std::string obstacles_csv() const;
+  std::string inputs_jsonl() const;
 
   RunHeader header;
   std::vector<TrajectoryRow> rows;
   std::vector<RunEvent> events;
+  std::vector<ObstacleRow> obstacle_rows;
+  std::vector<RunInput> inputs;
   std::optional<RunSummary> final_summary;
   bool ended = false;
 };
@@ -162,6 +227,10 @@ class FanOutSink : public RunSink {
   void begin(const RunHeader& h) override;
   void row(const TrajectoryRow& r) override;
   void event(const RunEvent& e) override;
+  void obstacle(const ObstacleRow& r) override;
+  void input(const RunInput& i) override;
+  bool wants_scans() const override;
+  void scan(const RobotScan& s) override;
   void summary(const RunSummary& s) override;
   void end() override;
 
@@ -173,5 +242,17 @@ class FanOutSink : public RunSink {
 std::string trajectory_csv_header();  // "t,robot,x,z,...,error\n"
 std::string trajectory_csv_line(const RunHeader& header, const TrajectoryRow& row);
 std::string events_jsonl_line(const RunEvent& event);  // one JSON object and "\n"
+std::string obstacles_csv_header();                    // "t,obstacle,x,z,heading\n"
+std::string obstacles_csv_line(const RunHeader& header, const ObstacleRow& row);
+std::string inputs_jsonl_line(const RunInput& input);
+/// {"t", "robot", "angle_min", "angle_max", "max_range", "ranges": [mm, ...]} and "\n".
+std::string laser_jsonl_line(const RunHeader& header, const RobotScan& scan);
+/// run.json: the format, the version, the scenario file, seed, duration, overrides, the
+/// operator, the robots and the obstacles at t = 0, the control period and physics step.
+nlohmann::ordered_json run_json(const RunHeader& header);
+/// An operator input line: {"t", "t_ns", "kind": "operator", "robot", "axes", "buttons"}.
+RunInput operator_input_line(Time t, const std::string& robot,
+                             const std::map<std::string, double>& axes,
+                             const std::map<std::string, bool>& buttons);
 
 }  // namespace formica::sim

@@ -240,14 +240,7 @@ ScenarioRunner::ScenarioRunner(const ScenarioSpec& spec, const BlockRegistry& re
              {"message", f.message}});
   });
 
-  header_.scenario = spec_.name;
-  header_.file = spec_.file;
-  header_.seed = spec_.world.seed;
-  header_.physics_step = spec_.world.step;
-  header_.control_period = spec_.control_period;
-  header_.duration = spec_.duration;
-  for (const auto& rs : spec_.robots) header_.robots.push_back({rs.def.name, rs.def.colour});
-  for (const auto& o : spec_.obstacles) header_.obstacles.push_back(o.def);
+  fill_header();
   steady_after_ = from_seconds(spec_.expect.steady_after);
   settle_after_switch_ = spec_.expect.settle_after_switch;
   error_sums_.assign(robots_.size(), ErrorSums{});
@@ -255,6 +248,26 @@ ScenarioRunner::ScenarioRunner(const ScenarioSpec& spec, const BlockRegistry& re
 }
 
 ScenarioRunner::~ScenarioRunner() = default;
+
+void ScenarioRunner::fill_header() {
+  header_.scenario = spec_.name;
+  header_.file = spec_.file;
+  std::error_code ec;
+  header_.file_absolute = std::filesystem::absolute(spec_.file, ec).lexically_normal().string();
+  header_.seed = spec_.world.seed;
+  header_.physics_step = spec_.world.step;
+  header_.physics_step_ns = world_->step_length();
+  header_.control_period = spec_.control_period;
+  header_.duration = spec_.duration;
+  for (const auto& rs : spec_.robots) {
+    RunRobot r{rs.def.name, rs.def.colour, rs.diagram, rs.def.start, json::object()};
+    for (const auto& [k, v] : rs.params) r.params[k] = value_to_json(v);
+    header_.robots.push_back(std::move(r));
+  }
+  for (const auto& o : spec_.obstacles) header_.obstacles.push_back(o.def);
+  header_.operator_robot = spec_.operator_robot;
+  header_.operator_live = spec_.operator_live;
+}
 
 void ScenarioRunner::log(Time t, json event) {
   RunEvent e;
@@ -332,6 +345,51 @@ void ScenarioRunner::apply_due(Time t) {
     for (const auto& [k, v] : step.buttons) r.buttons[k] = v;
     if (r.instance != UINT32_MAX) runtime_->notify(r.instance, channel_operator_, t, Value());
   }
+  apply_inputs(t);
+}
+
+// The live operator's inputs due at t, after the timeline's: the diagram hears one
+// notification for all of them.
+void ScenarioRunner::apply_inputs(Time t) {
+  if (pending_inputs_.empty() || pending_inputs_.front().at > t) return;
+  RobotState& r = *robots_[static_cast<size_t>(operator_robot_)];
+  while (!pending_inputs_.empty() && pending_inputs_.front().at <= t) {
+    const OperatorInput& in = pending_inputs_.front().input;
+    for (const auto& [k, v] : in.axes) r.axes[k] = v;
+    for (const auto& [k, v] : in.buttons) r.buttons[k] = v;
+    sinks_.input(operator_input_line(t, spec_.operator_robot, in.axes, in.buttons));
+    pending_inputs_.pop_front();
+  }
+  if (r.instance != UINT32_MAX) runtime_->notify(r.instance, channel_operator_, t, Value());
+}
+
+Time ScenarioRunner::operator_input(OperatorInput input) {
+  return operator_input_at(world_->now() + world_->step_length(), std::move(input));
+}
+
+Time ScenarioRunner::operator_input_at(Time at, OperatorInput input) {
+  const std::string where = "ScenarioRunner::operator_input: scenario '" + spec_.name + "'";
+  if (operator_robot_ < 0) {
+    throw std::logic_error(where + " has no operator (its \"operator\" names no robot)");
+  }
+  if (finished_) throw std::logic_error(where + ": the run is finished");
+  for (const auto& [name, v] : input.axes) {
+    if (!(std::fabs(v) <= 1.0)) {
+      throw std::invalid_argument(where + ": axis '" + name + "' is " + std::to_string(v) +
+                                  "; it must be in [-1, 1]");
+    }
+  }
+  const Time now = world_->now();
+  if (at <= now || (!pending_inputs_.empty() && at < pending_inputs_.back().at)) {
+    throw std::invalid_argument(where + ": an input at " + std::to_string(at) +
+                                " ns, not after now (" + std::to_string(now) +
+                                " ns) or before one already waiting");
+  }
+  // Steps fall at whole multiples of the step from now on.
+  const Time step = world_->step_length();
+  const Time due = now + (at - now + step - 1) / step * step;
+  pending_inputs_.push_back({due, std::move(input)});
+  return due;
 }
 
 void ScenarioRunner::drain_world() {
@@ -339,7 +397,12 @@ void ScenarioRunner::drain_world() {
   world_->drain_sensor_updates(updates_);
   for (const SensorUpdate& u : updates_) {
     const RobotState& r = *robots_[static_cast<size_t>(u.robot)];
-    if (r.instance == UINT32_MAX) continue;
+    if (r.instance == UINT32_MAX) {
+      if (u.sensor == SensorKind::Laser && sinks_want_scans_) {
+        sinks_.scan(RobotScan{u.t, u.robot, &world_->robot(u.robot).laser().scan()});
+      }
+      continue;
+    }
     switch (u.sensor) {
       case SensorKind::Gps:
         runtime_->notify(r.instance, channel_gps_, u.t, Value());
@@ -348,6 +411,9 @@ void ScenarioRunner::drain_world() {
         runtime_->notify(r.instance, channel_compass_, u.t, Value());
         break;
       case SensorKind::Laser:
+        if (sinks_want_scans_) {
+          sinks_.scan(RobotScan{u.t, u.robot, &world_->robot(u.robot).laser().scan()});
+        }
         runtime_->notify(r.instance, channel_laser_, u.t, Value());
         break;
       case SensorKind::Odometry:
@@ -443,12 +509,23 @@ void ScenarioRunner::record(Time t) {
     ++rows_recorded_;
     sinks_.row(row);
   }
+  record_obstacles(t);
+}
+
+// The movable obstacles still in the world (obstacles.csv); static ones never move.
+void ScenarioRunner::record_obstacles(Time t) {
+  for (size_t i = 0; i < obstacles_.size(); ++i) {
+    if (!spec_.obstacles[i].def.movable) continue;
+    const Obstacle* o = world_->obstacle(obstacles_[i]);
+    if (o) sinks_.obstacle(ObstacleRow{t, static_cast<int>(i), o->pose()});
+  }
 }
 
 void ScenarioRunner::start() {
   if (!ok_ || started_) return;
   started_ = true;
   auto wall_start = std::chrono::steady_clock::now();
+  sinks_want_scans_ = sinks_.wants_scans();
   sinks_.begin(header_);
   world_->start();
   runtime_->start();

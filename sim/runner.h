@@ -20,6 +20,8 @@
 #pragma once
 
 #include <atomic>
+#include <deque>
+#include <map>
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <optional>
@@ -47,6 +49,13 @@ struct RobotOutput {
 const std::vector<RobotOutput>& robot_outputs();
 /// The runner's entry for a root output name, or null.
 const RobotOutput* find_robot_output(std::string_view name);
+
+/// A live operator's input (ScenarioRunner::operator_input): only the axes and buttons named
+/// change; the others keep what they held.
+struct OperatorInput {
+  std::map<std::string, double> axes;  // each in [-1, 1]
+  std::map<std::string, bool> buttons;
+};
 
 class ScenarioRunner {
  public:
@@ -76,6 +85,23 @@ class ScenarioRunner {
   /// stopped run stays stopped: finish() it to give the summary of the run so far.
   void request_stop() { stop_requested_.store(true, std::memory_order_relaxed); }
   bool stop_requested() const { return stop_requested_.load(std::memory_order_relaxed); }
+  /// What the caller changed from the scenario file (--param, --seed, --duration), for
+  /// run.json (RunHeader::overrides). Before start(); it changes nothing of the run itself.
+  void set_overrides(RunOverrides overrides) { header_.overrides = std::move(overrides); }
+
+  /// The operator's input from outside the scenario file, from the next physics step on
+  /// (world now + one step); returns that step's time. Every input reaches the sinks
+  /// (RunSink::input, inputs.jsonl) with the time it took effect, after the timeline's steps
+  /// of the same time, so a live input overrides them. Call it on the thread that runs the
+  /// scenario, between run() calls or from a sink (the runner is not thread-safe). Works for
+  /// any scenario with an operator, live or not. Throws std::logic_error without an
+  /// operator or once finished, std::invalid_argument for an axis outside [-1, 1].
+  Time operator_input(OperatorInput input);
+  /// The same from the first physics step at or after `at`: how a replay gives the recorded
+  /// inputs back at their times. `at` must be after now() and no earlier than an input
+  /// already waiting (std::invalid_argument otherwise); returns the step's time.
+  Time operator_input_at(Time at, OperatorInput input);
+
   /// Sends the summary and end() to the sinks, once; later calls do nothing.
   void finish();
   bool finished() const { return finished_; }
@@ -106,8 +132,15 @@ class ScenarioRunner {
     double max = 0;
     size_t n = 0;
   };
+  struct PendingInput {
+    Time at = 0;
+    OperatorInput input;
+  };
+  void fill_header();
   void apply_due(Time t);
+  void apply_inputs(Time t);
   void drain_world();
+  void record_obstacles(Time t);
   void record(Time t);
   void log(Time t, nlohmann::ordered_json event);
 
@@ -123,6 +156,8 @@ class ScenarioRunner {
   size_t next_event_ = 0;
   size_t next_operator_ = 0;
   int operator_robot_ = -1;
+  std::deque<PendingInput> pending_inputs_;  // by time; a live operator's few at a time
+  bool sinks_want_scans_ = false;
   Time next_row_ = 0;
   bool started_ = false;
   bool finished_ = false;

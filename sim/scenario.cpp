@@ -376,6 +376,11 @@ struct ScenarioReader {
   void operator_timeline(const JsonNode& op) {
     r.check_keys(op, "/operator", scenario_keys::kOperator, "'operator'");
     spec.operator_robot = r.string(op, "/operator", "robot");
+    spec.operator_live = r.boolean(op, "/operator", "live").value_or(false);
+    if (spec.operator_live && spec.operator_robot.empty()) {
+      diags.add("E008", at("/operator/live"), "a live operator needs the robot it drives",
+                "name it: \"operator\": {\"robot\": \"leader\", \"live\": true}");
+    }
     if (!spec.operator_robot.empty() && !robot_names.count(spec.operator_robot)) {
       diags.add(
           "E106", at("/operator/robot"),

@@ -42,7 +42,7 @@ inline constexpr std::string_view kLaser[] = {"fitted",      "period",    "first
 inline constexpr std::string_view kBumpers[] = {"fitted"};
 inline constexpr std::string_view kDrive[] = {"max_wheel_speed", "max_wheel_accel",
                                               "max_wheel_torque"};
-inline constexpr std::string_view kOperator[] = {"robot", "timeline", "doc"};
+inline constexpr std::string_view kOperator[] = {"robot", "live", "timeline", "doc"};
 inline constexpr std::string_view kTimelineStep[] = {"at", "axes", "buttons", "doc"};
 inline constexpr std::string_view kEvent[] = {"at", "do", "robot", "obstacle", "pose", "doc"};
 inline constexpr std::string_view kExpect[] = {
@@ -158,6 +158,11 @@ struct ScenarioSpec {
   std::vector<ObstacleSpec> obstacles;
   std::vector<RobotSpec> robots;
   std::string operator_robot;  // who the operator drives
+  // A human drives the operator's robot while the run goes (Formica Studio), through
+  // ScenarioRunner::operator_input. The timeline still holds until an input replaces a value
+  // (docs/runs.md, "The live operator"); a headless run of a live scenario has the timeline
+  // alone.
+  bool operator_live = false;
   std::vector<OperatorStep> operator_timeline;
   std::vector<ScenarioEvent> events;  // sorted by time, stable
   Expectations expect;
