@@ -202,6 +202,10 @@ ScenarioRunner::ScenarioRunner(const ScenarioSpec& spec, const BlockRegistry& re
 
   std::map<InstanceId, int> robot_of;
   for (const auto& r : robots_) robot_of[r->instance] = r->index;
+  robot_of_instance_.assign(runtime_->instance_count(), -1);
+  for (const auto& r : robots_) {
+    if (r->instance != UINT32_MAX) robot_of_instance_[r->instance] = r->index;
+  }
   runtime_->on_output([this, robot_of](InstanceId id, const std::string& output, Instant at,
                                        const Value& v) {
     auto it = robot_of.find(id);
@@ -445,8 +449,8 @@ void ScenarioRunner::record(Time t) {
   }
 }
 
-void ScenarioRunner::start() {
-  if (!ok_ || started_) return;
+// The run so far without the waves at t = 0: those are the first physics step's.
+void ScenarioRunner::begin() {
   started_ = true;
   auto wall_start = std::chrono::steady_clock::now();
   sinks_.begin(header_);
@@ -454,11 +458,67 @@ void ScenarioRunner::start() {
   runtime_->start();
   apply_due(0);
   drain_world();
-  runtime_->run_until(0);
-  record(0);
-  next_row_ = spec_.control_period;
+  in_step_ = true;
+  step_time_ = 0;
   wall_seconds_ +=
       std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
+}
+
+void ScenarioRunner::start() {
+  if (!ok_ || started_) return;
+  begin();
+  runtime_->run_until(0);
+  end_step();
+}
+
+void ScenarioRunner::begin_step() {
+  auto t0 = std::chrono::steady_clock::now();
+  world_->step();
+  step_time_ = world_->now();
+  apply_due(step_time_);
+  drain_world();
+  in_step_ = true;
+  world_seconds_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+bool ScenarioRunner::wave_due() const {
+  const auto next = runtime_->next_event();
+  return next && next->t <= step_time_;
+}
+
+WaveRun ScenarioRunner::run_one_wave() {
+  WaveRun w;
+  w.at = *runtime_->next_event();
+  w.instance = *runtime_->next_instance();
+  w.robot = robot_of_instance(w.instance);
+  runtime_->step();
+  w.wave = runtime_->waves();
+  if (watch_) w.watch_hit = watch_(w.instance);
+  watch_hit_ = w.watch_hit;
+  return w;
+}
+
+// The waves of the current physics step: all of them, or, with a watch, up to the first
+// after which it says stop (true). Runtime::run_until is Runtime::step for every event up
+// to the step's time, then the runtime's clock set to it: so is the watch's path.
+bool ScenarioRunner::run_waves() {
+  auto t0 = std::chrono::steady_clock::now();
+  bool hit = false;
+  if (watch_) {
+    while (!hit && wave_due()) hit = run_one_wave().watch_hit;
+  }
+  if (!hit) runtime_->run_until(step_time_);
+  diagram_seconds_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return hit;
+}
+
+// The physics step's waves are done: its rows, if it is a control tick's (true).
+bool ScenarioRunner::end_step() {
+  in_step_ = false;
+  if (step_time_ < next_row_) return false;
+  record(step_time_);
+  next_row_ += spec_.control_period;
+  return true;
 }
 
 void ScenarioRunner::run(std::optional<Time> until) {
@@ -471,36 +531,72 @@ void ScenarioRunner::run(std::optional<Time> until) {
                                 std::to_string(to_seconds(*until)) + " s, before now (" +
                                 std::to_string(to_seconds(world_->now())) + " s)");
   }
-  start();
-  Time end = until ? std::min(*until, spec_.duration) : spec_.duration;
-  using clock = std::chrono::steady_clock;
-  auto wall_start = clock::now();
+  if (!started_) begin();
+  const Time end = until ? std::min(*until, spec_.duration) : spec_.duration;
+  auto wall_start = std::chrono::steady_clock::now();
+  watch_hit_ = false;
   // A stop is honoured only once the rows of a control tick are out: every wave up to
   // now has run, and the last row's time is the world's time (and the summary's).
-  bool stopping = stop_requested();
-  while (world_->now() < end && !stopping) {
-    auto t0 = clock::now();
-    world_->step();
-    Time t = world_->now();
-    apply_due(t);
-    drain_world();
-    auto t1 = clock::now();
-    runtime_->run_until(t);
-    auto t2 = clock::now();
-    world_seconds_ += std::chrono::duration<double>(t1 - t0).count();
-    diagram_seconds_ += std::chrono::duration<double>(t2 - t1).count();
-    if (t >= next_row_) {
-      record(t);
-      next_row_ += spec_.control_period;
-      stopping = stop_requested();
+  bool stopping = !in_step_ && stop_requested();
+  while (true) {
+    if (!in_step_) {
+      if (world_->now() >= end || stopping) break;
+      begin_step();
     }
+    if (run_waves()) break;  // the watch stopped it between two waves
+    if (end_step()) stopping = stop_requested();
   }
-  wall_seconds_ += std::chrono::duration<double>(clock::now() - wall_start).count();
+  wall_seconds_ +=
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
+}
+
+std::optional<WaveRun> ScenarioRunner::step_wave() {
+  if (!ok_) {
+    throw std::logic_error("ScenarioRunner::step_wave: scenario '" + spec_.name +
+                           "' did not build (see its diagnostics; check ok() first)");
+  }
+  if (!started_) begin();
+  watch_hit_ = false;
+  while (true) {
+    if (in_step_) {
+      if (wave_due()) return run_one_wave();
+      runtime_->run_until(step_time_);
+      end_step();
+    }
+    if (world_->now() >= spec_.duration) return std::nullopt;
+    begin_step();
+  }
+}
+
+int ScenarioRunner::find_robot(std::string_view name) const {
+  for (size_t i = 0; i < spec_.robots.size(); ++i) {
+    if (spec_.robots[i].def.name == name) return static_cast<int>(i);
+  }
+  return -1;
+}
+
+std::optional<InstanceId> ScenarioRunner::robot_instance(int robot) const {
+  if (robot < 0 || static_cast<size_t>(robot) >= robots_.size()) {
+    throw std::out_of_range("ScenarioRunner::robot_instance: no robot " + std::to_string(robot) +
+                            " (the scenario has " + std::to_string(robots_.size()) + ")");
+  }
+  const InstanceId id = robots_[static_cast<size_t>(robot)]->instance;
+  if (id == UINT32_MAX) return std::nullopt;
+  return id;
+}
+
+int ScenarioRunner::robot_of_instance(InstanceId id) const {
+  return id < robot_of_instance_.size() ? robot_of_instance_[id] : -1;
 }
 
 void ScenarioRunner::finish() {
   if (!ok_ || finished_) return;
   start();  // a run finished before it ran still has its t = 0 row
+  if (in_step_) {
+    // The rest of a step the watch stopped in: the files end with the step's rows.
+    runtime_->run_until(step_time_);
+    end_step();
+  }
   finished_ = true;
   sinks_.summary(summary_figures());
   sinks_.end();

@@ -20,6 +20,7 @@
 #pragma once
 
 #include <atomic>
+#include <functional>
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <optional>
@@ -48,6 +49,15 @@ const std::vector<RobotOutput>& robot_outputs();
 /// The runner's entry for a root output name, or null.
 const RobotOutput* find_robot_output(std::string_view name);
 
+/// One wave that ScenarioRunner::step_wave() (or run() with a wave watch) ran.
+struct WaveRun {
+  InstanceId instance = 0;  // the robot's diagram instance in runtime()
+  int robot = -1;           // index in spec().robots
+  Instant at;               // the wave's time
+  uint64_t wave = 0;        // Runtime::waves() after it: the wave's global number
+  bool watch_hit = false;   // the wave watch returned true after it
+};
+
 class ScenarioRunner {
  public:
   /// Builds the world and compiles every robot's diagram. Check ok() afterwards; problems
@@ -75,6 +85,31 @@ class ScenarioRunner {
   /// rows' time is the world's. From any thread, a signal handler's flag or a sink. A
   /// stopped run stays stopped: finish() it to give the summary of the run so far.
   void request_stop() { stop_requested_.store(true, std::memory_order_relaxed); }
+  /// Runs exactly one wave of one robot's diagram, stepping the world first (physics,
+  /// scenario events, sensors) when no wave is due at the current physics step, and
+  /// recording the rows of a step whose waves are all done. Nothing at the end of the
+  /// scenario. Calls the wave watch if one is set. Waves run one at a time give exactly
+  /// the run run() gives (same rows, events and hashes). Throws as run() does.
+  std::optional<WaveRun> step_wave();
+  /// Called after every wave with the instance it ran in; true stops the run there.
+  using WaveWatch = std::function<bool(InstanceId)>;
+  /// With a watch, run() goes wave by wave (Runtime::step) and returns as soon as the
+  /// watch returns true, leaving the rest of that physics step's waves for the next run()
+  /// or step_wave(). Without one (an empty function, the default) run() runs each physics
+  /// step's waves with Runtime::run_until, as fast as before.
+  void set_wave_watch(WaveWatch after_wave) { watch_ = std::move(after_wave); }
+  bool has_wave_watch() const { return static_cast<bool>(watch_); }
+  /// The last run() or step_wave() ended because the watch returned true.
+  bool watch_hit() const { return watch_hit_; }
+  /// Some waves of the current physics step have not run yet (after a watch stopped).
+  bool mid_step() const { return in_step_; }
+  /// The index in spec().robots of the robot named `name`, or -1.
+  int find_robot(std::string_view name) const;
+  /// The diagram instance of robot `robot`; nothing for a robot without a diagram. Throws
+  /// std::out_of_range if there is no such robot.
+  std::optional<InstanceId> robot_instance(int robot) const;
+  /// The robot whose diagram instance is `id`, or -1.
+  int robot_of_instance(InstanceId id) const;
   bool stop_requested() const { return stop_requested_.load(std::memory_order_relaxed); }
   /// Sends the summary and end() to the sinks, once; later calls do nothing.
   void finish();
@@ -106,6 +141,12 @@ class ScenarioRunner {
     double max = 0;
     size_t n = 0;
   };
+  void begin();
+  void begin_step();
+  bool run_waves();
+  bool end_step();
+  bool wave_due() const;
+  WaveRun run_one_wave();
   void apply_due(Time t);
   void drain_world();
   void record(Time t);
@@ -126,6 +167,12 @@ class ScenarioRunner {
   Time next_row_ = 0;
   bool started_ = false;
   bool finished_ = false;
+  // A physics step whose waves are not all run yet: its time.
+  bool in_step_ = false;
+  Time step_time_ = 0;
+  WaveWatch watch_;
+  bool watch_hit_ = false;
+  std::vector<int> robot_of_instance_;  // per instance: index in robots_
   std::atomic<bool> stop_requested_{false};
   double wall_seconds_ = 0;
   double world_seconds_ = 0;

@@ -272,6 +272,8 @@ class Compiler {
   void setup_all(const std::vector<int>& order);
   void report_mismatch(const CompileNode& n, size_t k, const Type& arriving, bool suggest_cast);
   void eliminate_aliases(const std::vector<int>& order);
+  // Schedule::aliases: each removed boundary's path and the slot its value comes from.
+  void record_aliases(Schedule& s, const std::vector<uint32_t>& out_begin) const;
   std::shared_ptr<Schedule> build(const std::vector<int>& order, const std::string& name);
   void analyse_waves(Schedule& s, const std::vector<int>& order);
   // Stamps for fuse_runs: the run a block belongs to, and the run that already takes a slot
@@ -1219,6 +1221,16 @@ void Compiler::eliminate_aliases(const std::vector<int>& order) {
   }
 }
 
+void Compiler::record_aliases(Schedule& s, const std::vector<uint32_t>& out_begin) const {
+  for (const auto& n : nodes_) {
+    if (!n.removed) continue;
+    CompileNode::Source src = n.in_from[0];
+    while (src.node >= 0 && nodes_[src.node].removed) src = nodes_[src.node].in_from[0];
+    if (src.node < 0) continue;
+    s.aliases.emplace_back(n.path, out_begin[src.node] + static_cast<uint32_t>(src.port));
+  }
+}
+
 std::shared_ptr<Schedule> Compiler::build(const std::vector<int>& sorted, const std::string& name) {
   auto s = std::make_shared<Schedule>();
   s->name = name;
@@ -1298,6 +1310,7 @@ std::shared_ptr<Schedule> Compiler::build(const std::vector<int>& sorted, const 
   }
   for (const auto& [input, node] : root_inputs_) s->inputs.emplace_back(input, index_of[node]);
   for (const auto& [output, node] : root_outputs_) s->outputs.emplace_back(output, index_of[node]);
+  record_aliases(*s, out_begin);
   analyse_waves(*s, order);
   return s;
 }

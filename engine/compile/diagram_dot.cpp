@@ -10,6 +10,7 @@
 #include <set>
 
 #include "engine/compile/compiler.h"
+#include "engine/compile/diagram_walk.h"
 #include "engine/load/loader.h"
 
 namespace formica {
@@ -18,7 +19,6 @@ namespace {
 
 constexpr std::string_view kFont = "DejaVu Sans";
 constexpr std::string_view kMuted = "#4a5568";  // types, parameters: quieter than ids
-constexpr int kMaxDepth = 16;
 // Editor pixels to points: a block drawn here is wider than the editor's, whose columns
 // are 180 px apart.
 constexpr double kViewScale = 1.8;
@@ -54,80 +54,26 @@ std::string dot_string(std::string_view text) {
   return q + "\"";
 }
 
-// A file as the stack of diagrams being drawn compares it.
-std::string canonical(const std::string& file) {
-  std::error_code ec;
-  auto path = std::filesystem::weakly_canonical(file, ec);
-  return ec ? file : path.string();
-}
-
-// A block's ports as the picture shows them: the compiled ones where the diagram compiled.
-struct Ports {
-  std::vector<PortInfo> inputs;
-  std::vector<PortInfo> outputs;
-};
-
-const PortInfo* find_port(const std::vector<PortInfo>& ports, std::string_view name) {
-  for (const auto& p : ports) {
-    if (p.name == name) return &p;
-  }
-  return nullptr;
-}
-
-std::vector<PortInfo> decl_ports(const std::vector<DeclSpec>& decls) {
-  std::vector<PortInfo> ports;
-  for (const auto& d : decls) ports.push_back({d.name, d.type, d.doc});
-  return ports;
-}
-
-// The type `fields` name inside `type` ("law.out.left": left of out's record), or any.
-Type field_type(Type type, const std::vector<std::string>& fields) {
-  for (const auto& f : fields) {
-    const int k = type.kind() == Kind::Record ? type.field_index(f) : -1;
-    if (k < 0) return Type::any();
-    type = *type.fields()[static_cast<size_t>(k)].type;
-  }
-  return type;
-}
-
-// What one block id of a diagram stands for in the picture.
-struct Local {
-  const BlockSpec* spec = nullptr;
-  const BlockInfo* info = nullptr;
-  const DiagramSpec* sub = nullptr;  // a sub-diagram block
-  bool expanded = false;             // drawn as a cluster of its blocks
-  Ports ports;                       // when not expanded
-};
-
-// One diagram being drawn: the root, or a sub-diagram block's diagram inside its cluster.
-struct Scope {
-  const DiagramSpec& spec;
-  std::string prefix;  // of node names: "" for the root, "me/" inside block me
-  int depth = 0;
-  std::map<std::string, Local> blocks;
-};
+using walk::find_port;
+using walk::Local;
+using walk::Scope;
 
 class Drawer {
  public:
   Drawer(const BlockRegistry& registry, const Schedule* schedule, const DiagramDotOptions& options,
          DiagramDot& result)
-      : registry_(registry), schedule_(schedule), options_(options), result_(result) {}
+      : walk_(registry, schedule, options.layout == DiagramLayout::Ranked, result.notes),
+        options_(options),
+        result_(result) {}
 
   std::string draw(const DiagramSpec& root);
 
  private:
   void draw_diagram(Scope& scope, const std::string& indent);
-  Local make_local(const Scope& scope, const BlockSpec& b);
-  const DiagramSpec* load_sub(const std::string& file);
-  Ports block_ports(const Scope& scope, const BlockSpec& b, const BlockInfo* info,
-                    const DiagramSpec* sub) const;
-  void add_wired_ports(Scope& scope) const;
-  void type_any_inputs(Scope& scope) const;
   void draw_cluster(Scope& scope, const Local& l, const std::string& indent);
   void draw_block(const Scope& scope, const Local& l, const std::string& indent);
   void draw_interface(const Scope& scope, const std::string& indent);
   void draw_wire(const Scope& scope, const WireSpec& w);
-  Type from_type(const Scope& scope, const Endpoint& e) const;
   std::string from_node(const Scope& scope, const Endpoint& e) const;
   std::string to_node(const Scope& scope, const Endpoint& e, bool& deferred) const;
   std::string block_label(const Local& l);
@@ -137,102 +83,19 @@ class Drawer {
   void place_view(const DiagramSpec& root);
   std::string position(const std::string& name) const;
 
-  const BlockRegistry& registry_;
-  const Schedule* schedule_;
+  walk::DiagramWalk walk_;
   const DiagramDotOptions& options_;
   DiagramDot& result_;
   std::string nodes_;
   std::string edges_;
   int clusters_ = 0;
   std::set<std::string_view> styles_used_;
-  std::map<std::string, std::unique_ptr<DiagramSpec>> subs_;    // by file; null: unreadable
-  std::vector<std::string> stack_;                              // files being drawn
   std::map<std::string, std::pair<double, double>> positions_;  // view layout, points
   std::pair<double, double> legend_at_{0, 0};
 };
 
-const DiagramSpec* Drawer::load_sub(const std::string& file) {
-  auto it = subs_.find(file);
-  if (it != subs_.end()) return it->second.get();
-  Diagnostics local;  // the compile already reported them
-  auto spec = load_diagram_file(file, local);
-  auto& slot = subs_[file];
-  if (spec) slot = std::make_unique<DiagramSpec>(std::move(*spec));
-  return slot.get();
-}
-
-Local Drawer::make_local(const Scope& scope, const BlockSpec& b) {
-  Local l;
-  l.spec = &b;
-  l.info = registry_.find(b.type);
-  if (!l.info) {
-    const std::string file = find_sub_diagram_file(b.type, scope.spec.file);
-    if (!file.empty()) l.sub = load_sub(file);
-    if (l.sub) {
-      const std::string key = canonical(file);
-      const bool recursive = std::find(stack_.begin(), stack_.end(), key) != stack_.end();
-      l.expanded =
-          options_.layout == DiagramLayout::Ranked && !recursive && scope.depth < kMaxDepth;
-      if (recursive) result_.notes.push_back(scope.prefix + b.id + ": uses itself; drawn closed");
-    } else {
-      result_.notes.push_back(scope.prefix + b.id + ": unknown block type '" + b.type + "'");
-    }
-  }
-  if (!l.expanded) l.ports = block_ports(scope, b, l.info, l.sub);
-  return l;
-}
-
-Ports Drawer::block_ports(const Scope& scope, const BlockSpec& b, const BlockInfo* info,
-                          const DiagramSpec* sub) const {
-  if (sub) return {decl_ports(sub->inputs), decl_ports(sub->outputs)};
-  const int k = schedule_ ? schedule_->find_block(scope.prefix + b.id) : -1;
-  Ports p;
-  if (k >= 0) {
-    p = {schedule_->meta[static_cast<size_t>(k)].inputs,
-         schedule_->meta[static_cast<size_t>(k)].outputs};
-  } else if (info) {
-    p = {info->inputs, info->outputs};
-  }
-  // A block's faults have a port on every block; it is drawn only where it is wired.
-  std::erase_if(p.outputs, [&](const PortInfo& o) {
-    if (!o.is_fault) return false;
-    return std::none_of(scope.spec.wires.begin(), scope.spec.wires.end(), [&](const WireSpec& w) {
-      return w.from.block == b.id && w.from.port == o.name;
-    });
-  });
-  return p;
-}
-
-// A wire to a port the block does not have (the file has errors) still gets a port to
-// arrive at.
-void Drawer::add_wired_ports(Scope& scope) const {
-  auto add = [](std::vector<PortInfo>& ports, const std::string& name) {
-    if (!find_port(ports, name)) ports.push_back({name, Type::any(), ""});
-  };
-  for (const auto& w : scope.spec.wires) {
-    auto from = scope.blocks.find(w.from.block);
-    if (from != scope.blocks.end() && !from->second.expanded)
-      add(from->second.ports.outputs, w.from.port);
-    auto to = scope.blocks.find(w.to.block);
-    if (to != scope.blocks.end() && !to->second.expanded) add(to->second.ports.inputs, w.to.port);
-  }
-}
-
-// An input that takes any type (a Merge's, an If's) shows the type that arrives on its wire.
-void Drawer::type_any_inputs(Scope& scope) const {
-  for (const auto& w : scope.spec.wires) {
-    auto to = scope.blocks.find(w.to.block);
-    if (to == scope.blocks.end() || to->second.expanded) continue;
-    for (auto& p : to->second.ports.inputs) {
-      if (p.name == w.to.port && p.type.is_any()) p.type = from_type(scope, w.from);
-    }
-  }
-}
-
 void Drawer::draw_diagram(Scope& scope, const std::string& indent) {
-  for (const auto& b : scope.spec.blocks) scope.blocks.emplace(b.id, make_local(scope, b));
-  add_wired_ports(scope);
-  type_any_inputs(scope);
+  walk_.enter(scope);
   draw_interface(scope, indent);
   for (const auto& b : scope.spec.blocks) {
     const Local& l = scope.blocks.at(b.id);
@@ -254,10 +117,9 @@ void Drawer::draw_cluster(Scope& scope, const Local& l, const std::string& inden
             params_text(b, nullptr) + ">;\n";
   nodes_ += indent + "  style=\"rounded,filled\"; color=\"#7b8aa3\"; fillcolor=\"" + fill +
             "\"; labeljust=l; tooltip=" + dot_string(b.doc.empty() ? b.type : b.doc) + ";\n";
-  Scope inner{*l.sub, scope.prefix + b.id + "/", scope.depth + 1, {}};
-  stack_.push_back(canonical(l.sub->file));
+  Scope inner = walk_.inner(scope, l);
   draw_diagram(inner, indent + "  ");
-  stack_.pop_back();
+  walk_.leave();
   nodes_ += indent + "}\n";
 }
 
@@ -368,22 +230,8 @@ std::string Drawer::to_node(const Scope& scope, const Endpoint& e, bool& deferre
   return dot_string(scope.prefix + e.block) + ":\"i_" + e.port + "\":w";
 }
 
-// The type the wire carries: the producing port's (its field's, for a field end).
-Type Drawer::from_type(const Scope& scope, const Endpoint& e) const {
-  const PortInfo* port = nullptr;
-  std::vector<PortInfo> decls;
-  if (e.block == kInputsId) {
-    decls = decl_ports(scope.spec.inputs);
-    port = find_port(decls, e.port);
-  } else if (auto it = scope.blocks.find(e.block); it != scope.blocks.end()) {
-    if (it->second.expanded) decls = decl_ports(it->second.sub->outputs);
-    port = find_port(it->second.expanded ? decls : it->second.ports.outputs, e.port);
-  }
-  return port ? field_type(port->type, e.fields) : Type::any();
-}
-
 void Drawer::draw_wire(const Scope& scope, const WireSpec& w) {
-  const Type type = from_type(scope, w.from);
+  const Type type = walk_.from_type(scope, w.from);
   const WireStyle st = wire_style(type);
   styles_used_.insert(st.name);
   bool deferred = false;
@@ -474,7 +322,7 @@ std::string Drawer::draw(const DiagramSpec& root) {
   const bool view = options_.layout == DiagramLayout::View;
   if (view) place_view(root);
   Scope scope{root, "", 0, {}};
-  if (!root.file.empty()) stack_.push_back(canonical(root.file));
+  walk_.begin(root);
   draw_diagram(scope, "  ");
   std::string title = "<B>" + html_escape(root.name) + "</B>";
   if (!root.file.empty()) {

@@ -102,6 +102,10 @@ struct Schedule {
   /// The root diagram's interface: boundary blocks by name.
   std::vector<std::pair<std::string, uint32_t>> inputs;
   std::vector<std::pair<std::string, uint32_t>> outputs;
+  /// Sub-diagram boundaries the compiler removed, being plain wires ("nav/inputs.goal",
+  /// "nav/outputs.heading"): the slot of the value that passes through, for find_wire
+  /// (engine/run/wire_probe.h). An input nothing feeds is not listed.
+  std::vector<std::pair<std::string, uint32_t>> aliases;
   std::vector<std::shared_ptr<const void>> configs;  // owns CompiledBlock::config
 
   /// Index of the block, root input or root output of that name, or -1.

@@ -409,6 +409,11 @@ std::optional<Instant> Runtime::next_event() const {
   return queue_.top().at;
 }
 
+std::optional<InstanceId> Runtime::next_instance() const {
+  if (queue_.empty()) return std::nullopt;
+  return queue_.top().instance;
+}
+
 bool Runtime::step() {
   if (!started_) start();
   if (queue_.empty()) return false;

@@ -57,6 +57,8 @@ class Runtime {
   bool step();
   /// Time of the next event, or nothing.
   std::optional<Instant> next_event() const;
+  /// The instance whose wave the next event starts, or nothing.
+  std::optional<InstanceId> next_instance() const;
 
   // Events, after start(), at `at` (not before now(); at now() they run in the next
   // microstep).
