@@ -104,7 +104,7 @@ struct Schedule {
   std::vector<std::pair<std::string, uint32_t>> outputs;
   /// Sub-diagram boundaries the compiler removed, being plain wires ("nav/inputs.goal",
   /// "nav/outputs.heading"): the slot of the value that passes through, for find_wire
-  /// (engine/run/wire_probe.h). An input nothing feeds is not listed.
+  /// (engine/compile/wire_probe.h). An input nothing feeds is not listed.
   std::vector<std::pair<std::string, uint32_t>> aliases;
   std::vector<std::shared_ptr<const void>> configs;  // owns CompiledBlock::config
 

@@ -201,7 +201,9 @@ TEST(DiagramView, LeaderShowsItsSubDiagramsAndAProbeOnEveryWire) {
   for (const auto& b : view["blocks"]) {
     if (b["id"] == "look") look = &b;
     auto at = spec->view.find(b["id"].get<std::string>());
-    if (at != spec->view.end()) EXPECT_EQ(b["position"][0], at->second.first) << b["id"];
+    if (at != spec->view.end()) {
+      EXPECT_EQ(b["position"][0], at->second.first) << b["id"];
+    }
   }
   ASSERT_NE(look, nullptr);
   ASSERT_TRUE(look->contains("diagram")) << look->dump();

@@ -4,6 +4,7 @@
 // shows its condition first holding.
 #include <gtest/gtest.h>
 
+#include <cstdio>
 #include <functional>
 #include <string>
 
@@ -30,7 +31,7 @@ const ScenarioSpec& paper() {
   return spec;
 }
 
-struct Run {
+struct PaperRun {
   Diagnostics diags;
   ScenarioRunner runner{paper(), standard_library(), diags};
 };
@@ -43,11 +44,11 @@ std::pair<std::string, std::string> hashes(const ScenarioRunner& r) {
 constexpr Time kTwo = 2 * kSecond;
 
 TEST(WaveStepping, WaveByWaveGivesTheUninterruptedRun) {
-  Run plain;
+  PaperRun plain;
   ASSERT_TRUE(plain.runner.ok()) << format_diagnostics(plain.diags);
   plain.runner.run(kTwo);
 
-  Run stepped;
+  PaperRun stepped;
   uint64_t waves = 0;
   Instant last;
   while (true) {
@@ -72,9 +73,9 @@ TEST(WaveStepping, WaveByWaveGivesTheUninterruptedRun) {
 }
 
 TEST(WaveStepping, AWatchStopsBetweenWavesAndTheRunGoesOnAsIfUninterrupted) {
-  Run plain;
+  PaperRun plain;
   plain.runner.run(kTwo);
-  Run watched;
+  PaperRun watched;
   uint64_t seen = 0;
   watched.runner.set_wave_watch([&](InstanceId) { return ++seen % 97 == 0; });
   int stops = 0;
@@ -113,7 +114,7 @@ struct FirstEmission : TraceSink {
 };
 
 void trace_until_found(FirstEmission& first) {
-  Run plain;
+  PaperRun plain;
   plain.runner.runtime().set_trace(&first);
   while (!first.at && plain.runner.world().now() < paper().duration) {
     plain.runner.run(plain.runner.world().now() + kSecond);
@@ -132,7 +133,7 @@ TEST(Breakpoints, BecomesTrueStopsAtTheFirstWaveTheLeaderSeesTheObstacle) {
   };
   trace_until_found(first);
 
-  Run run;
+  PaperRun run;
   Breakpoints breakpoints(run.runner);
   EXPECT_FALSE(run.runner.has_wave_watch()) << "no breakpoints: the fast path";
   breakpoints.add({"leader", "look.ahead", BreakCondition::BecomesTrue, {}});
@@ -141,6 +142,8 @@ TEST(Breakpoints, BecomesTrueStopsAtTheFirstWaveTheLeaderSeesTheObstacle) {
   ASSERT_TRUE(run.runner.watch_hit());
   ASSERT_TRUE(breakpoints.hit());
   const BreakpointHit& hit = *breakpoints.hit();
+  std::printf("look.ahead becomes true at %.6f s (microstep %u), wave %llu\n", to_seconds(hit.at.t),
+              hit.at.microstep, static_cast<unsigned long long>(hit.wave));
   EXPECT_EQ(hit.at, *first.at);
   EXPECT_EQ(hit.wave, first.wave);
   EXPECT_EQ(run.runner.runtime().waves(), first.wave) << "stopped at the end of that wave";
@@ -171,11 +174,13 @@ TEST(Breakpoints, ChangesOnANumberStopsWhereTheTraceShowsTheFirstChange) {
   first.hit = [](const Value* before, const Value& now) { return before && *before != now; };
   trace_until_found(first);
 
-  Run run;
+  PaperRun run;
   Breakpoints breakpoints(run.runner);
   breakpoints.add({"leader", "look.closest", BreakCondition::Changes, {}});
   run.runner.run();
   ASSERT_TRUE(breakpoints.hit());
+  std::printf("look.closest changes at %.6f s to %s\n", to_seconds(breakpoints.hit()->at.t),
+              breakpoints.hit()->value.str().c_str());
   EXPECT_EQ(breakpoints.hit()->at, *first.at);
   EXPECT_EQ(breakpoints.hit()->wave, first.wave);
   EXPECT_EQ(breakpoints.hit()->wires["look.closest"], value_to_json(breakpoints.hit()->value));
@@ -188,7 +193,7 @@ TEST(Breakpoints, BelowHitsWhereTheNumberFirstCrosses) {
   first.port = "closest";
   first.hit = [](const Value*, const Value& now) { return now.as_number() < 4.0; };
   trace_until_found(first);
-  Run run;
+  PaperRun run;
   Breakpoints breakpoints(run.runner);
   breakpoints.add({"leader", "look/corridor.closest", BreakCondition::Below, Value(4)});
   run.runner.run();
@@ -198,7 +203,7 @@ TEST(Breakpoints, BelowHitsWhereTheNumberFirstCrosses) {
 }
 
 std::string add_error(Breakpoint b) {
-  Run run;
+  PaperRun run;
   Breakpoints breakpoints(run.runner);
   try {
     breakpoints.add(std::move(b));
