@@ -6,6 +6,8 @@
 #include <set>
 
 #include "blocks/library.h"
+#include "engine/compile/diagram_view.h"
+#include "engine/load/loader.h"
 
 namespace formica::studio {
 
@@ -23,6 +25,22 @@ double rounded(double v, double unit) {
 
 const char* shape_name(sim::ObstacleShape shape) {
   return shape == sim::ObstacleShape::Cylinder ? "cylinder" : "box";
+}
+
+// The axes and buttons the operator robot's diagram reads: its sensor.operator blocks' own.
+void operator_controls(const Schedule& schedule, std::set<std::string>& axes,
+                       std::set<std::string>& buttons) {
+  for (const CompiledBlock& block : schedule.blocks) {
+    if (!block.info || block.info->type != "sensor.operator") continue;
+    for (size_t p = 0; p < block.info->params.size(); ++p) {
+      const std::string& name = block.info->params[p].name;
+      const Value& value = schedule.params[block.param_begin + p];
+      if ((name != "axes" && name != "buttons") || !value.is_list()) continue;
+      for (const Value& item : value.as_list()) {
+        if (item.is_string()) (name == "axes" ? axes : buttons).insert(item.as_string());
+      }
+    }
+  }
 }
 
 }  // namespace
@@ -139,6 +157,7 @@ LiveRun::LiveRun(int id, std::string scenario_path, std::string out_dir, sim::Sc
   tap_ = std::make_unique<Tap>(*this);
   runner_->add_sink(*files_);
   runner_->add_sink(*tap_);
+  breakpoints_ = std::make_unique<sim::Breakpoints>(*runner_);
   header_ = make_header();
   thread_ = std::thread([this] { loop(); });
 }
@@ -174,9 +193,15 @@ nlohmann::ordered_json LiveRun::make_header() const {
                          {"heading", o.pose.heading},
                          {"movable", o.movable}});
   }
+  std::set<std::string> axes;
   std::set<std::string> buttons;
   for (const auto& step : spec_.operator_timeline) {
+    for (const auto& [name, value] : step.axes) axes.insert(name);
     for (const auto& [name, value] : step.buttons) buttons.insert(name);
+  }
+  int driven = runner_->find_robot(spec_.operator_robot);
+  if (auto id = driven >= 0 ? runner_->robot_instance(driven) : std::nullopt) {
+    operator_controls(*runner_->runtime().instance(*id).schedule, axes, buttons);
   }
   return {{"id", id_},
           {"scenario", h.scenario},
@@ -188,7 +213,8 @@ nlohmann::ordered_json LiveRun::make_header() const {
           {"obstacles", std::move(obstacles)},
           {"operator",
            {{"robot", spec_.operator_robot},
-            {"live", false},
+            {"live", spec_.operator_live},
+            {"axes", std::vector<std::string>(axes.begin(), axes.end())},
             {"buttons", std::vector<std::string>(buttons.begin(), buttons.end())}}}};
 }
 
@@ -199,6 +225,121 @@ void LiveRun::post(std::function<void(sim::ScenarioRunner&)> fn) {
     ++posted_;
   }
   wake_.notify_all();
+}
+
+std::string LiveRun::call(std::function<void(sim::ScenarioRunner&)> fn) {
+  auto error = std::make_shared<std::string>();
+  post([fn = std::move(fn), error](sim::ScenarioRunner& runner) {
+    try {
+      fn(runner);
+    } catch (const std::exception& e) {
+      *error = *e.what() ? e.what() : "failed";
+    }
+  });
+  sync();
+  return *error;
+}
+
+void LiveRun::step_wave() {
+  post([this](sim::ScenarioRunner& runner) {
+    {
+      std::lock_guard lock(mutex_);
+      if (state_ == RunState::Finished) return;
+      state_ = RunState::Paused;
+      step_until_.reset();
+    }
+    auto wave = runner.step_wave();
+    last_frame_ = {};
+    if (!wave) return finish_run("end");
+    if (wave->watch_hit && breakpoints_->hit()) {
+      return paused_at("breakpoint", breakpoints_->hit()->to_json());
+    }
+    paused_at("wave", {{"robot", wave->robot >= 0 ? runner.header().robots[size_t(wave->robot)].name
+                                                  : std::string()},
+                       {"t", to_seconds(wave->at.t)},
+                       {"microstep", wave->at.microstep},
+                       {"wave", wave->wave}});
+  });
+}
+
+std::string LiveRun::operator_input(sim::OperatorInput input) {
+  return call([this, input = std::move(input)](sim::ScenarioRunner& runner) {
+    if (!spec_.operator_live) {
+      throw std::logic_error("scenario '" + spec_.name +
+                             "' has no live operator (its \"operator\" needs \"live\": true)");
+    }
+    runner.operator_input(input);
+    last_frame_ = {};
+  });
+}
+
+size_t LiveRun::add_breakpoint(sim::Breakpoint breakpoint) {
+  size_t index = 0;
+  nlohmann::ordered_json entry = {
+      {"robot", breakpoint.robot},
+      {"wire", breakpoint.wire},
+      {"condition", sim::to_string(breakpoint.condition)},
+      {"operand", breakpoint.operand.is_nothing() ? nlohmann::ordered_json(nullptr)
+                                                  : value_to_json(breakpoint.operand)}};
+  std::string error = call([&](sim::ScenarioRunner&) { index = breakpoints_->add(breakpoint); });
+  if (!error.empty()) throw std::invalid_argument(error);
+  std::lock_guard lock(mutex_);
+  breakpoint_list_.push_back(std::move(entry));
+  return index;
+}
+
+void LiveRun::clear_breakpoints() {
+  call([this](sim::ScenarioRunner&) { breakpoints_->clear(); });
+  std::lock_guard lock(mutex_);
+  breakpoint_list_ = nlohmann::ordered_json::array();
+}
+
+bool LiveRun::remove_breakpoint(size_t index) {
+  bool removed = false;
+  call([&](sim::ScenarioRunner&) {
+    std::vector<sim::Breakpoint> kept = breakpoints_->list();
+    if (index >= kept.size()) return;
+    kept.erase(kept.begin() + long(index));
+    breakpoints_->clear();
+    for (auto& b : kept) breakpoints_->add(b);  // each was accepted before
+    removed = true;
+  });
+  if (removed) {
+    std::lock_guard lock(mutex_);
+    breakpoint_list_.erase(breakpoint_list_.begin() + long(index));
+  }
+  return removed;
+}
+
+nlohmann::ordered_json LiveRun::breakpoints() const {
+  std::lock_guard lock(mutex_);
+  return breakpoint_list_;
+}
+
+nlohmann::ordered_json LiveRun::diagram_view(const std::string& robot) {
+  int index = runner_->find_robot(robot);
+  if (index < 0) return nullptr;
+  auto id = runner_->robot_instance(index);
+  Diagnostics diags;
+  auto spec = load_diagram_file(spec_.robots[size_t(index)].diagram, diags);
+  if (!spec) return nullptr;
+  // The schedule is immutable once built: reading it here does not disturb the run.
+  const Schedule* schedule = id ? runner_->runtime().instance(*id).schedule : nullptr;
+  auto view = diagram_view_json(*spec, standard_library(), schedule);
+  view["robot"] = robot;
+  return view;
+}
+
+void LiveRun::paused_at(const char* reason, nlohmann::ordered_json detail) {
+  {
+    std::lock_guard lock(mutex_);
+    if (state_ == RunState::Running) state_ = RunState::Paused;
+    step_until_.reset();
+  }
+  last_frame_ = {};
+  detail["reason"] = reason;
+  if (!detail.contains("t")) detail["t"] = to_seconds(runner_->world().now());
+  broadcast(sse("paused", detail));
 }
 
 void LiveRun::play() {
@@ -314,7 +455,13 @@ bool LiveRun::take_commands(std::unique_lock<std::mutex>& lock) {
   auto commands = std::move(commands_);
   commands_.clear();
   lock.unlock();
-  for (auto& c : commands) c();
+  for (auto& c : commands) {
+    try {
+      c();
+    } catch (const std::exception& e) {
+      broadcast(sse("error", {{"message", e.what()}}));
+    }
+  }
   lock.lock();
   done_ += commands.size();
   done_cv_.notify_all();
@@ -348,6 +495,9 @@ void LiveRun::advance() {
     until = std::min({target, now + 100 * kMillisecond, spec_.duration});
   }
   runner_->run(until);
+  if (runner_->watch_hit() && breakpoints_->hit()) {
+    paused_at("breakpoint", breakpoints_->hit()->to_json());
+  }
   rtf_window_.emplace_back(Clock::now(), world.now());
   while (rtf_window_.size() > 2 &&
          Clock::now() - rtf_window_.front().first > std::chrono::seconds(1)) {
@@ -423,6 +573,9 @@ nlohmann::ordered_json LiveRun::frame_json(const std::string& robot) {
     frame["speed"] = speed_;
   }
   if (selected >= 0) {
+    if (auto id = runner_->robot_instance(selected)) {
+      frame["wires"] = sim::Breakpoints::wire_values(runner_->runtime().instance(*id));
+    }
     const LaserScan& scan = world.robot(selected).laser().scan();
     nlohmann::ordered_json ranges = nlohmann::ordered_json::array();
     for (double r : scan.ranges) ranges.push_back(rounded(r, 1e-3));

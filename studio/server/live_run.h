@@ -25,6 +25,7 @@
 #include <vector>
 
 #include "engine/core/diagnostics.h"
+#include "sim/breakpoints.h"
 #include "sim/run_files.h"
 #include "sim/runner.h"
 #include "sim/scenario.h"
@@ -88,8 +89,27 @@ class LiveRun {
   void set_speed(double speed);
   /// Ends the run: the summary is written, the streams are told.
   void stop();
+  /// Runs one wave (of whichever robot's diagram is next; paused afterwards).
+  void step_wave();
   /// Runs `fn` on the run's thread with the runner (a live operator input, a breakpoint).
   void post(std::function<void(sim::ScenarioRunner&)> fn);
+  /// Runs `fn` there and waits for it: "" when it returned, else what it threw.
+  std::string call(std::function<void(sim::ScenarioRunner&)> fn);
+
+  /// The live operator's axes and buttons, taking effect at the next physics step and
+  /// recorded in inputs.jsonl. "" or why not (not live, an axis out of [-1, 1], ...).
+  std::string operator_input(sim::OperatorInput input);
+  /// A breakpoint on a robot's wire: its index, or throws std::invalid_argument (an
+  /// unknown robot or wire, a condition that does not fit the wire).
+  size_t add_breakpoint(sim::Breakpoint breakpoint);
+  void clear_breakpoints();
+  /// Removes the breakpoint at `index` (the later ones move up); false if there is none.
+  bool remove_breakpoint(size_t index);
+  /// [{"robot", "wire", "condition", "operand"}]
+  nlohmann::ordered_json breakpoints() const;
+  /// The robot's diagram as the studio draws it (engine/compile/diagram_view.h), or null for
+  /// an unknown robot.
+  nlohmann::ordered_json diagram_view(const std::string& robot);
 
   /// A new stream: the header first, then frames and events. `robot` selects whose laser
   /// the frames carry ("" for none).
@@ -115,6 +135,7 @@ class LiveRun {
   void publish_frame();
   void broadcast(const std::string& sse_text);
   void finish_run(const char* reason);
+  void paused_at(const char* reason, nlohmann::ordered_json detail);
   nlohmann::ordered_json frame_json(const std::string& robot);
   nlohmann::ordered_json make_header() const;
 
@@ -125,6 +146,8 @@ class LiveRun {
   std::unique_ptr<sim::ScenarioRunner> runner_;
   std::unique_ptr<sim::RunFileSink> files_;
   std::unique_ptr<Tap> tap_;
+  std::unique_ptr<sim::Breakpoints> breakpoints_;
+  nlohmann::ordered_json breakpoint_list_ = nlohmann::ordered_json::array();  // under mutex_
   nlohmann::ordered_json header_;
 
   mutable std::mutex mutex_;  // guards what follows, up to the thread
@@ -144,6 +167,7 @@ class LiveRun {
   std::chrono::steady_clock::time_point pace_wall_{};
   Time pace_sim_ = 0;
   std::optional<Time> step_until_;
+  bool step_wave_ = false;
   std::deque<std::pair<std::chrono::steady_clock::time_point, Time>> rtf_window_;
   std::thread thread_;
 };

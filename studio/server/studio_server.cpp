@@ -7,7 +7,9 @@
 #include <fstream>
 #include <map>
 #include <mutex>
+#include <thread>
 
+#include "engine/load/loader.h"
 #include "sim/file_check.h"
 #include "studio/server/access.h"
 #include "studio/server/live_run.h"
@@ -70,6 +72,7 @@ struct StudioServer::Impl {
   std::unique_ptr<Access> access;
   httplib::Server server;
   std::atomic<bool> stopping{false};
+  std::atomic<bool> serving{false};
   int port = 0;
 
   std::mutex runs_mutex;
@@ -79,6 +82,12 @@ struct StudioServer::Impl {
   explicit Impl(StudioOptions o) : options(std::move(o)), project(options.dir) {
     if (options.web_dir.empty()) options.web_dir = default_web_dir();
     if (options.token.empty()) options.token = random_token();
+    // SO_REUSEADDR only: httplib's default adds SO_REUSEPORT, with which a second server
+    // binds a port that is already taken instead of saying so.
+    server.set_socket_options([](socket_t sock) {
+      int yes = 1;
+      setsockopt(sock, SOL_SOCKET, SO_REUSEADDR, reinterpret_cast<const void*>(&yes), sizeof(yes));
+    });
   }
 
   std::shared_ptr<LiveRun> find_run(const std::string& id) {
@@ -94,6 +103,9 @@ struct StudioServer::Impl {
   void create_run(const httplib::Request& req, httplib::Response& res);
   void control(const httplib::Request& req, httplib::Response& res);
   void stream(const httplib::Request& req, httplib::Response& res);
+  void operator_input(const httplib::Request& req, httplib::Response& res);
+  void add_breakpoint(const httplib::Request& req, httplib::Response& res);
+  void robot_routes();
 };
 
 // Host and Origin first (a rebinding page never gets as far as the token), then the token.
@@ -124,6 +136,8 @@ httplib::Server::HandlerResponse StudioServer::Impl::guard(const httplib::Reques
 
 void StudioServer::Impl::routes() {
   server.new_task_queue = [] { return new httplib::ThreadPool(32); };
+  // The accept loop looks up every 100 ms, so a stop() that raced its start still ends it.
+  server.set_idle_interval(0, 100000);
   server.set_pre_routing_handler(
       [this](const httplib::Request& req, httplib::Response& res) { return guard(req, res); });
   if (!options.web_dir.empty() && fs::is_directory(options.web_dir)) {
@@ -139,6 +153,7 @@ void StudioServer::Impl::routes() {
   });
   project_routes();
   run_routes();
+  robot_routes();
 }
 
 void StudioServer::Impl::project_routes() {
@@ -250,11 +265,14 @@ void StudioServer::Impl::control(const httplib::Request& req, httplib::Response&
       return fail(res, 400, "speed: value must be a number, 0 (as fast as it goes) or more");
     }
     run->set_speed(*value);
+  } else if (action == "step_wave") {
+    run->step_wave();
   } else if (action == "stop") {
     run->stop();
   } else {
-    return fail(res, 400,
-                "unknown action '" + action + "' (one of play, pause, step, speed, stop)");
+    return fail(
+        res, 400,
+        "unknown action '" + action + "' (one of play, pause, step, step_wave, speed, stop)");
   }
   run->sync();
   reply(res, 200, run->status());
@@ -278,6 +296,104 @@ void StudioServer::Impl::stream(const httplib::Request& req, httplib::Response& 
         return true;
       },
       [run, stream](bool) { run->unsubscribe(stream); });
+}
+
+// What a live run offers inside: the operator, a robot's diagram, breakpoints on its wires.
+void StudioServer::Impl::robot_routes() {
+  server.Post(
+      R"(/api/runs/(\d+)/operator)",
+      [this](const httplib::Request& req, httplib::Response& res) { operator_input(req, res); });
+  server.Get(R"(/api/runs/(\d+)/diagram)",
+             [this](const httplib::Request& req, httplib::Response& res) {
+               auto run = find_run(req.matches[1]);
+               if (!run) return fail(res, 404, "no run " + std::string(req.matches[1]));
+               std::string robot = req.get_param_value("robot");
+               auto view = run->diagram_view(robot);
+               if (view.is_null()) return fail(res, 404, "no robot '" + robot + "' in this run");
+               reply(res, 200, view);
+             });
+  server.Get(R"(/api/runs/(\d+)/breakpoints)",
+             [this](const httplib::Request& req, httplib::Response& res) {
+               auto run = find_run(req.matches[1]);
+               if (!run) return fail(res, 404, "no run " + std::string(req.matches[1]));
+               reply(res, 200, run->breakpoints());
+             });
+  server.Post(
+      R"(/api/runs/(\d+)/breakpoints)",
+      [this](const httplib::Request& req, httplib::Response& res) { add_breakpoint(req, res); });
+  server.Delete(R"(/api/runs/(\d+)/breakpoints/(\d+))",
+                [this](const httplib::Request& req, httplib::Response& res) {
+                  auto run = find_run(req.matches[1]);
+                  if (!run) return fail(res, 404, "no run " + std::string(req.matches[1]));
+                  size_t index = size_t(std::atoll(std::string(req.matches[2]).c_str()));
+                  if (!run->remove_breakpoint(index)) {
+                    return fail(res, 404, "no breakpoint " + std::string(req.matches[2]));
+                  }
+                  reply(res, 200, run->breakpoints());
+                });
+  server.Delete(R"(/api/runs/(\d+)/breakpoints)",
+                [this](const httplib::Request& req, httplib::Response& res) {
+                  auto run = find_run(req.matches[1]);
+                  if (!run) return fail(res, 404, "no run " + std::string(req.matches[1]));
+                  run->clear_breakpoints();
+                  reply(res, 200, run->breakpoints());
+                });
+}
+
+void StudioServer::Impl::operator_input(const httplib::Request& req, httplib::Response& res) {
+  auto run = find_run(req.matches[1]);
+  if (!run) return fail(res, 404, "no run " + std::string(req.matches[1]));
+  auto body = body_json(req, res);
+  if (!body) return;
+  sim::OperatorInput input;
+  // Held here: a range-for over items() of a temporary would outlive it.
+  const nlohmann::json axes = body->value("axes", nlohmann::json::object());
+  const nlohmann::json buttons = body->value("buttons", nlohmann::json::object());
+  if (!axes.is_object() || !buttons.is_object()) {
+    return fail(res, 400, "axes and buttons must be objects: {\"axes\": {\"forward\": 0.5}}");
+  }
+  for (const auto& [name, value] : axes.items()) {
+    if (!value.is_number()) return fail(res, 400, "axis '" + name + "' must be a number");
+    input.axes[name] = value;
+  }
+  for (const auto& [name, value] : buttons.items()) {
+    if (!value.is_boolean()) return fail(res, 400, "button '" + name + "' must be true or false");
+    input.buttons[name] = value;
+  }
+  if (std::string error = run->operator_input(std::move(input)); !error.empty()) {
+    return fail(res, 400, error);
+  }
+  reply(res, 200, run->status());
+}
+
+void StudioServer::Impl::add_breakpoint(const httplib::Request& req, httplib::Response& res) {
+  auto run = find_run(req.matches[1]);
+  if (!run) return fail(res, 404, "no run " + std::string(req.matches[1]));
+  auto body = body_json(req, res);
+  if (!body) return;
+  sim::Breakpoint b;
+  b.robot = body->value("robot", "");
+  b.wire = body->value("wire", "");
+  std::string condition = body->value("condition", "");
+  auto parsed = sim::parse_break_condition(condition);
+  if (!parsed) {
+    return fail(res, 400,
+                "unknown condition '" + condition +
+                    "' (one of becomes_true, changes, above, below, equals)");
+  }
+  b.condition = *parsed;
+  const char* key = body->contains("value") ? "value" : "operand";  // either name
+  if (body->contains(key) && !(*body)[key].is_null()) {
+    auto operand = value_from_json(nlohmann::ordered_json::parse((*body)[key].dump()));
+    if (!operand) return fail(res, 400, "the breakpoint's value is not a Formica value");
+    b.operand = *operand;
+  }
+  try {
+    size_t index = run->add_breakpoint(std::move(b));
+    reply(res, 201, {{"index", index}, {"id", index}, {"breakpoints", run->breakpoints()}});
+  } catch (const std::invalid_argument& e) {
+    fail(res, 400, e.what());
+  }
 }
 
 StudioServer::StudioServer(StudioOptions options)
@@ -324,12 +440,22 @@ std::string StudioServer::url() const {
 }
 
 void StudioServer::serve() {
-  impl_->server.listen_after_bind();
+  Impl& s = *impl_;
+  s.serving = true;
+  if (!s.stopping) s.server.listen_after_bind();
+  s.serving = false;
 }
 
 void StudioServer::stop() {
-  impl_->stopping = true;
-  impl_->server.stop();
+  Impl& s = *impl_;
+  s.stopping = true;
+  // httplib's stop() does nothing until its accept loop runs, so a stop that comes while
+  // serve() starts is said again until serve() has returned (or sees `stopping` first).
+  s.server.stop();
+  while (s.serving) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    s.server.stop();
+  }
 }
 
 bool StudioServer::has_web_app() const {

@@ -56,7 +56,8 @@ TEST(StudioProjectDir, ListsFormicaFilesWithTheCheckersDiagnostics) {
   std::ofstream(dir / "diagrams" / "broken.diagram.json")
       << R"({"format": "formica-diagram/1", "doc": "fixed", "blocks": [], "wires": []})";
   bool fixed = false;
-  for (auto& f : project.listing()["files"]) {
+  auto again = project.listing();
+  for (auto& f : again["files"]) {
     if (f["path"] == "diagrams/broken.diagram.json") fixed = f["doc"] == "fixed";
   }
   EXPECT_TRUE(fixed);

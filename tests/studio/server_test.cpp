@@ -3,8 +3,11 @@
 #include <gtest/gtest.h>
 
 #include <chrono>
+#include <cmath>
 #include <fstream>
+#include <sstream>
 
+#include "cli/commands.h"
 #include "studio_test_util.h"
 
 namespace formica::testing {
@@ -136,7 +139,7 @@ TEST(StudioServer, ARunStreamsItsHeaderFramesAndEventsAsItGoes) {
   LiveStudio studio(studio_project("stream"));
   auto c = studio.client();
   auto created = c->Post(
-      "/api/runs", std::string(R"({"scenario": ")") + kPaper + R"(", "speed": 0, "play": true})",
+      "/api/runs", std::string(R"({"scenario": ")") + kPaper + R"(", "speed": 20, "play": true})",
       "application/json");
   ASSERT_EQ(created->status, 201) << created->body;
   int id = json_of(created)["id"];
@@ -246,6 +249,173 @@ TEST(StudioServer, ABusyPortIsAClearError) {
   EXPECT_FALSE(second.listen(error));
   EXPECT_NE(error.find(std::to_string(first.port())), std::string::npos) << error;
   EXPECT_NE(error.find("busy"), std::string::npos) << error;
+}
+
+}  // namespace
+}  // namespace formica::testing
+
+namespace formica::testing {
+namespace {
+
+// POSTs `body` to the run's `what` and returns the reply.
+httplib::Result post(httplib::Client& c, int run, const std::string& what,
+                     const std::string& body) {
+  return c.Post("/api/runs/" + std::to_string(run) + "/" + what, body, "application/json");
+}
+
+int create_run(httplib::Client& c, const std::string& scenario, const std::string& extra = "") {
+  auto r =
+      c.Post("/api/runs", R"({"scenario": ")" + scenario + "\"" + extra + "}", "application/json");
+  return r && r->status == 201 ? json_of(r)["id"].get<int>() : -1;
+}
+
+// Waits until the run's simulated time reaches t (or 20 s pass); returns its status.
+nlohmann::json wait_for_time(httplib::Client& c, int run, double t) {
+  nlohmann::json status;
+  for (int i = 0; i < 1000; ++i) {
+    status = json_of(c.Get("/api/runs/" + std::to_string(run)));
+    if (status["t"].get<double>() >= t - 1e-9 || status["state"] == "finished") break;
+    std::this_thread::sleep_for(20ms);
+  }
+  return status;
+}
+
+TEST(StudioServer, TheLiveOperatorDrivesAndItsInputsReplayHeadlessToTheSameHash) {
+  fs::path dir = studio_project("operator");
+  LiveStudio studio(dir);
+  auto c = studio.client();
+  int id = create_run(*c, "diagrams/scenarios/drive.scenario.json");
+  ASSERT_GT(id, 0);
+  auto header = json_of(c->Get("/api/runs/" + std::to_string(id)))["header"];
+  EXPECT_EQ(header["operator"]["live"], true);
+  EXPECT_EQ(header["operator"]["buttons"], nlohmann::json({"line", "square"}));
+  EXPECT_EQ(header["operator"]["axes"], nlohmann::json({"forward", "turn"}));
+  ASSERT_EQ(post(*c, id, "operator", R"({"axes": {"forward": 0.5, "turn": 0.4}})")->status, 200);
+  post(*c, id, "control", R"({"action": "step", "seconds": 3})");
+  wait_for_time(*c, id, 3);
+  ASSERT_EQ(
+      post(*c, id, "operator", R"({"axes": {"turn": -0.4}, "buttons": {"line": true}})")->status,
+      200);
+  post(*c, id, "control", R"({"action": "step", "seconds": 2})");
+  wait_for_time(*c, id, 5);
+  auto bad = post(*c, id, "operator", R"({"axes": {"forward": 7}})");
+  EXPECT_EQ(bad->status, 400);
+  EXPECT_NE(bad->body.find("forward"), std::string::npos) << bad->body;
+  auto stopped = json_of(post(*c, id, "control", R"({"action": "stop"})"));
+  ASSERT_EQ(stopped["state"], "finished");
+  fs::path out = stopped["out"].get<std::string>();
+  std::string inputs = read_text(out / "inputs.jsonl");
+  EXPECT_EQ(std::count(inputs.begin(), inputs.end(), '\n'), 2) << inputs;
+  // The leader drove off (it stands still without the operator) ...
+  std::string rows = read_text(out / "trajectory.csv");
+  size_t leader = rows.rfind(",leader,");
+  ASSERT_NE(leader, std::string::npos);
+  double x = std::stod(rows.substr(leader + 8));
+  double z = std::stod(rows.substr(rows.find(',', leader + 8) + 1));
+  EXPECT_GT(std::hypot(x, z), 0.5) << rows.substr(leader, 80);
+  auto summary = nlohmann::json::parse(read_text(out / "summary.json"));
+  // ... and what the operator did makes the same run headless.
+  std::ostringstream o, e;
+  int code =
+      cli::run_command_line({"replay", out.string(), "--out", (dir / "again").string()}, o, e);
+  EXPECT_EQ(code, 0) << o.str() << e.str();
+  EXPECT_NE(o.str().find(summary["trajectory_hash"].get<std::string>()), std::string::npos)
+      << o.str();
+  // The operator of a scenario that is not live is refused.
+  int paper = create_run(*c, kPaper);
+  auto refused = post(*c, paper, "operator", R"({"axes": {"forward": 0.5}})");
+  EXPECT_EQ(refused->status, 400);
+  EXPECT_NE(refused->body.find("live"), std::string::npos);
+}
+
+TEST(StudioServer, StepWaveRunsOneWaveAndSaysWhose) {
+  LiveStudio studio(studio_project("wave"));
+  auto c = studio.client();
+  int id = create_run(*c, kPaper);
+  std::vector<nlohmann::json> paused;
+  std::thread reader([&] {
+    auto r = studio.client();
+    read_stream(*r, "/api/runs/" + std::to_string(id) + "/stream",
+                [&](const std::string& name, const nlohmann::json& data) {
+                  if (name == "paused") paused.push_back(data);
+                  return paused.size() >= 3;
+                });
+  });
+  std::this_thread::sleep_for(200ms);
+  for (int i = 0; i < 3; ++i) post(*c, id, "control", R"({"action": "step_wave"})");
+  reader.join();
+  ASSERT_EQ(paused.size(), 3u);
+  uint64_t wave = 0;
+  for (auto& p : paused) {
+    EXPECT_EQ(p["reason"], "wave");
+    EXPECT_GT(p["wave"].get<uint64_t>(), wave);
+    wave = p["wave"];
+    EXPECT_FALSE(p["robot"].get<std::string>().empty());
+    EXPECT_LE(p["t"].get<double>(), 0.1);
+  }
+  EXPECT_EQ(json_of(c->Get("/api/runs/" + std::to_string(id)))["state"], "paused");
+}
+
+TEST(StudioServer, ABreakpointOnAWireStopsTheRunWithThatWavesValues) {
+  LiveStudio studio(studio_project("breakpoint"));
+  auto c = studio.client();
+  int id = create_run(*c, kPaper);
+  std::string base = "/api/runs/" + std::to_string(id);
+  auto view = json_of(c->Get(base + "/diagram?robot=leader"));
+  ASSERT_TRUE(view.contains("wires")) << view.dump();
+  // The look-out's "ahead": the wire the leader's switch to the line hangs on.
+  std::string wire;
+  for (auto& w : view["wires"]) {
+    if (w["type"] == "bool" && w["probe"].is_string() &&
+        w["probe"].get<std::string>().ends_with(".ahead")) {
+      wire = w["probe"];
+    }
+  }
+  ASSERT_FALSE(wire.empty()) << view["wires"].dump();
+  auto bad =
+      post(*c, id, "breakpoints",
+           R"({"robot": "leader", "wire": ")" + wire + R"(", "condition": "above", "value": 1})");
+  EXPECT_EQ(bad->status, 400);
+  EXPECT_EQ(post(*c, id, "breakpoints",
+                 R"({"robot": "leader", "wire": "no.such", "condition": "changes"})")
+                ->status,
+            400);
+  auto added =
+      post(*c, id, "breakpoints",
+           R"({"robot": "leader", "wire": ")" + wire + R"(", "condition": "becomes_true"})");
+  ASSERT_EQ(added->status, 201) << added->body;
+  nlohmann::json hit;
+  nlohmann::json frame_after;
+  std::thread reader([&] {
+    auto r = studio.client();
+    read_stream(*r, base + "/stream?robot=leader",
+                [&](const std::string& name, const nlohmann::json& data) {
+                  if (name == "paused" && data["reason"] == "breakpoint") hit = data;
+                  if (name == "frame" && !hit.is_null() && data["state"] == "paused") {
+                    frame_after = data;
+                  }
+                  return !frame_after.is_null();
+                });
+  });
+  std::this_thread::sleep_for(200ms);
+  post(*c, id, "control", R"({"action": "speed", "value": 0})");
+  post(*c, id, "control", R"({"action": "play"})");
+  reader.join();
+  ASSERT_FALSE(hit.is_null());
+  EXPECT_EQ(hit["wire"], wire);
+  EXPECT_EQ(hit["value"], true);
+  EXPECT_EQ(hit["wires"][wire], true);
+  auto status = json_of(c->Get(base));
+  EXPECT_EQ(status["state"], "paused");
+  EXPECT_LT(status["t"].get<double>(), status["duration"].get<double>());
+  EXPECT_NEAR(status["t"].get<double>(), hit["t"].get<double>(), 0.011);
+  // The frames carry the selected robot's wires.
+  EXPECT_EQ(frame_after["wires"][wire], true);
+  // Breakpoints go one by one.
+  EXPECT_EQ(c->Delete(base + "/breakpoints/3")->status, 404);
+  auto left = c->Delete(base + "/breakpoints/0");
+  EXPECT_EQ(left->status, 200);
+  EXPECT_EQ(json_of(left), nlohmann::json::array());
 }
 
 }  // namespace
