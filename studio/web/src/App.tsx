@@ -1,0 +1,263 @@
+// Formica Studio, one page: the project on the left, the world in the middle with the
+// run's controls and its events, the selected robot on the right.
+import { useCallback, useEffect, useRef, useState } from "react";
+import * as api from "./api";
+import { loadRobotDiagram } from "./diagram/load";
+import { LiveRun, ReplayRun, type WireSeries } from "./model";
+import { LiveControls, ReplayControls, ViewButtons } from "./panels/Controls";
+import { EventsLog } from "./panels/EventsLog";
+import { OperatorPanel } from "./panels/OperatorPanel";
+import { DiagnosticList, ProjectPanel } from "./panels/ProjectPanel";
+import { BreakpointForm, DiagramPanel, PausedBanner, RobotList } from "./panels/RobotPanel";
+import { parseRun, type RunTexts } from "./replay";
+import { hook } from "./testhook";
+import type { BreakCondition, Breakpoint, Diagnostic, Project, ProjectFile } from "./types";
+import { WorldCanvas, type ViewMode } from "./world/WorldCanvas";
+
+type Source = LiveRun | ReplayRun;
+
+function useTick(ms: number) {
+  const [, set] = useState(0);
+  useEffect(() => {
+    const h = setInterval(() => set((n) => n + 1), ms);
+    return () => clearInterval(h);
+  }, [ms]);
+}
+
+/** A path as the project's files name it: relative to the project folder. */
+function inProject(path: string, dir: string | undefined): string {
+  if (dir && path.startsWith(dir + "/")) return path.slice(dir.length + 1);
+  return path;
+}
+
+interface RunProblem {
+  message: string;
+  diagnostics: Diagnostic[];
+}
+
+function useProject(enabled: boolean) {
+  const [project, setProject] = useState<Project | null>(null);
+  const [error, setError] = useState<string | null>(null);
+  const [runFolders, setRunFolders] = useState<string[]>([]);
+  const refresh = useCallback(() => {
+    if (!enabled) return;
+    api
+      .getProject()
+      .then(async (p) => {
+        setProject(p);
+        setError(null);
+        setRunFolders(await api.listRunFolders(p));
+      })
+      .catch((e) => setError(`Cannot read the project: ${e.message ?? e}`));
+  }, [enabled]);
+  useEffect(refresh, [refresh]);
+  return { project, error, runFolders, refresh };
+}
+
+const emptySeries = new Map<string, WireSeries>();
+
+export function App({ inlined }: { inlined?: RunTexts }) {
+  const { project, error, runFolders, refresh } = useProject(!inlined);
+  const [source, setSource] = useState<Source | null>(null);
+  const [scenarioPath, setScenarioPath] = useState<string>("");
+  const [active, setActive] = useState<string | null>(null);
+  const [problem, setProblem] = useState<RunProblem | null>(null);
+  const [selected, setSelected] = useState<string | null>(null);
+  const [mode, setMode] = useState<ViewMode>("fit");
+  const [diagram, setDiagram] = useState<{ path: string | null; error: string | null }>({ path: null, error: null });
+  const [plotted, setPlotted] = useState<string[]>([]);
+  const [selectedWire, setSelectedWire] = useState<string | null>(null);
+  const [breakpoints, setBreakpoints] = useState<Breakpoint[]>([]);
+  const closeStream = useRef<(() => void) | null>(null);
+  const [, redraw] = useState(0);
+  useTick(100);
+
+  const stream = useCallback((run: LiveRun, robot: string | null) => {
+    closeStream.current?.();
+    closeStream.current = api.openStream(run.id, robot, {
+      header: (h) => run.onHeader(h),
+      frame: (f) => run.onFrame(f),
+      event: (e) => run.onEvent(e),
+      paused: (p) => run.onPaused(p),
+      error: (m) => (run.error = m),
+    });
+  }, []);
+  useEffect(() => () => closeStream.current?.(), []);
+
+  const reset = (next: Source | null, path: string) => {
+    closeStream.current?.();
+    closeStream.current = null;
+    setSource(next);
+    setActive(path);
+    setSelected(null);
+    setPlotted([]);
+    setSelectedWire(null);
+    setBreakpoints([]);
+    setProblem(null);
+    setDiagram({ path: null, error: null });
+    setMode("fit");
+  };
+
+  const startRun = async (f: ProjectFile) => {
+    reset(null, f.path);
+    setScenarioPath(f.path);
+    try {
+      const id = await api.createRun(f.path);
+      const run = new LiveRun(id);
+      setSource(run);
+      stream(run, null);
+    } catch (e) {
+      const body = e instanceof api.ApiError ? e.body : null;
+      setProblem({ message: String((e as Error).message ?? e), diagnostics: (body?.diagnostics as Diagnostic[]) ?? [] });
+    }
+  };
+
+  const openReplay = async (texts: RunTexts | string) => {
+    const name = typeof texts === "string" ? texts : texts.name;
+    reset(null, name);
+    try {
+      const rec = parseRun(typeof texts === "string" ? await api.loadRunFolder(texts) : texts);
+      setScenarioPath(inProject(rec.header.scenario, project?.dir));
+      setSource(new ReplayRun(rec));
+    } catch (e) {
+      setProblem({ message: `Cannot replay ${name}: ${(e as Error).message ?? e}`, diagnostics: [] });
+    }
+  };
+
+  useEffect(() => {
+    if (inlined) void openReplay(inlined);
+    // eslint-disable-next-line react-hooks/exhaustive-deps
+  }, [inlined]);
+
+  const select = (name: string | null) => {
+    setSelected(name);
+    setPlotted([]);
+    setSelectedWire(null);
+    if (source instanceof LiveRun) stream(source, name);
+    const info = source?.header?.robots.find((r) => r.name === name);
+    if (!info) return setDiagram({ path: null, error: null });
+    loadRobotDiagram(scenarioPath, inProject(info.diagram, project?.dir))
+      .then((d) => setDiagram({ path: d.path, error: null }))
+      .catch((e) => setDiagram({ path: null, error: `Cannot open ${info.diagram}: ${e.message ?? e}` }));
+  };
+
+  const live = source instanceof LiveRun ? source : null;
+  const replay = source instanceof ReplayRun ? source : null;
+  const frame = source?.latest() ?? null;
+  const header = source?.header ?? null;
+
+  hook.mode = live ? "live" : replay ? "replay" : "none";
+  hook.runId = live?.id ?? null;
+  hook.events = source?.events() ?? [];
+  hook.paused = live?.paused ?? null;
+  hook.selected = selected;
+  hook.wires = live?.lastWires ?? {};
+
+  const control = (a: api.ControlAction, v?: number) => {
+    if (live) api.control(live.id, a, v).catch((e) => setProblem({ message: String(e.message ?? e), diagnostics: [] }));
+  };
+  const addBreakpoint = async (bp: { wire: string; condition: BreakCondition; value?: number }) => {
+    if (!live || !selected) return;
+    const full: Breakpoint = { robot: selected, ...bp };
+    try {
+      const r = await api.addBreakpoint(live.id, full);
+      setBreakpoints((l) => [...l, { ...full, id: r?.id }]);
+    } catch (e) {
+      setProblem({ message: `Breakpoint not set: ${(e as Error).message}`, diagnostics: [] });
+    }
+  };
+  const removeBreakpoint = (bp: Breakpoint) => {
+    if (live && bp.id !== undefined) api.removeBreakpoint(live.id, bp.id).catch(() => undefined);
+    setBreakpoints((l) => l.filter((x) => x !== bp));
+  };
+
+  return (
+    <div className={`app${inlined ? " report" : ""}`}>
+      <header className="top">
+        <span className="logo">Formica Studio</span>
+        <span className="what">{header ? `${replay ? "replay of " + replay.rec.name : "run " + (live?.id ?? "") + " of " + header.scenario}` : inlined ? "" : "pick a scenario on the left to run it, or a recorded run to replay it"}</span>
+        {live?.error && <span className="error inline">{live.error}</span>}
+      </header>
+      {!inlined && (
+        <aside className="left">
+          <ProjectPanel
+            project={project}
+            error={error}
+            runFolders={runFolders}
+            active={active}
+            onScenario={startRun}
+            onDiagram={(f) => {
+              reset(null, f.path);
+              setDiagram({ path: f.path, error: null });
+            }}
+            onRunFolder={(d) => void openReplay(d)}
+            onRefresh={refresh}
+          />
+        </aside>
+      )}
+      <main className="centre">
+        <div className="toolbar">
+          {live && <LiveControls run={live} onControl={control} />}
+          {replay && <ReplayControls run={replay} onChange={() => redraw((n) => n + 1)} />}
+          {source && <ViewButtons mode={mode} onMode={setMode} canFollow={!!selected} />}
+        </div>
+        {problem && (
+          <div className="problem" data-testid="problem">
+            <b>{problem.message}</b>
+            <DiagnosticList list={problem.diagnostics} />
+          </div>
+        )}
+        <div className="world-box">
+          {source ? (
+            <WorldCanvas source={source} selected={selected} onSelect={select} mode={mode} onMode={setMode} />
+          ) : (
+            <div className="empty">{inlined ? "loading…" : "No run open. Click a scenario (▶) to run it live, or a recorded run (⏵) to replay it."}</div>
+          )}
+        </div>
+        <EventsLog events={source?.events() ?? []} />
+      </main>
+      <aside className="right">
+        {header && <RobotList header={header} frame={frame} selected={selected} onSelect={select} />}
+        {live && header?.operator?.live && <OperatorPanel op={header.operator} send={(i) => api.sendOperator(live.id, i).catch(() => undefined)} />}
+        {live?.paused && <PausedBanner paused={live.paused} />}
+        <DiagramPanel
+          diagram={diagram.path}
+          error={diagram.error}
+          values={() => live?.lastWires ?? {}}
+          series={() => live?.series ?? emptySeries}
+          plotted={plotted}
+          setPlotted={(k) => {
+            setPlotted(k);
+            live?.series.forEach((_, key) => !k.includes(key) && live.unwatch(key));
+            k.forEach((key) => live?.watch(key));
+          }}
+          selectedWire={selectedWire}
+          setSelectedWire={setSelectedWire}
+        />
+        {live && diagram.path && <BreakpointForm wire={selectedWire} list={breakpoints} onAdd={addBreakpoint} onRemove={removeBreakpoint} enabled={!!selected} />}
+        {replay?.rec.summary && <Summary s={replay.rec.summary} />}
+      </aside>
+    </div>
+  );
+}
+
+function Summary({ s }: { s: Record<string, unknown> }) {
+  const fe = (s.formation_error ?? {}) as Record<string, unknown>;
+  const mc = (s.min_clearance ?? {}) as Record<string, unknown>;
+  const n = (v: unknown, d = 3) => (typeof v === "number" ? v.toFixed(d) : "–");
+  return (
+    <div className="summary" data-testid="summary">
+      <h4>Summary</h4>
+      <table>
+        <tbody>
+          <tr><td>duration</td><td>{n(s.duration, 1)} s{s.stopped_early ? " (stopped early)" : ""}</td></tr>
+          <tr><td>collisions</td><td>{String(s.collisions ?? "–")}</td></tr>
+          <tr><td>min clearance</td><td>{n(mc.overall)} m</td></tr>
+          <tr><td>formation error RMS / max</td><td>{n(fe.rms)} / {n(fe.max)} m</td></tr>
+          <tr><td>faults</td><td>{String(s.faults ?? "–")}</td></tr>
+          <tr><td>real-time factor</td><td>{n(s.real_time_factor, 1)}</td></tr>
+        </tbody>
+      </table>
+    </div>
+  );
+}

@@ -1,0 +1,188 @@
+// Every request the studio makes goes through this module (docs/studio-api.md), so a
+// change of the server's API is a change here only.
+import type {
+  Breakpoint,
+  Frame,
+  Header,
+  PausedInfo,
+  Project,
+  RunEvent,
+} from "./types";
+import type { RunTexts } from "./replay";
+
+/** The access token from the page's URL: the server's cookie covers the page's own
+ *  requests, the header covers a server that set no cookie (the dev mock). */
+function token(): string | null {
+  return new URLSearchParams(window.location.search).get("token");
+}
+
+function headers(json: boolean): HeadersInit {
+  const h: Record<string, string> = {};
+  const t = token();
+  if (t) h["X-Formica-Token"] = t;
+  if (json) h["Content-Type"] = "application/json";
+  return h;
+}
+
+export class ApiError extends Error {
+  constructor(
+    message: string,
+    public status: number,
+    public body: Record<string, unknown> | null,
+  ) {
+    super(message);
+  }
+}
+
+async function request(method: string, url: string, body?: unknown): Promise<Response> {
+  const res = await fetch(url, {
+    method,
+    headers: headers(body !== undefined),
+    body: body === undefined ? undefined : JSON.stringify(body),
+    credentials: "same-origin",
+  });
+  if (!res.ok) {
+    let parsed: Record<string, unknown> | null = null;
+    try {
+      parsed = (await res.json()) as Record<string, unknown>;
+    } catch {
+      parsed = null;
+    }
+    const what = parsed && typeof parsed.error === "string" ? parsed.error : res.statusText;
+    throw new ApiError(`${method} ${url}: ${res.status} ${what}`, res.status, parsed);
+  }
+  return res;
+}
+
+async function json<T>(method: string, url: string, body?: unknown): Promise<T> {
+  const res = await request(method, url, body);
+  const text = await res.text();
+  return (text ? JSON.parse(text) : null) as T;
+}
+
+const q = encodeURIComponent;
+
+export const getProject = () => json<Project>("GET", "api/project");
+
+/** Files inlined in the page (report.html has no server): looked up before the server. */
+let inlined: Record<string, string> | null = null;
+export function setInlinedFiles(files: Record<string, string>) {
+  inlined = files;
+}
+
+export async function getFile(path: string): Promise<string> {
+  if (inlined) {
+    if (path in inlined) return inlined[path];
+    throw new ApiError(`${path}: not in this page`, 404, null);
+  }
+  return (await request("GET", `api/file?path=${q(path)}`)).text();
+}
+
+export async function createRun(scenario: string, play = false, speed = 1): Promise<number> {
+  const r = await json<{ id: number }>("POST", "api/runs", { scenario, speed, play });
+  return r.id;
+}
+
+export interface RunListing {
+  id: number;
+  scenario: string;
+  state: string;
+  t: number;
+  duration: number;
+}
+export const listRuns = () => json<RunListing[]>("GET", "api/runs");
+
+export type ControlAction = "play" | "pause" | "step_wave" | "step" | "speed" | "stop";
+
+export function control(id: number, action: ControlAction, value?: number): Promise<unknown> {
+  const body: Record<string, unknown> = { action };
+  if (value !== undefined) body.value = value;
+  return json("POST", `api/runs/${id}/control`, body);
+}
+
+export interface OperatorInput {
+  axes?: Record<string, number>;
+  buttons?: Record<string, boolean>;
+}
+export const sendOperator = (id: number, input: OperatorInput) =>
+  json("POST", `api/runs/${id}/operator`, input);
+
+export const deleteRun = (id: number) => json("DELETE", `api/runs/${id}`);
+
+/** Breakpoints: not yet in docs/studio-api.md; the shape the wire-probe work proposes. */
+export const addBreakpoint = (id: number, bp: Breakpoint) =>
+  json<{ id: number | string }>("POST", `api/runs/${id}/breakpoints`, bp);
+export const removeBreakpoint = (id: number, bpId: number | string) =>
+  json("DELETE", `api/runs/${id}/breakpoints/${q(String(bpId))}`);
+
+export interface StreamHandlers {
+  header(h: Header): void;
+  frame(f: Frame): void;
+  event(e: RunEvent): void;
+  paused(p: PausedInfo): void;
+  error(message: string): void;
+}
+
+/** Opens the run's event stream; returns the function that closes it. */
+export function openStream(id: number, robot: string | null, on: StreamHandlers): () => void {
+  const params = new URLSearchParams();
+  if (robot) params.set("robot", robot);
+  const t = token();
+  if (t) params.set("token", t);
+  const es = new EventSource(`api/runs/${id}/stream?${params}`);
+  const parse = <T>(fn: (v: T) => void) => (m: MessageEvent) => fn(JSON.parse(m.data) as T);
+  es.addEventListener("header", parse(on.header));
+  es.addEventListener("frame", parse(on.frame));
+  es.addEventListener("event", parse(on.event));
+  es.addEventListener("paused", parse(on.paused));
+  es.onerror = () => {
+    if (es.readyState === EventSource.CLOSED) on.error("the stream closed");
+  };
+  return () => es.close();
+}
+
+/** Folders that hold a finished or stopped run. The server's listing when it has one;
+ *  otherwise the folders `formica studio` writes runs to, one per scenario. */
+export async function listRunFolders(project: Project): Promise<string[]> {
+  try {
+    const r = await json<Array<string | { path: string }>>("GET", "api/runs-on-disk");
+    return r.map((x) => (typeof x === "string" ? x : x.path));
+  } catch (e) {
+    if (!(e instanceof ApiError) || e.status !== 404) throw e;
+  }
+  const names = project.files.filter((f) => f.kind === "scenario").map((f) => f.name);
+  const found: string[] = [];
+  await Promise.all(
+    names.map(async (n) => {
+      const dir = `out/studio/${n}`;
+      try {
+        await getFile(`${dir}/trajectory.csv`);
+        found.push(dir);
+      } catch {
+        /* no run of this scenario on disk */
+      }
+    }),
+  );
+  return found.sort();
+}
+
+async function optionalFile(path: string): Promise<string | null> {
+  try {
+    return await getFile(path);
+  } catch (e) {
+    if (e instanceof ApiError && e.status === 404) return null;
+    throw e;
+  }
+}
+
+/** The texts of a run folder, for the replay viewer (which also takes them inlined). */
+export async function loadRunFolder(dir: string): Promise<RunTexts> {
+  const [run, trajectory, events, summary, inputs] = await Promise.all([
+    optionalFile(`${dir}/run.json`),
+    getFile(`${dir}/trajectory.csv`),
+    optionalFile(`${dir}/events.jsonl`),
+    optionalFile(`${dir}/summary.json`),
+    optionalFile(`${dir}/inputs.jsonl`),
+  ]);
+  return { name: dir, run, trajectory, events, summary, inputs };
+}

@@ -1,0 +1,260 @@
+// A robot's diagram in React Flow, read-only: every wire labelled with its last value,
+// sub-diagrams opened on a click (with a breadcrumb back), a click on a wire or an output
+// port picks it for the plot and the breakpoint form.
+import {
+  Background,
+  Controls,
+  Handle,
+  Position,
+  ReactFlow,
+  type Edge,
+  type Node,
+  type NodeProps,
+} from "@xyflow/react";
+import "@xyflow/react/dist/style.css";
+import { memo, useEffect, useMemo, useRef, useState } from "react";
+import type { WireValues } from "../types";
+import {
+  dirname,
+  isSubDiagram,
+  joinPath,
+  kNodeWidth,
+  layout,
+  loadDiagram,
+  parsePort,
+  portsOf,
+  type DiagramFile,
+  type NodePorts,
+} from "./load";
+
+/** The name a wire's source has in the stream's `wires`: the block path inside the
+ *  robot's flattened diagram ("me/gps", as diagnostics write it), a dot, the port. */
+export function wireKey(path: string[], from: string): string {
+  const p = parsePort(from);
+  return [...path, p.block].join("/") + "." + p.port;
+}
+
+export function formatValue(v: unknown): string {
+  if (v === undefined) return "";
+  if (typeof v === "number") return Number.isInteger(v) ? String(v) : v.toPrecision(4).replace(/\.?0+$/, "");
+  if (typeof v === "string") return JSON.stringify(v);
+  if (typeof v === "boolean" || v === null) return String(v);
+  const s = JSON.stringify(v, (_, x) => (typeof x === "number" && !Number.isInteger(x) ? Number(x.toFixed(3)) : x));
+  return s.length > 48 ? s.slice(0, 46) + "…" : s;
+}
+
+function member(v: unknown, path: string[]): unknown {
+  let x = v;
+  for (const k of path) x = x && typeof x === "object" ? (x as Record<string, unknown>)[k] : undefined;
+  return x;
+}
+
+interface BlockData extends Record<string, unknown> {
+  id: string;
+  type: string;
+  doc?: string;
+  ports: NodePorts;
+  sub: boolean;
+  onPort(port: string): void;
+}
+
+const BlockNode = memo(function BlockNode({ data }: NodeProps<Node<BlockData>>) {
+  const { ports } = data;
+  const rows = Math.max(ports.inputs.length, ports.outputs.length, 1);
+  return (
+    <div className={`block${data.sub ? " sub" : ""}`} title={data.doc} style={{ width: kNodeWidth }}>
+      <div className="block-title">
+        <b>{data.id}</b>
+        <span className="block-type">{data.sub ? `▸ ${data.type.replace(/\.diagram\.json$/, "")}` : data.type}</span>
+      </div>
+      <div className="block-ports" style={{ height: rows * 18 }}>
+        {ports.inputs.map((p, i) => (
+          <div key={`i${p}`} className="port in" style={{ top: i * 18 }}>
+            <Handle type="target" position={Position.Left} id={p} />
+            {p}
+          </div>
+        ))}
+        {ports.outputs.map((p, i) => (
+          <div
+            key={`o${p}`}
+            className="port out"
+            style={{ top: i * 18 }}
+            title="click: plot this output"
+            onClick={(e) => {
+              e.stopPropagation();
+              data.onPort(p);
+            }}
+          >
+            {p}
+            <Handle type="source" position={Position.Right} id={p} />
+          </div>
+        ))}
+      </div>
+    </div>
+  );
+});
+
+const nodeTypes = { block: BlockNode };
+
+interface Level {
+  path: string[];
+  file: string;
+  /** For a sub-diagram: the key of the parent's wire into each of its inputs. */
+  inputKeys: Record<string, string>;
+}
+
+interface Props {
+  root: string;
+  values: () => WireValues;
+  selectedWire: string | null;
+  onWire(key: string): void;
+  onPlot(key: string): void;
+}
+
+function useDiagram(file: string) {
+  const [state, setState] = useState<{ d: DiagramFile; pos: Map<string, [number, number]>; ports: Map<string, NodePorts> } | { error: string } | null>(null);
+  useEffect(() => {
+    let live = true;
+    setState(null);
+    loadDiagram(file)
+      .then(async (d) => {
+        const ports = portsOf(d);
+        const pos = await layout(d, ports);
+        if (live) setState({ d, pos, ports });
+      })
+      .catch((e) => live && setState({ error: String(e) }));
+    return () => {
+      live = false;
+    };
+  }, [file]);
+  return state;
+}
+
+function useTick(ms: number) {
+  const [, set] = useState(0);
+  useEffect(() => {
+    const h = setInterval(() => set((n) => n + 1), ms);
+    return () => clearInterval(h);
+  }, [ms]);
+}
+
+export function DiagramView({ root, values, selectedWire, onWire, onPlot }: Props) {
+  const [stack, setStack] = useState<Level[]>([{ path: [], file: root, inputKeys: {} }]);
+  useEffect(() => setStack([{ path: [], file: root, inputKeys: {} }]), [root]);
+  const level = stack[stack.length - 1];
+  const state = useDiagram(level.file);
+  useTick(200);
+  const cb = useRef({ onWire, onPlot });
+  cb.current = { onWire, onPlot };
+
+  const keyOf = (from: string) => {
+    const p = parsePort(from);
+    if (p.block === "inputs" && level.inputKeys[p.port]) return level.inputKeys[p.port];
+    return wireKey(level.path, from);
+  };
+
+  const open = (d: DiagramFile, blockId: string, type: string) => {
+    const inputKeys: Record<string, string> = {};
+    for (const w of d.wires) {
+      const t = parsePort(w.to);
+      if (t.block === blockId) inputKeys[t.port] = keyOf(w.from);
+    }
+    setStack([...stack, { path: [...level.path, blockId], file: joinPath(dirname(level.file), type), inputKeys }]);
+  };
+
+  const nodes = useMemo<Node<BlockData>[]>(() => {
+    if (!state || "error" in state) return [];
+    const { d, pos, ports } = state;
+    const types = new Map(d.blocks.map((b) => [b.id, b]));
+    return [...ports.keys()].map((id) => {
+      const b = types.get(id);
+      const [x, y] = pos.get(id) ?? [0, 0];
+      return {
+        id,
+        type: "block",
+        position: { x: x * 1.1, y: y * 1.1 },
+        data: {
+          id,
+          type: b?.type ?? (id === "inputs" ? "diagram inputs" : "diagram outputs"),
+          doc: b?.doc,
+          ports: ports.get(id)!,
+          sub: b ? isSubDiagram(b) : false,
+          onPort: (port: string) => {
+            const key = keyOf(`${id}.${port}`);
+            cb.current.onWire(key);
+            cb.current.onPlot(key);
+          },
+        },
+        draggable: false,
+        connectable: false,
+      };
+    });
+    // eslint-disable-next-line react-hooks/exhaustive-deps
+  }, [state, level]);
+
+  const v = values();
+  const edges: Edge[] =
+    !state || "error" in state
+      ? []
+      : state.d.wires.map((w, i) => {
+          const f = parsePort(w.from);
+          const t = parsePort(w.to);
+          const key = keyOf(w.from);
+          const label = formatValue(member(v[key], f.member));
+          const selected = key === selectedWire;
+          return {
+            id: `w${i}`,
+            source: f.block,
+            sourceHandle: f.port,
+            target: t.block,
+            targetHandle: t.port,
+            label: label || undefined,
+            data: { key },
+            className: selected ? "wire selected" : "wire",
+            labelBgPadding: [3, 1] as [number, number],
+            labelStyle: { fontSize: 10 },
+            animated: selected,
+          };
+        });
+
+  return (
+    <div className="diagram">
+      <div className="breadcrumb">
+        {stack.map((l, i) => (
+          <span key={i}>
+            {i > 0 && " › "}
+            <a onClick={() => setStack(stack.slice(0, i + 1))}>{i === 0 ? (state && !("error" in state) && i === stack.length - 1 ? state.d.name : root.split("/").pop()) : l.path[l.path.length - 1]}</a>
+          </span>
+        ))}
+        <span className="hint"> — click a wire or an output port to plot it; a ▸ block opens</span>
+      </div>
+      {state && "error" in state && <div className="error">{state.error}</div>}
+      <div className="flow">
+        <ReactFlow
+          key={level.path.join("/") + "@" + level.file}
+          nodes={nodes}
+          edges={edges}
+          nodeTypes={nodeTypes}
+          nodesDraggable={false}
+          nodesConnectable={false}
+          elementsSelectable={true}
+          fitView
+          minZoom={0.1}
+          proOptions={{ hideAttribution: true }}
+          onEdgeClick={(_, e) => {
+            const key = (e.data as { key: string }).key;
+            onWire(key);
+            onPlot(key);
+          }}
+          onNodeClick={(_, n) => {
+            const b = state && !("error" in state) ? state.d.blocks.find((x) => x.id === n.id) : undefined;
+            if (b && isSubDiagram(b) && state && !("error" in state)) open(state.d, b.id, b.type);
+          }}
+        >
+          <Background />
+          <Controls showInteractive={false} />
+        </ReactFlow>
+      </div>
+    </div>
+  );
+}

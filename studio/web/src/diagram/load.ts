@@ -1,0 +1,159 @@
+// A diagram file as the read-only view needs it: blocks, the ports that wires use, wires,
+// positions (the file's `view`, or a layout by elkjs where it has none), and which blocks
+// are sub-diagrams (a block whose type is a *.diagram.json file beside this one).
+import ELK from "elkjs/lib/elk.bundled.js";
+import { getFile } from "../api";
+
+export interface BlockSpec {
+  id: string;
+  type: string;
+  doc?: string;
+  params?: Record<string, unknown>;
+}
+
+export interface WireSpec {
+  from: string;
+  to: string;
+  doc?: string;
+}
+
+export interface DiagramFile {
+  path: string;
+  name: string;
+  doc: string;
+  blocks: BlockSpec[];
+  wires: WireSpec[];
+  inputs: Record<string, unknown>;
+  outputs: Record<string, unknown>;
+  view: Record<string, [number, number]>;
+}
+
+export interface PortRef {
+  block: string;
+  port: string;
+  /** Field access after the port: "me.pose.heading" reads field heading of me.pose. */
+  member: string[];
+}
+
+export function parsePort(s: string): PortRef {
+  const [block, port, ...member] = s.split(".");
+  return { block, port: port ?? "", member };
+}
+
+export function dirname(p: string): string {
+  const i = p.lastIndexOf("/");
+  return i < 0 ? "" : p.slice(0, i);
+}
+
+/** `rel` relative to folder `base`, both with `/`, without `.` and `..` in the result. */
+export function joinPath(base: string, rel: string): string {
+  const out: string[] = [];
+  for (const part of `${base}/${rel}`.split("/")) {
+    if (!part || part === ".") continue;
+    if (part === "..") out.pop();
+    else out.push(part);
+  }
+  return out.join("/");
+}
+
+export const isSubDiagram = (b: BlockSpec) => b.type.endsWith(".diagram.json");
+
+const cache = new Map<string, Promise<DiagramFile>>();
+
+export function loadDiagram(path: string): Promise<DiagramFile> {
+  let p = cache.get(path);
+  if (!p) {
+    p = getFile(path).then((text) => {
+      const d = JSON.parse(text) as Partial<DiagramFile>;
+      return {
+        path,
+        name: d.name ?? path,
+        doc: d.doc ?? "",
+        blocks: d.blocks ?? [],
+        wires: d.wires ?? [],
+        inputs: d.inputs ?? {},
+        outputs: d.outputs ?? {},
+        view: d.view ?? {},
+      };
+    });
+    p.catch(() => cache.delete(path));
+    cache.set(path, p);
+  }
+  return p;
+}
+
+/** A robot's diagram: the header names it as the scenario file does (relative to the
+ *  scenario's folder), or relative to the project. */
+export async function loadRobotDiagram(scenarioPath: string, diagram: string): Promise<DiagramFile> {
+  const candidates = [joinPath(dirname(scenarioPath), diagram), joinPath("", diagram)];
+  let last: unknown = null;
+  for (const c of candidates) {
+    try {
+      return await loadDiagram(c);
+    } catch (e) {
+      last = e;
+    }
+  }
+  throw last;
+}
+
+export interface NodePorts {
+  inputs: string[];
+  outputs: string[];
+}
+
+/** The ports of each node as the wires use them; `inputs` and `outputs` are the
+ *  diagram's own ports, drawn as two nodes at the edges. */
+export function portsOf(d: DiagramFile): Map<string, NodePorts> {
+  const m = new Map<string, NodePorts>();
+  const get = (id: string) => {
+    let p = m.get(id);
+    if (!p) m.set(id, (p = { inputs: [], outputs: [] }));
+    return p;
+  };
+  for (const b of d.blocks) get(b.id);
+  if (Object.keys(d.inputs).length) get("inputs").outputs.push(...Object.keys(d.inputs));
+  if (Object.keys(d.outputs).length) get("outputs").inputs.push(...Object.keys(d.outputs));
+  for (const w of d.wires) {
+    const f = parsePort(w.from);
+    const t = parsePort(w.to);
+    const fp = get(f.block).outputs;
+    if (!fp.includes(f.port)) fp.push(f.port);
+    const tp = get(t.block).inputs;
+    if (!tp.includes(t.port)) tp.push(t.port);
+  }
+  return m;
+}
+
+export const kNodeWidth = 170;
+export const nodeHeight = (p: NodePorts) => 44 + 18 * Math.max(p.inputs.length, p.outputs.length, 1);
+
+const elk = new ELK();
+
+/** Positions of every node: the file's where it has them, elkjs's layered layout when
+ *  any node has none. */
+export async function layout(d: DiagramFile, ports: Map<string, NodePorts>): Promise<Map<string, [number, number]>> {
+  const ids = [...ports.keys()];
+  const given = new Map<string, [number, number]>();
+  for (const id of ids) if (d.view[id]) given.set(id, d.view[id]);
+  const blocksPlaced = d.blocks.every((b) => given.has(b.id));
+  if (blocksPlaced) return placeRootPorts(given, ports);
+  const graph = await elk.layout({
+    id: "root",
+    layoutOptions: { "elk.algorithm": "layered", "elk.direction": "RIGHT", "elk.spacing.nodeNode": "30", "elk.layered.spacing.nodeNodeBetweenLayers": "60" },
+    children: ids.map((id) => ({ id, width: kNodeWidth, height: nodeHeight(ports.get(id)!) })),
+    edges: d.wires.map((w, i) => ({ id: `e${i}`, sources: [parsePort(w.from).block], targets: [parsePort(w.to).block] })),
+  });
+  return new Map((graph.children ?? []).map((c) => [c.id, [c.x ?? 0, c.y ?? 0]]));
+}
+
+function placeRootPorts(given: Map<string, [number, number]>, ports: Map<string, NodePorts>) {
+  const xs = [...given.values()].map((p) => p[0]);
+  const ys = [...given.values()].map((p) => p[1]);
+  const minX = Math.min(...xs, 0);
+  const maxX = Math.max(...xs, 0);
+  const midY = ys.length ? (Math.min(...ys) + Math.max(...ys)) / 2 : 0;
+  if (ports.has("inputs") && !given.has("inputs")) given.set("inputs", [minX - kNodeWidth - 60, midY]);
+  if (ports.has("outputs") && !given.has("outputs")) given.set("outputs", [maxX + kNodeWidth + 60, midY]);
+  return given;
+}

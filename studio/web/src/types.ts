@@ -1,0 +1,125 @@
+// The data the studio shows, as docs/studio-api.md defines it. The live stream and the
+// replay of a run folder both end up in these shapes, so every view draws either.
+
+export interface Diagnostic {
+  code: string;
+  severity: "error" | "warning" | "note" | string;
+  file?: string;
+  line?: number;
+  column?: number;
+  pointer?: string;
+  block?: string;
+  message: string;
+  hint?: string;
+}
+
+export interface ProjectFile {
+  path: string;
+  kind: "scenario" | "diagram" | "cases" | string;
+  name: string;
+  doc: string;
+  errors: number;
+  warnings: number;
+  diagnostics: Diagnostic[];
+}
+
+export interface Project {
+  dir: string;
+  files: ProjectFile[];
+}
+
+export interface RobotInfo {
+  name: string;
+  colour: string;
+  diagram: string;
+}
+
+export interface ObstacleInfo {
+  name: string;
+  shape: "box" | "cylinder" | string;
+  length: number;
+  width: number;
+  radius: number;
+  x: number;
+  z: number;
+  heading: number;
+  movable: boolean;
+}
+
+export interface OperatorInfo {
+  robot: string;
+  live: boolean;
+  buttons: string[];
+  axes?: string[];
+}
+
+export interface Header {
+  scenario: string;
+  duration: number;
+  control_period: number;
+  robots: RobotInfo[];
+  obstacles: ObstacleInfo[];
+  operator: OperatorInfo | null;
+}
+
+export type RunState = "paused" | "running" | "finished";
+
+export interface RobotPose {
+  x: number;
+  z: number;
+  heading: number;
+  formation: string | null;
+  target_x: number | null;
+  target_z: number | null;
+  error: number | null;
+}
+
+export interface ObstaclePose {
+  name: string;
+  x: number;
+  z: number;
+  heading: number;
+}
+
+export interface Laser {
+  robot: string;
+  angles: [number, number];
+  ranges: number[];
+}
+
+export type WireValues = Record<string, unknown>;
+
+export interface Frame {
+  t: number;
+  rtf: number;
+  state: RunState;
+  speed: number;
+  robots: RobotPose[];
+  obstacles: ObstaclePose[];
+  laser: Laser | null;
+  wires: WireValues | null;
+}
+
+export interface RunEvent {
+  t: number;
+  kind: string;
+  robot?: string;
+  [field: string]: unknown;
+}
+
+export interface PausedInfo {
+  t: number;
+  reason: "breakpoint" | "user" | "end" | string;
+  breakpoint?: Record<string, unknown> | null;
+  values?: WireValues | null;
+}
+
+export type BreakCondition = "becomes_true" | "changes" | "above" | "below";
+
+export interface Breakpoint {
+  id?: number | string;
+  robot: string;
+  wire: string;
+  condition: BreakCondition;
+  value?: number;
+}

@@ -1,0 +1,17 @@
+import { defineConfig } from "vite";
+
+// base './': the bundle is served by `formica studio` under any path and is inlined
+// into report.html, so every asset URL is relative. No plugin: esbuild compiles TSX
+// (tsconfig "jsx": "react-jsx").
+export default defineConfig({
+  base: "./",
+  build: {
+    outDir: "dist",
+    emptyOutDir: true,
+    chunkSizeWarningLimit: 3000,
+    assetsInlineLimit: 0,
+  },
+  server: {
+    proxy: { "/api": "http://127.0.0.1:8765" },
+  },
+});
