@@ -211,7 +211,7 @@ export function App({ inlined }: { inlined?: RunTexts }) {
           {source ? (
             <WorldCanvas source={source} selected={selected} onSelect={select} mode={mode} onMode={setMode} />
           ) : (
-            <div className="empty">{inlined ? "loading…" : "No run open. Click a scenario (▶) to run it live, or a recorded run (⏵) to replay it."}</div>
+            <div className="empty">{inlined ? "loading…" : "No run open. Click a scenario (▶) to run it live, or a recorded run (▷) to replay it."}</div>
           )}
         </div>
         <EventsLog events={source?.events() ?? []} />

@@ -28,6 +28,8 @@ export interface WorldSource {
   events(): RunEvent[];
   /** The last frame as received or recorded (not interpolated). */
   latest(): Frame | null;
+  /** The world box to fit, when the source knows it ahead (a recording). */
+  extent?(): [number, number, number, number] | null;
 }
 
 const kMarkKinds = new Set([
@@ -39,8 +41,15 @@ const kMarkKinds = new Set([
   "formation",
 ]);
 
-function markOf(e: RunEvent, where: { x: number; z: number } | null): Mark | null {
+/** The robot whose formation switches are marked: the operator's, else the first. A mark
+ *  for every follower's switch too would stack four labels on each. */
+function leaderOf(h: Header | null): string | undefined {
+  return h?.operator?.robot || h?.robots[0]?.name;
+}
+
+function markOf(e: RunEvent, where: { x: number; z: number } | null, leader: string | undefined): Mark | null {
   if (!kMarkKinds.has(e.kind)) return null;
+  if (e.kind === "formation" && e.robot !== leader) return null;
   const x = typeof e.x === "number" ? e.x : where?.x;
   const z = typeof e.z === "number" ? e.z : where?.z;
   if (x === undefined || z === undefined) return null;
@@ -110,7 +119,7 @@ export class LiveRun implements WorldSource {
     this.log.push(e);
     const ri = this.header?.robots.findIndex((r) => r.name === e.robot) ?? -1;
     const pose = ri >= 0 ? this.cur?.f.robots[ri] : undefined;
-    const m = markOf(e, pose ?? null);
+    const m = markOf(e, pose ?? null, leaderOf(this.header));
     if (m) this.markList.push(m);
   }
 
@@ -203,7 +212,7 @@ export class ReplayRun implements WorldSource {
     this.header = rec.header;
     this.t = rec.times.length ? rec.times[0] : 0;
     this.allMarks = rec.events
-      .map((e) => markOf(e, this.robotAt(e.robot, e.t)))
+      .map((e) => markOf(e, this.robotAt(e.robot, e.t), leaderOf(this.header)))
       .filter((m): m is Mark => m !== null);
   }
 
@@ -221,6 +230,26 @@ export class ReplayRun implements WorldSource {
     if (ri < 0) return null;
     const i = indexAt(this.rec.times, t);
     return { x: this.rec.robots[ri].x[i], z: this.rec.robots[ri].z[i] };
+  }
+
+  private box: [number, number, number, number] | null | undefined;
+
+  extent(): [number, number, number, number] | null {
+    if (this.box === undefined) this.box = this.computeExtent();
+    return this.box;
+  }
+
+  private computeExtent(): [number, number, number, number] | null {
+    let [x0, x1, z0, z1] = [Infinity, -Infinity, Infinity, -Infinity];
+    for (const tr of this.rec.robots)
+      for (let i = 0; i < tr.x.length; i++) {
+        if (isNaN(tr.x[i])) continue;
+        x0 = Math.min(x0, tr.x[i]);
+        x1 = Math.max(x1, tr.x[i]);
+        z0 = Math.min(z0, tr.z[i]);
+        z1 = Math.max(z1, tr.z[i]);
+      }
+    return x0 === Infinity ? null : [x0, x1, z0, z1];
   }
 
   seek(t: number) {

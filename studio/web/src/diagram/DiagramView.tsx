@@ -230,6 +230,7 @@ export function DiagramView({ root, values, selectedWire, onWire, onPlot }: Prop
       </div>
       {state && "error" in state && <div className="error">{state.error}</div>}
       <div className="flow">
+        {nodes.length > 0 && (
         <ReactFlow
           key={level.path.join("/") + "@" + level.file}
           nodes={nodes}
@@ -239,6 +240,7 @@ export function DiagramView({ root, values, selectedWire, onWire, onPlot }: Prop
           nodesConnectable={false}
           elementsSelectable={true}
           fitView
+          fitViewOptions={{ minZoom: 0.6, maxZoom: 1 }}
           minZoom={0.1}
           proOptions={{ hideAttribution: true }}
           onEdgeClick={(_, e) => {
@@ -254,6 +256,7 @@ export function DiagramView({ root, values, selectedWire, onWire, onPlot }: Prop
           <Background />
           <Controls showInteractive={false} />
         </ReactFlow>
+        )}
       </div>
     </div>
   );

@@ -17,7 +17,7 @@ export function LiveControls({ run, onControl }: { run: LiveRun; onControl(a: Co
         ▶ Play
       </button>
       <button onClick={() => onControl("pause")} disabled={state !== "running"} title="pause">
-        ⏸ Pause
+        ‖ Pause
       </button>
       <button onClick={() => onControl("step_wave")} disabled={finished} title="run one wave of one robot's diagram">
         Step wave
@@ -37,7 +37,7 @@ export function LiveControls({ run, onControl }: { run: LiveRun; onControl(a: Co
         ))}
       </span>
       <button onClick={() => onControl("stop")} disabled={finished} title="finish the run: its summary is written">
-        ⏹ Stop
+        ■ Stop
       </button>
       <span className="clock" data-testid="clock">
         t = <b>{fmtT(f?.t ?? 0)}</b> / {fmtT(run.header?.duration ?? 0)} s
@@ -63,7 +63,7 @@ export function ReplayControls({ run, onChange }: { run: ReplayRun; onChange(): 
           onChange();
         }}
       >
-        {run.playing ? "⏸ Pause" : "▶ Play"}
+        {run.playing ? "‖ Pause" : "▶ Play"}
       </button>
       <span className="group">
         {speeds.map((s) => (

@@ -32,7 +32,7 @@ export function EventsLog({ events }: { events: RunEvent[] }) {
       {events.length === 0 && <div className="hint">Events of the run appear here as they happen.</div>}
       {events.length > shown.length && <div className="hint">{events.length - shown.length} earlier events not shown</div>}
       {shown.map((e, i) => (
-        <div key={events.length - shown.length + i} className={`event ${e.kind}`}>
+        <div key={events.length - shown.length + i} className={`event ev-${e.kind}`}>
           <span className="t">{e.t.toFixed(2)}</span>
           <span className="kind">{e.kind}</span>
           {e.robot && <span className="robot">{e.robot}</span>}

@@ -104,7 +104,7 @@ export function ProjectPanel(p: Props) {
           {p.runFolders.map((d) => (
             <li key={d} className={`file run${p.active === d ? " active" : ""}`}>
               <a className="file-name" data-run={d} onClick={() => p.onRunFolder(d)}>
-                ⏵ {d}
+                ▷ {d}
               </a>
             </li>
           ))}

@@ -18,7 +18,7 @@ interface Props {
 function fit(v: View, b: [number, number, number, number], smooth: boolean) {
   const [x0, x1, z0, z1] = b;
   const scale = Math.min(v.width / (x1 - x0), v.height / (z1 - z0), 400);
-  const k = smooth ? 0.15 : 1;
+  const k = smooth ? 0.5 : 1;
   v.cx += ((x0 + x1) / 2 - v.cx) * k;
   v.cz += ((z0 + z1) / 2 - v.cz) * k;
   v.scale += (scale - v.scale) * k;
@@ -75,7 +75,7 @@ export function WorldCanvas({ source, selected, onSelect, mode, onMode }: Props)
         selected: sel,
       };
       if (m === "fit") {
-        fit(v, sceneBounds(scene), fitted.current === src);
+        fit(v, sceneBounds(scene, src.extent?.()), fitted.current === src);
         fitted.current = src;
       } else if (m === "follow") {
         const i = src.header.robots.findIndex((r) => r.name === sel);

@@ -223,7 +223,8 @@ function drawNames(ctx: CanvasRenderingContext2D, v: View, f: Frame, header: Hea
   ctx.fillStyle = "#1b2330";
   f.robots.forEach((r, i) => {
     const [px, py] = toScreen(v, r.x, r.z);
-    ctx.fillText(header.robots[i].name, px + 14, py - 10);
+    const off = Math.max(10, 0.3 * v.scale);
+    ctx.fillText(header.robots[i].name, px + off, py - off);
   });
 }
 
@@ -260,7 +261,7 @@ export function drawScene(ctx: CanvasRenderingContext2D, v: View, dpr: number, s
 }
 
 /** The world box that holds the obstacles, the robots and their trails. */
-export function sceneBounds(s: Scene): [number, number, number, number] {
+export function sceneBounds(s: Scene, known?: [number, number, number, number] | null): [number, number, number, number] {
   let x0 = Infinity;
   let x1 = -Infinity;
   let z0 = Infinity;
@@ -278,7 +279,12 @@ export function sceneBounds(s: Scene): [number, number, number, number] {
     add(o.x + r, o.z + r);
   }
   for (const r of s.frame.robots) add(r.x, r.z);
+  if (known) {
+    add(known[0], known[2]);
+    add(known[1], known[3]);
+  }
   for (const tr of s.trails) for (let i = 0; i < tr.n; i += 8) add(tr.x[i], tr.z[i]);
   if (x0 === Infinity) return [-5, 5, -5, 5];
-  return [x0 - 1, x1 + 1, z0 - 1, z1 + 1];
+  const m = 1 + 0.08 * Math.max(x1 - x0, z1 - z0);
+  return [x0 - m, x1 + m, z0 - m, z1 + m];
 }

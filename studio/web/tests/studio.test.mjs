@@ -1,0 +1,140 @@
+// Browser tests of Formica Studio against the real `formica studio` (node --test).
+// Screenshots of each main view go to build/studio-screens/ (not in git).
+import assert from "node:assert/strict";
+import fs from "node:fs";
+import path from "node:path";
+import { after, before, describe, test } from "node:test";
+import {
+  openBrowser,
+  openStudioPage,
+  projectCopy,
+  runScenario,
+  screenshot,
+  speedMaxAndPlay,
+  startStudio,
+  state,
+  waitFor,
+} from "./lib.mjs";
+
+let dir;
+let studio;
+let browser;
+
+before(async () => {
+  dir = projectCopy();
+  studio = await startStudio(dir);
+  browser = await openBrowser();
+});
+
+after(async () => {
+  await browser?.close();
+  await studio?.stop();
+  if (dir) fs.rmSync(dir, { recursive: true, force: true });
+});
+
+const moved = (a, b) => Math.max(...a.robots.map((r, i) => Math.hypot(r.px - b.robots[i].px, r.py - b.robots[i].py)));
+
+/** The trajectory.csv row of `robot` nearest to time t. */
+function csvRow(file, robot, t) {
+  const lines = fs.readFileSync(file, "utf8").trim().split("\n");
+  const head = lines[0].split(",");
+  let best = null;
+  for (const l of lines.slice(1)) {
+    const c = l.split(",");
+    if (c[1] !== robot) continue;
+    if (!best || Math.abs(+c[0] - t) < Math.abs(+best[0] - t)) best = c;
+  }
+  return Object.fromEntries(head.map((h, i) => [h, best[i]]));
+}
+
+async function setTimeline(page, t) {
+  await page.locator("[data-testid=timeline]").evaluate((el, v) => {
+    const set = Object.getOwnPropertyDescriptor(HTMLInputElement.prototype, "value").set;
+    set.call(el, String(v));
+    el.dispatchEvent(new Event("input", { bubbles: true }));
+  }, t);
+  await waitFor(page, (v) => Math.abs(window.__formica.t - v) < 0.02, t);
+}
+
+describe("the paper scenario, live", () => {
+  let page;
+  let errors;
+  let requests;
+  before(async () => {
+    ({ page, errors, requests } = await openStudioPage(browser, studio.url));
+  });
+
+  test("the project lists the scenarios with their doc", async () => {
+    await page.locator(".file.scenario").first().waitFor();
+    const names = await page.locator(".file.scenario .file-name").allTextContents();
+    assert.ok(names.includes("▶ paper"), `scenarios listed: ${names.join(", ")}`);
+    const doc = await page.locator(".file.scenario", { hasText: "▶ paper" }).locator(".doc").textContent();
+    assert.match(doc, /four Pioneer 3-DX/);
+    await screenshot(page, "1-project");
+  });
+
+  test("run at full speed: the robots' drawn positions change", async () => {
+    await runScenario(page, "paper");
+    const s0 = await state(page);
+    assert.equal(s0.robots.length, 4);
+    await speedMaxAndPlay(page);
+    await waitFor(page, () => window.__formica.t > 8);
+    const s1 = await state(page);
+    assert.ok(s1.robots[0].z - s0.robots[0].z > 2, `the leader drove from z ${s0.robots[0].z} to ${s1.robots[0].z}`);
+    assert.ok(moved(s0, s1) > 5, `drawn positions moved by ${moved(s0, s1)} px`);
+    await screenshot(page, "2-live-world");
+  });
+
+  test("the formation goes to line in the UI", async () => {
+    await page.locator("[data-testid=formation-leader]", { hasText: /^line$/ }).waitFor({ timeout: 60000 });
+    const s = await state(page);
+    assert.equal(s.formation.leader, "line");
+    assert.ok(s.events.some((e) => e.kind === "formation" && e.formation === "line"), "a formation event to line is in the log");
+    await screenshot(page, "3-formation-line");
+  });
+
+  test("a robot's diagram opens read-only, sub-diagrams open on a click", async () => {
+    await page.locator("[data-robot=leader]").click();
+    await page.locator(".react-flow__node").nth(10).waitFor();
+    const nodes = await page.locator(".react-flow__node").count();
+    assert.ok(nodes >= 21, `the leader's diagram shows ${nodes} nodes`);
+    await page.locator(".react-flow__node", { hasText: "own_pose" }).first().click();
+    await page.locator(".breadcrumb", { hasText: "me" }).waitFor();
+    await screenshot(page, "4-sub-diagram");
+    await page.locator(".breadcrumb a").first().click();
+    await page.locator(".react-flow__node", { hasText: "stick" }).waitFor();
+    await screenshot(page, "5-robot-diagram");
+  });
+
+  test("the run finishes, nothing was loaded from the network, no page error", async () => {
+    await waitFor(page, () => window.__formica.state === "finished", undefined, 120000);
+    const outside = requests.filter((u) => !u.startsWith("http://127.0.0.1:") && !u.startsWith("data:"));
+    assert.deepEqual(outside, []);
+    assert.deepEqual(errors, []);
+  });
+});
+
+describe("replay of a run folder", () => {
+  test("open the paper's folder and scrub: the page shows the recorded poses", async () => {
+    const { page, errors } = await openStudioPage(browser, studio.url);
+    const folder = page.locator("[data-run]", { hasText: "paper" });
+    await folder.waitFor();
+    await folder.click();
+    await waitFor(page, () => window.__formica.mode === "replay" && window.__formica.robots.length === 4);
+    const csv = path.join(dir, "out", "studio", "paper", "trajectory.csv");
+    for (const t of [10, 40]) {
+      await setTimeline(page, t);
+      await page.waitForTimeout(100);
+      const s = await state(page);
+      const row = csvRow(csv, "leader", t);
+      assert.ok(Math.abs(s.robots[0].z - +row.z) < 0.06, `at t=${t} the leader is drawn at z ${s.robots[0].z}, recorded ${row.z}`);
+      assert.ok(Math.abs(s.robots[0].x - +row.x) < 0.06, `at t=${t} the leader is drawn at x ${s.robots[0].x}, recorded ${row.x}`);
+      await screenshot(page, `6-replay-t${t}`);
+    }
+    await page.getByRole("button", { name: "×100" }).click();
+    await setTimeline(page, 0);
+    await page.getByRole("button", { name: "▶ Play" }).click();
+    await waitFor(page, () => window.__formica.t > 20, undefined, 5000);
+    assert.deepEqual(errors, []);
+  });
+});
