@@ -10,6 +10,15 @@ export default defineConfig({
     emptyOutDir: true,
     chunkSizeWarningLimit: 3000,
     assetsInlineLimit: 0,
+    // Fixed names, one script and one style sheet: report.html inlines exactly these two.
+    rollupOptions: {
+      output: {
+        entryFileNames: "assets/studio.js",
+        chunkFileNames: "assets/[name].js",
+        assetFileNames: "assets/studio[extname]",
+        inlineDynamicImports: true,
+      },
+    },
   },
   server: {
     proxy: { "/api": "http://127.0.0.1:8765" },

@@ -3,18 +3,8 @@
 // paper scenario's: forward in m/s (1 = 1 m/s), turn with +1 a full LEFT turn.
 import { useEffect, useRef, useState } from "react";
 import type { OperatorInput } from "../api";
+import { kDrivingKeys, keyAxes, stickAxis } from "../operator";
 import type { OperatorInfo } from "../types";
-
-/** Keyboard axes: a key gives half the range (the paper's 0.5 m/s), Shift the full one. */
-export function keyAxes(down: Set<string>, shift: boolean): { forward: number; turn: number } {
-  const k = shift ? 1 : 0.5;
-  const has = (...keys: string[]) => keys.some((x) => down.has(x));
-  const forward = (has("ArrowUp", "w") ? 1 : 0) - (has("ArrowDown", "s") ? 1 : 0);
-  const turn = (has("ArrowLeft", "a") ? 1 : 0) - (has("ArrowRight", "d") ? 1 : 0);
-  return { forward: forward * k, turn: turn * k };
-}
-
-const kDrivingKeys = new Set(["ArrowUp", "ArrowDown", "ArrowLeft", "ArrowRight", "w", "a", "s", "d"]);
 
 function typing(e: KeyboardEvent) {
   const t = e.target as HTMLElement | null;
@@ -62,8 +52,6 @@ function useKeyboardAxes(send: (axes: { forward: number; turn: number }) => void
   }, [send]);
 }
 
-const round = (v: number) => (Math.abs(v) < 0.1 ? 0 : Math.round(v * 20) / 20);
-
 /** Polls the first connected gamepad: left stick up = forward, left = turn left; its
  *  first buttons are the operator's buttons in order. */
 function useGamepad(buttons: string[], send: (input: OperatorInput) => void): string | null {
@@ -77,7 +65,7 @@ function useGamepad(buttons: string[], send: (input: OperatorInput) => void): st
       setName(pad ? pad.id : null);
       if (!pad) return;
       const input: OperatorInput = {
-        axes: { forward: round(-(pad.axes[1] ?? 0)), turn: round(-(pad.axes[0] ?? 0)) },
+        axes: { forward: stickAxis(pad.axes[1]), turn: stickAxis(pad.axes[0]) },
         buttons: Object.fromEntries(buttons.map((b, i) => [b, !!pad.buttons[i]?.pressed])),
       };
       const s = JSON.stringify(input);

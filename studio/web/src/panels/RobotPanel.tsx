@@ -1,7 +1,8 @@
 // Inside a robot: the robot list with each one's formation, the selected robot's diagram
 // with live wire values, the plot of picked wires, and wire breakpoints.
 import { useState } from "react";
-import { DiagramView, formatValue } from "../diagram/DiagramView";
+import { DiagramView } from "../diagram/DiagramView";
+import { formatValue } from "../diagram/values";
 import type { WireSeries } from "../model";
 import { Plot } from "../plot/Plot";
 import type { BreakCondition, Breakpoint, Frame, Header, PausedInfo, WireValues } from "../types";

@@ -4,22 +4,9 @@ import { useEffect, useRef } from "react";
 import uPlot from "uplot";
 import "uplot/dist/uPlot.min.css";
 import type { WireSeries } from "../model";
+import { align } from "./align";
 
 const kColours = ["#d62728", "#1f77b4", "#2ca02c", "#9467bd", "#ff7f0e", "#17becf", "#8c564b"];
-
-/** One table for uPlot: the union of the series' times, null where a series has none. */
-export function align(series: WireSeries[]): uPlot.AlignedData {
-  const all = new Set<number>();
-  for (const s of series) for (const t of s.t) all.add(t);
-  const ts = [...all].sort((a, b) => a - b);
-  const at = new Map(ts.map((t, i) => [t, i]));
-  const cols = series.map((s) => {
-    const c: (number | null)[] = new Array(ts.length).fill(null);
-    s.t.forEach((t, i) => (c[at.get(t)!] = s.v[i]));
-    return c;
-  });
-  return [ts, ...cols] as uPlot.AlignedData;
-}
 
 interface Props {
   keys: string[];

@@ -1,0 +1,119 @@
+// The app's pure parts (replay parser, interpolation, operator axes, wire names), compiled
+// from src/ with esbuild (Vite's own) and run in node --test: no browser needed.
+import assert from "node:assert/strict";
+import fs from "node:fs";
+import os from "node:os";
+import path from "node:path";
+import { before, test } from "node:test";
+import { fileURLToPath, pathToFileURL } from "node:url";
+import { build } from "esbuild";
+
+const src = path.join(path.dirname(fileURLToPath(import.meta.url)), "..", "src");
+let m;
+
+before(async () => {
+  const out = path.join(fs.mkdtempSync(path.join(os.tmpdir(), "formica-units-")), "units.mjs");
+  await build({
+    stdin: {
+      contents: `export * from "./replay"; export * from "./operator"; export * from "./diagram/values"; export { joinPath, portsOf } from "./diagram/load"; export { ReplayRun } from "./model"; export { align } from "./plot/align";`,
+      resolveDir: src,
+      loader: "ts",
+    },
+    bundle: true,
+    format: "esm",
+    platform: "node",
+    outfile: out,
+    logLevel: "error",
+  });
+  m = await import(pathToFileURL(out).href);
+});
+
+const csv = [
+  "t,robot,x,z,heading,left,right,formation,target_x,target_z,error",
+  "0.000000,leader,0.000000,0.000000,3.000000,0,0,square,,,",
+  "0.000000,crate,2.000000,5.000000,0.000000,,,,,,",
+  "0.100000,leader,0.000000,1.000000,-3.000000,0,0,line,0.5,1.5,0.25",
+  "0.100000,crate,2.000000,6.000000,0.000000,,,,,,",
+].join("\n");
+const run = JSON.stringify({
+  format: "formica-run/1",
+  scenario: "diagrams/scenarios/x.scenario.json",
+  control_period: 0.1,
+  robots: [{ name: "leader", colour: "red", diagram: "diagrams/leader.diagram.json" }],
+  obstacles: [{ name: "crate", shape: "box", width: 0.5, length: 0.4, pose: { x: 2, z: 5, heading_deg: 90 }, movable: true }],
+});
+const events = '{"t": 0.1, "kind": "formation", "robot": "leader", "formation": "line", "from": "square"}\n{"t": 0.05, "kind": "collision", "robot": "leader", "with": "crate", "x": 1, "z": 2}\n';
+
+test("a run folder's texts parse into robots, movable obstacles and events in time order", () => {
+  const rec = m.parseRun({ name: "r", run, trajectory: csv, events, summary: '{"collisions": 1}' });
+  assert.deepEqual([...rec.times], [0, 0.1]);
+  assert.equal(rec.header.robots[0].colour, "red");
+  assert.equal(rec.header.obstacles[0].heading, Math.PI / 2);
+  assert.ok(rec.header.obstacles[0].movable);
+  assert.deepEqual([...rec.obstacles.get("crate").z], [5, 6]);
+  assert.deepEqual(rec.events.map((e) => e.kind), ["collision", "formation"]);
+  assert.equal(rec.summary.collisions, 1);
+});
+
+test("a folder without run.json still replays: robots from the CSV", () => {
+  const rec = m.parseRun({ name: "r", run: null, trajectory: csv.split("\n").filter((l) => !l.includes("crate")).join("\n"), events: null, summary: null });
+  assert.deepEqual(rec.header.robots.map((r) => r.name), ["leader"]);
+  assert.equal(rec.header.duration, 0.1);
+});
+
+test("frames between two rows interpolate the pose, the heading the short way round", () => {
+  const rec = m.parseRun({ name: "r", run, trajectory: csv, events, summary: null });
+  const f = m.frameAt(rec, 0.05);
+  assert.ok(Math.abs(f.robots[0].z - 0.5) < 1e-9);
+  // 3 rad to -3 rad is 0.28 rad through pi, not 6 rad back through 0.
+  assert.ok(Math.abs(Math.abs(f.robots[0].heading) - (3 + (2 * Math.PI - 6) / 2)) < 1e-9, `heading ${f.robots[0].heading}`);
+  assert.ok(Math.abs(f.obstacles[0].z - 5.5) < 1e-9);
+  const end = m.frameAt(rec, 5);
+  assert.equal(end.robots[0].formation, "line");
+  assert.equal(end.robots[0].target_x, 0.5);
+});
+
+test("the replay clock: seek clamps, play advances at its speed and stops at the end", () => {
+  const rec = m.parseRun({ name: "r", run, trajectory: csv, events, summary: null });
+  const r = new m.ReplayRun(rec);
+  r.seek(-1);
+  assert.equal(r.t, 0);
+  r.play(1);
+  r.tick(1000);
+  r.tick(1050);
+  assert.ok(Math.abs(r.t - 0.05) < 1e-9);
+  assert.deepEqual(r.events().map((e) => e.kind), ["collision"]);
+  r.tick(2000);
+  assert.equal(r.t, 0.1);
+  assert.equal(r.playing, false);
+  assert.equal(r.marks().length, 2);
+});
+
+test("keyboard axes: up is forward, left is +turn, Shift is the full stick", () => {
+  assert.deepEqual(m.keyAxes(new Set(["ArrowUp", "ArrowLeft"]), false), { forward: 0.5, turn: 0.5 });
+  assert.deepEqual(m.keyAxes(new Set(["s", "d"]), true), { forward: -1, turn: -1 });
+  assert.deepEqual(m.keyAxes(new Set(["ArrowLeft", "ArrowRight"]), false), { forward: 0, turn: 0 });
+  assert.equal(m.stickAxis(-0.8), 0.8);
+  assert.equal(m.stickAxis(0.05), 0);
+});
+
+test("wire names: block path, a dot, the port; field access is left to the value", () => {
+  assert.equal(m.wireKey([], "me.pose.heading"), "me.pose");
+  assert.equal(m.wireKey(["me", "filter"], "gain.out"), "me/filter/gain.out");
+  assert.equal(m.member({ pose: { x: 1 } }, ["pose", "x"]), 1);
+  assert.equal(m.formatValue(0.123456), "0.1235");
+  assert.equal(m.formatValue(true), "true");
+  assert.equal(m.joinPath("diagrams/scenarios", "../leader.diagram.json"), "diagrams/leader.diagram.json");
+});
+
+test("the ports of a diagram come from its wires, its own inputs and outputs", () => {
+  const ports = m.portsOf({ blocks: [{ id: "a", type: "t" }], wires: [{ from: "inputs.tick", to: "a.in" }, { from: "a.out.x", to: "outputs.y" }], inputs: { tick: {} }, outputs: { y: {} }, view: {} });
+  assert.deepEqual(ports.get("a"), { inputs: ["in"], outputs: ["out"] });
+  assert.deepEqual(ports.get("inputs").outputs, ["tick"]);
+  assert.deepEqual(ports.get("outputs").inputs, ["y"]);
+});
+
+test("plotted series are aligned on the union of their times", () => {
+  const d = m.align([{ t: [0, 1], v: [5, 6] }, { t: [1, 2], v: [7, 8] }]);
+  assert.deepEqual(d, [[0, 1, 2], [5, 6, null], [null, 7, 8]]);
+});
