@@ -12,6 +12,7 @@ const here = path.dirname(fileURLToPath(import.meta.url));
 export const repo = path.resolve(here, "..", "..", "..");
 export const buildDir = process.env.FORMICA_BUILD_DIR ?? path.join(repo, "build");
 export const formica = process.env.FORMICA_BIN ?? path.join(buildDir, "cli", "formica");
+export const dist = process.env.FORMICA_STUDIO_DIST ?? path.join(repo, "studio", "web", "dist");
 export const screens = process.env.FORMICA_SCREENS ?? path.join(buildDir, "studio-screens");
 const chromiumPath = process.env.CHROMIUM ?? "/usr/bin/chromium";
 
@@ -63,7 +64,8 @@ export async function openStudioPage(browser, url) {
   const page = await browser.newPage({ viewport: { width: 1600, height: 950 } });
   const errors = [];
   page.on("pageerror", (e) => errors.push(String(e)));
-  page.on("console", (m) => m.type() === "error" && errors.push(m.text()));
+  // A 404 is an answer the page handles (a file that is not there), not an error.
+  page.on("console", (m) => m.type() === "error" && !/status of 404/.test(m.text()) && errors.push(m.text()));
   const requests = [];
   page.on("request", (r) => requests.push(r.url()));
   await page.goto(url);

@@ -1,10 +1,15 @@
 // Browser tests of Formica Studio against the real `formica studio` (node --test).
 // Screenshots of each main view go to build/studio-screens/ (not in git).
 import assert from "node:assert/strict";
+import { spawnSync } from "node:child_process";
 import fs from "node:fs";
 import path from "node:path";
 import { after, before, describe, test } from "node:test";
+import { pathToFileURL } from "node:url";
+import { reportHtml } from "./report-page.mjs";
 import {
+  dist,
+  formica,
   openBrowser,
   openStudioPage,
   projectCopy,
@@ -21,15 +26,16 @@ let studio;
 let browser;
 
 before(async () => {
-  dir = projectCopy();
-  studio = await startStudio(dir);
+  // FORMICA_STUDIO_URL and FORMICA_STUDIO_DIR: test a server that is already running.
+  dir = process.env.FORMICA_STUDIO_DIR ?? projectCopy();
+  studio = process.env.FORMICA_STUDIO_URL ? { url: process.env.FORMICA_STUDIO_URL, stop: async () => 0 } : await startStudio(dir);
   browser = await openBrowser();
 });
 
 after(async () => {
   await browser?.close();
   await studio?.stop();
-  if (dir) fs.rmSync(dir, { recursive: true, force: true });
+  if (dir && !process.env.FORMICA_STUDIO_DIR) fs.rmSync(dir, { recursive: true, force: true });
 });
 
 const moved = (a, b) => Math.max(...a.robots.map((r, i) => Math.hypot(r.px - b.robots[i].px, r.py - b.robots[i].py)));
@@ -83,13 +89,18 @@ describe("the paper scenario, live", () => {
     assert.ok(s1.robots[0].z - s0.robots[0].z > 2, `the leader drove from z ${s0.robots[0].z} to ${s1.robots[0].z}`);
     assert.ok(moved(s0, s1) > 5, `drawn positions moved by ${moved(s0, s1)} px`);
     await screenshot(page, "2-live-world");
+    await waitFor(page, () => window.__formica.state === "finished", undefined, 120000);
   });
 
-  test("the formation goes to line in the UI", async () => {
+  test("the formation goes to line in the UI (a second run, at x10)", async () => {
+    await runScenario(page, "paper");
+    await page.getByRole("button", { name: "×10" }).click();
+    await page.getByRole("button", { name: "▶ Play" }).click();
     await page.locator("[data-testid=formation-leader]", { hasText: /^line$/ }).waitFor({ timeout: 60000 });
     const s = await state(page);
     assert.equal(s.formation.leader, "line");
     assert.ok(s.events.some((e) => e.kind === "formation" && e.formation === "line"), "a formation event to line is in the log");
+    await page.locator("[data-testid=events] .ev-formation", { hasText: "line" }).first().waitFor();
     await screenshot(page, "3-formation-line");
   });
 
@@ -98,15 +109,17 @@ describe("the paper scenario, live", () => {
     await page.locator(".react-flow__node").nth(10).waitFor();
     const nodes = await page.locator(".react-flow__node").count();
     assert.ok(nodes >= 21, `the leader's diagram shows ${nodes} nodes`);
-    await page.locator(".react-flow__node", { hasText: "own_pose" }).first().click();
+    // dispatchEvent: the node may lie outside the part of the graph in view.
+    await page.locator(".react-flow__node", { hasText: "own_pose" }).first().dispatchEvent("click");
     await page.locator(".breadcrumb", { hasText: "me" }).waitFor();
     await screenshot(page, "4-sub-diagram");
-    await page.locator(".breadcrumb a").first().click();
+    await page.locator(".breadcrumb a").first().dispatchEvent("click");
     await page.locator(".react-flow__node", { hasText: "stick" }).waitFor();
     await screenshot(page, "5-robot-diagram");
   });
 
   test("the run finishes, nothing was loaded from the network, no page error", async () => {
+    await page.getByRole("button", { name: "max" }).click();
     await waitFor(page, () => window.__formica.state === "finished", undefined, 120000);
     const outside = requests.filter((u) => !u.startsWith("http://127.0.0.1:") && !u.startsWith("data:"));
     assert.deepEqual(outside, []);
@@ -135,6 +148,33 @@ describe("replay of a run folder", () => {
     await setTimeline(page, 0);
     await page.getByRole("button", { name: "▶ Play" }).click();
     await waitFor(page, () => window.__formica.t > 20, undefined, 5000);
+    assert.deepEqual(errors, []);
+  });
+});
+
+describe("report.html", () => {
+  test("the viewer replays a run inlined in a file:// page, with no network", async () => {
+    const out = path.join(dir, "out", "report-test");
+    const r = spawnSync(formica, ["run", path.join(dir, "diagrams", "scenarios", "paper.scenario.json"), "--out", out, "--quiet"], { encoding: "utf8" });
+    assert.equal(r.status, 0, r.stderr);
+    const read = (f) => (fs.existsSync(path.join(out, f)) ? fs.readFileSync(path.join(out, f), "utf8") : null);
+    const html = reportHtml(dist, { name: "paper", run: read("run.json"), trajectory: read("trajectory.csv"), events: read("events.jsonl"), summary: read("summary.json") });
+    const file = path.join(out, "report.html");
+    fs.writeFileSync(file, html);
+    const { page, errors, requests } = await openStudioPage(browser, pathToFileURL(file).href);
+    await waitFor(page, () => window.__formica.mode === "replay" && window.__formica.robots.length === 4);
+    const at = {};
+    for (const t of [5, 30]) {
+      await setTimeline(page, t);
+      await page.waitForTimeout(100);
+      at[t] = (await state(page)).robots[0];
+      const row = csvRow(path.join(out, "trajectory.csv"), "leader", t);
+      assert.ok(Math.abs(at[t].z - +row.z) < 0.06, `at t=${t}: drawn z ${at[t].z}, recorded ${row.z}`);
+    }
+    assert.ok(Math.abs(at[30].py - at[5].py) > 20, `the leader is drawn at y ${at[5].py}, then ${at[30].py}`);
+    await page.locator("[data-testid=summary]").waitFor();
+    await screenshot(page, "7-report-html");
+    assert.deepEqual(requests.filter((u) => !u.startsWith("file://") && !u.startsWith("data:")), []);
     assert.deepEqual(errors, []);
   });
 });
