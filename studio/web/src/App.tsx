@@ -117,7 +117,7 @@ export function App({ inlined }: { inlined?: RunTexts }) {
     reset(null, name);
     try {
       const rec = parseRun(typeof texts === "string" ? await api.loadRunFolder(texts) : texts);
-      setScenarioPath(inProject(rec.header.scenario, project?.dir));
+      setScenarioPath(inProject(rec.header.file || rec.header.scenario, project?.dir));
       setSource(new ReplayRun(rec));
     } catch (e) {
       setProblem({ message: `Cannot replay ${name}: ${(e as Error).message ?? e}`, diagnostics: [] });

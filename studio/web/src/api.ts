@@ -177,12 +177,13 @@ async function optionalFile(path: string): Promise<string | null> {
 
 /** The texts of a run folder, for the replay viewer (which also takes them inlined). */
 export async function loadRunFolder(dir: string): Promise<RunTexts> {
-  const [run, trajectory, events, summary, inputs] = await Promise.all([
+  const [run, trajectory, events, summary, inputs, obstacles] = await Promise.all([
     optionalFile(`${dir}/run.json`),
     getFile(`${dir}/trajectory.csv`),
     optionalFile(`${dir}/events.jsonl`),
     optionalFile(`${dir}/summary.json`),
     optionalFile(`${dir}/inputs.jsonl`),
+    optionalFile(`${dir}/obstacles.csv`),
   ]);
-  return { name: dir, run, trajectory, events, summary, inputs };
+  return { name: dir, run, trajectory, events, summary, inputs, obstacles };
 }

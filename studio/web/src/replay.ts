@@ -10,6 +10,8 @@ export interface RunTexts {
   events: string | null;
   summary: string | null;
   inputs?: string | null;
+  /** obstacles.csv: `t,obstacle,x,z,heading`, the movable obstacles at each tick. */
+  obstacles?: string | null;
 }
 
 /** Columns of one robot (or movable obstacle) over the recording's times; NaN / null
@@ -72,6 +74,7 @@ export function normaliseHeader(raw: Record<string, unknown>, robotNames: string
   const op = raw.operator as Record<string, unknown> | undefined;
   return {
     scenario: String(raw.scenario ?? raw.name ?? ""),
+    file: String(raw.file_absolute ?? raw.file ?? raw.scenario ?? ""),
     duration: num(raw.duration),
     control_period: num(raw.control_period, 0.1),
     robots,
@@ -106,12 +109,12 @@ interface CsvRow {
   cells: string[];
 }
 
-function parseCsv(text: string): { cols: Map<string, number>; rows: CsvRow[] } {
+function parseCsv(text: string, nameColumn = "robot"): { cols: Map<string, number>; rows: CsvRow[] } {
   const lines = text.split("\n");
   const head = (lines[0] ?? "").trim().split(",");
   const cols = new Map(head.map((h, i) => [h, i]));
   const ti = cols.get("t") ?? 0;
-  const ri = cols.get("robot") ?? 1;
+  const ri = cols.get(nameColumn) ?? 1;
   const rows: CsvRow[] = [];
   for (let i = 1; i < lines.length; i++) {
     const line = lines[i];
@@ -150,6 +153,19 @@ function cell(cells: string[], i: number | undefined): number {
   return parseFloat(cells[i]);
 }
 
+/** obstacles.csv's rows on the robots' times (each at the last robot time at or before it). */
+function addObstacleRows(csv: { cols: Map<string, number>; rows: CsvRow[] }, times: Float64Array, into: Map<string, Track>) {
+  const c = (k: string) => csv.cols.get(k);
+  for (const row of csv.rows) {
+    let tr = into.get(row.name);
+    if (!tr) into.set(row.name, (tr = newTrack(times.length)));
+    const i = indexAt(times, row.t + 1e-9);
+    tr.x[i] = cell(row.cells, c("x"));
+    tr.z[i] = cell(row.cells, c("z"));
+    tr.heading[i] = cell(row.cells, c("heading"));
+  }
+}
+
 export function parseRun(texts: RunTexts): Recording {
   const { cols, rows } = parseCsv(texts.trajectory);
   const rawHeader = texts.run ? (JSON.parse(texts.run) as Record<string, unknown>) : {};
@@ -180,6 +196,7 @@ export function parseRun(texts: RunTexts): Recording {
     const fi = c("formation");
     tr.formation[i] = fi !== undefined && row.cells[fi] ? row.cells[fi] : null;
   }
+  if (texts.obstacles) addObstacleRows(parseCsv(texts.obstacles, "obstacle"), times, obstacles);
   if (!header.duration && times.length) header.duration = times[times.length - 1];
   return {
     name: texts.name,

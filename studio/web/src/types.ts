@@ -55,6 +55,8 @@ export interface OperatorInfo {
 
 export interface Header {
   scenario: string;
+  /** The scenario file (run.json's file_absolute or file; the stream's header may lack it). */
+  file?: string;
   duration: number;
   control_period: number;
   robots: RobotInfo[];

@@ -12,7 +12,11 @@ const here = path.dirname(fileURLToPath(import.meta.url));
 export const repo = path.resolve(here, "..", "..", "..");
 export const buildDir = process.env.FORMICA_BUILD_DIR ?? path.join(repo, "build");
 export const formica = process.env.FORMICA_BIN ?? path.join(buildDir, "cli", "formica");
-export const dist = process.env.FORMICA_STUDIO_DIST ?? path.join(repo, "studio", "web", "dist");
+/** The built bundle: where the build puts it for `formica studio`, else studio/web/dist. */
+export const dist =
+  process.env.FORMICA_STUDIO_DIST ??
+  [path.join(buildDir, "studio", "web-dist"), path.join(repo, "studio", "web", "dist")].find((d) => fs.existsSync(path.join(d, "assets", "studio.js"))) ??
+  path.join(repo, "studio", "web", "dist");
 export const screens = process.env.FORMICA_SCREENS ?? path.join(buildDir, "studio-screens");
 const chromiumPath = process.env.CHROMIUM ?? "/usr/bin/chromium";
 

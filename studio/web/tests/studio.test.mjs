@@ -158,7 +158,7 @@ describe("report.html", () => {
     const r = spawnSync(formica, ["run", path.join(dir, "diagrams", "scenarios", "paper.scenario.json"), "--out", out, "--quiet"], { encoding: "utf8" });
     assert.equal(r.status, 0, r.stderr);
     const read = (f) => (fs.existsSync(path.join(out, f)) ? fs.readFileSync(path.join(out, f), "utf8") : null);
-    const html = reportHtml(dist, { name: "paper", run: read("run.json"), trajectory: read("trajectory.csv"), events: read("events.jsonl"), summary: read("summary.json") });
+    const html = reportHtml(dist, { name: "paper", run: read("run.json"), trajectory: read("trajectory.csv"), events: read("events.jsonl"), summary: read("summary.json"), obstacles: read("obstacles.csv") });
     const file = path.join(out, "report.html");
     fs.writeFileSync(file, html);
     const { page, errors, requests } = await openStudioPage(browser, pathToFileURL(file).href);

@@ -55,6 +55,15 @@ test("a run folder's texts parse into robots, movable obstacles and events in ti
   assert.equal(rec.summary.collisions, 1);
 });
 
+test("movable obstacles from obstacles.csv land on the robots' times", () => {
+  const traj = csv.split("\n").filter((l) => !l.includes("crate")).join("\n");
+  const obstacles = "t,obstacle,x,z,heading\n0.000000,crate,2.000000,5.000000,0.000000\n0.100000,crate,2.500000,5.000000,0.200000\n";
+  const rec = m.parseRun({ name: "r", run, trajectory: traj, events: null, summary: null, obstacles });
+  assert.deepEqual([...rec.obstacles.get("crate").x], [2, 2.5]);
+  const f = m.frameAt(rec, 0.05);
+  assert.ok(Math.abs(f.obstacles[0].x - 2.25) < 1e-9 && Math.abs(f.obstacles[0].heading - 0.1) < 1e-9);
+});
+
 test("a folder without run.json still replays: robots from the CSV", () => {
   const rec = m.parseRun({ name: "r", run: null, trajectory: csv.split("\n").filter((l) => !l.includes("crate")).join("\n"), events: null, summary: null });
   assert.deepEqual(rec.header.robots.map((r) => r.name), ["leader"]);
