@@ -38,7 +38,7 @@ interface RunProblem {
 function useProject(enabled: boolean) {
   const [project, setProject] = useState<Project | null>(null);
   const [error, setError] = useState<string | null>(null);
-  const [runFolders, setRunFolders] = useState<string[]>([]);
+  const [runFolders, setRunFolders] = useState<api.RunFolder[]>([]);
   const refresh = useCallback(() => {
     if (!enabled) return;
     api
@@ -145,6 +145,12 @@ export function App({ inlined }: { inlined?: RunTexts }) {
   const replay = source instanceof ReplayRun ? source : null;
   const frame = source?.latest() ?? null;
   const header = source?.header ?? null;
+
+  // A run that finishes has written its folder: list it for replay.
+  const runState = frame?.state;
+  useEffect(() => {
+    if (live && runState === "finished") refresh();
+  }, [live, runState, refresh]);
 
   hook.mode = live ? "live" : replay ? "replay" : "none";
   hook.runId = live?.id ?? null;

@@ -141,29 +141,35 @@ export function openStream(id: number, robot: string | null, on: StreamHandlers)
   return () => es.close();
 }
 
-/** Folders that hold a finished or stopped run. The server's listing when it has one;
- *  otherwise the folders `formica studio` writes runs to, one per scenario. */
-export async function listRunFolders(project: Project): Promise<string[]> {
+export interface RunFolder {
+  path: string;
+  /** Whether it holds a summary.json: a run that finished or was stopped. */
+  finished?: boolean;
+  scenario?: string;
+}
+
+/** Folders under the project that hold a run (a trajectory.csv), newest first. The
+ *  server's listing; a server without one: the folders `formica studio` writes runs to. */
+export async function listRunFolders(project: Project): Promise<RunFolder[]> {
   try {
-    const r = await json<Array<string | { path: string }>>("GET", "api/runs-on-disk");
-    return r.map((x) => (typeof x === "string" ? x : x.path));
+    return await json<RunFolder[]>("GET", "api/run-folders");
   } catch (e) {
     if (!(e instanceof ApiError) || e.status !== 404) throw e;
   }
   const names = project.files.filter((f) => f.kind === "scenario").map((f) => f.name);
-  const found: string[] = [];
+  const found: RunFolder[] = [];
   await Promise.all(
     names.map(async (n) => {
-      const dir = `out/studio/${n}`;
+      const path = `out/studio/${n}`;
       try {
-        await getFile(`${dir}/trajectory.csv`);
-        found.push(dir);
+        await getFile(`${path}/trajectory.csv`);
+        found.push({ path, scenario: n });
       } catch {
         /* no run of this scenario on disk */
       }
     }),
   );
-  return found.sort();
+  return found.sort((a, b) => a.path.localeCompare(b.path));
 }
 
 async function optionalFile(path: string): Promise<string | null> {

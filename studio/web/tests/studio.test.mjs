@@ -178,3 +178,36 @@ describe("report.html", () => {
     assert.deepEqual(errors, []);
   });
 });
+
+const driveScenario = path.join(repo, "diagrams", "scenarios", "drive.scenario.json");
+
+describe("the live operator", { skip: !fs.existsSync(driveScenario) && "no diagrams/scenarios/drive.scenario.json" }, () => {
+  test("the keyboard drives the leader: up and left turn it left; the line button switches the formation", async () => {
+    const { page, errors } = await openStudioPage(browser, studio.url);
+    await page.locator(".file.scenario").first().waitFor();
+    await runScenario(page, "drive");
+    await page.locator("[data-testid=operator]").waitFor();
+    await page.getByRole("button", { name: "▶ Play" }).click();
+    await waitFor(page, () => window.__formica.state === "running");
+    const s0 = await state(page);
+    await page.locator("[data-testid=world]").click({ position: { x: 5, y: 5 } });
+    await page.keyboard.down("ArrowUp");
+    await page.keyboard.down("ArrowLeft");
+    await page.waitForTimeout(2500);
+    await screenshot(page, "8-operator-driving");
+    await page.keyboard.up("ArrowLeft");
+    await page.keyboard.up("ArrowUp");
+    const s1 = await state(page);
+    const turned = s1.robots[0].heading - s0.robots[0].heading;
+    assert.ok(turned > 0.2, `the leader turned left by ${turned} rad`);
+    assert.ok(Math.hypot(s1.robots[0].x - s0.robots[0].x, s1.robots[0].z - s0.robots[0].z) > 0.3, "and drove");
+    const line = page.locator("[data-button=line]");
+    await line.dispatchEvent("pointerdown");
+    await page.waitForTimeout(300);
+    await line.dispatchEvent("pointerup");
+    await waitFor(page, () => window.__formica.events.some((e) => e.kind === "formation" && e.robot === "leader" && e.from === "square"), undefined, 20000);
+    await page.locator("[data-testid=events] .ev-formation", { hasText: "leader" }).first().waitFor();
+    await screenshot(page, "9-operator-line");
+    assert.deepEqual(errors, []);
+  });
+});

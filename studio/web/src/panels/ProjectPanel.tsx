@@ -1,11 +1,12 @@
 // The project's files with their doc and diagnostics, and the run folders to replay.
 import { useState } from "react";
+import type { RunFolder } from "../api";
 import type { Diagnostic, Project, ProjectFile } from "../types";
 
 interface Props {
   project: Project | null;
   error: string | null;
-  runFolders: string[];
+  runFolders: RunFolder[];
   active: string | null;
   onScenario(f: ProjectFile): void;
   onDiagram(f: ProjectFile): void;
@@ -102,10 +103,11 @@ export function ProjectPanel(p: Props) {
         {p.runFolders.length === 0 && <div className="hint">none yet: a run of a scenario writes one</div>}
         <ul className="files">
           {p.runFolders.map((d) => (
-            <li key={d} className={`file run${p.active === d ? " active" : ""}`}>
-              <a className="file-name" data-run={d} onClick={() => p.onRunFolder(d)}>
-                ▷ {d}
+            <li key={d.path} className={`file run${p.active === d.path ? " active" : ""}`}>
+              <a className="file-name" data-run={d.path} onClick={() => p.onRunFolder(d.path)}>
+                ▷ {d.path}
               </a>
+              {d.finished === false && <span className="hint"> (not finished)</span>}
             </li>
           ))}
         </ul>
