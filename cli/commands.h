@@ -14,6 +14,11 @@
 #include <vector>
 
 #include "engine/core/diagnostics.h"
+#include "sim/file_check.h"
+
+namespace formica::sim {
+struct ScenarioSpec;
+}
 
 namespace formica::cli {
 
@@ -37,10 +42,12 @@ std::string version_text();
 
 // `formica check` --------------------------------------------------------------------------
 
-/// What a file holds, by its "format" ("formica-scenario/1"), or by its name when it has
-/// none that Formica knows (x.scenario.json, x.cases.json, anything else is a diagram).
-enum class FileKind { Diagram, Scenario, Cases };
-FileKind file_kind(const std::string& path);
+// What a file is and what the checker says of it (sim/file_check.h), under the names the
+// subcommands have always used.
+using sim::check_file;
+using sim::diagnostic_json;
+using sim::file_kind;
+using sim::FileKind;
 
 struct CheckOptions {
   std::vector<std::string> files;
@@ -51,11 +58,6 @@ struct CheckOptions {
 /// scenario and every robot's diagram with the robot's parameters; a case file and its
 /// diagram. Returns kExitFailed on any error (or warning, with werror).
 int check(const CheckOptions& options, std::ostream& out);
-/// The diagnostics of one file, as check() finds them.
-Diagnostics check_file(const std::string& path);
-/// {"code", "severity", "file", "line", "column", "pointer", "block", "message", "hint"}:
-/// every key always, 0 for an unknown line or column, "" for what is unknown or empty.
-nlohmann::ordered_json diagnostic_json(const Diagnostic& d);
 
 // `formica run` ----------------------------------------------------------------------------
 
@@ -72,6 +74,7 @@ struct RunOptions {
   bool verbose = false;                   // what was loaded, events as they happen, files
   std::optional<bool> progress;           // scenarios: the progress line; unset: if err is a
                                           // terminal (std::cerr on a tty)
+  std::vector<std::string> record;        // scenarios, with out_dir: "laser" (laser.jsonl)
 };
 /// `formica run FILE`: a scenario or a diagram, by file_kind(). An option that does not
 /// apply to the kind of file is refused (kExitUsage), never ignored.
@@ -83,6 +86,25 @@ int run_diagram(const RunOptions& options, std::ostream& out, std::ostream& err)
 /// SIGINT or SIGTERM stops the run at a wave boundary and finishes it as it stands
 /// (kExitInterrupted, kExitTerminated).
 int run_scenario(const RunOptions& options, std::ostream& out, std::ostream& err);
+
+/// Applies `formica run`'s scenario --param overrides ("robot.name=value") to the robots'
+/// parameters, each checked against the robot's diagram; false with the reason in `why`.
+bool apply_scenario_params(sim::ScenarioSpec& spec, const std::vector<std::string>& params,
+                           std::string& why);
+
+// `formica replay` -------------------------------------------------------------------------
+
+struct ReplayOptions {
+  std::string run_dir;  // a folder `formica run --out` (or the studio) wrote
+  std::string out_dir;  // the replay's own files, if given
+  bool quiet = false;   // nothing on stdout: the exit code says it
+};
+/// `formica replay RUN_DIR`: runs the scenario of RUN_DIR/run.json again, headless, with its
+/// overrides and RUN_DIR/inputs.jsonl given back at their exact times, to the duration the
+/// run reached, and compares the trajectory and world hashes with RUN_DIR/summary.json.
+/// kExitOk when identical, kExitFailed when not (or the scenario no longer builds),
+/// kExitUsage for a folder that is not a finished run.
+int replay(const ReplayOptions& options, std::ostream& out, std::ostream& err);
 
 // `formica test` ---------------------------------------------------------------------------
 
@@ -164,6 +186,19 @@ int schema(const SchemaOptions& options, std::ostream& out, std::ostream& err);
 
 /// `formica dot DIAGRAM`: the compiled diagram as GraphViz DOT.
 int dot(const std::string& file, std::ostream& out, std::ostream& err);
+
+// `formica studio` -------------------------------------------------------------------------
+
+struct StudioCommandOptions {
+  std::string dir = ".";  // the project folder
+  int port = 8765;        // 0: any free port
+  std::string host = "127.0.0.1";
+  bool open = true;  // open the URL in the desktop's browser (xdg-open), where there is one
+};
+/// `formica studio [DIR]`: serves Formica Studio for the folder until SIGINT or SIGTERM
+/// (docs/studio.md). Prints the URL, with its access token, on `out`. kExitFailed for a
+/// port that cannot be had, kExitUsage for a DIR that is not a folder.
+int studio(const StudioCommandOptions& options, std::ostream& out, std::ostream& err);
 
 // `formica graph` --------------------------------------------------------------------------
 

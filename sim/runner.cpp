@@ -202,6 +202,10 @@ ScenarioRunner::ScenarioRunner(const ScenarioSpec& spec, const BlockRegistry& re
 
   std::map<InstanceId, int> robot_of;
   for (const auto& r : robots_) robot_of[r->instance] = r->index;
+  robot_of_instance_.assign(runtime_->instance_count(), -1);
+  for (const auto& r : robots_) {
+    if (r->instance != UINT32_MAX) robot_of_instance_[r->instance] = r->index;
+  }
   runtime_->on_output([this, robot_of](InstanceId id, const std::string& output, Instant at,
                                        const Value& v) {
     auto it = robot_of.find(id);
@@ -240,14 +244,7 @@ ScenarioRunner::ScenarioRunner(const ScenarioSpec& spec, const BlockRegistry& re
              {"message", f.message}});
   });
 
-  header_.scenario = spec_.name;
-  header_.file = spec_.file;
-  header_.seed = spec_.world.seed;
-  header_.physics_step = spec_.world.step;
-  header_.control_period = spec_.control_period;
-  header_.duration = spec_.duration;
-  for (const auto& rs : spec_.robots) header_.robots.push_back({rs.def.name, rs.def.colour});
-  for (const auto& o : spec_.obstacles) header_.obstacles.push_back(o.def);
+  fill_header();
   steady_after_ = from_seconds(spec_.expect.steady_after);
   settle_after_switch_ = spec_.expect.settle_after_switch;
   error_sums_.assign(robots_.size(), ErrorSums{});
@@ -255,6 +252,26 @@ ScenarioRunner::ScenarioRunner(const ScenarioSpec& spec, const BlockRegistry& re
 }
 
 ScenarioRunner::~ScenarioRunner() = default;
+
+void ScenarioRunner::fill_header() {
+  header_.scenario = spec_.name;
+  header_.file = spec_.file;
+  std::error_code ec;
+  header_.file_absolute = std::filesystem::absolute(spec_.file, ec).lexically_normal().string();
+  header_.seed = spec_.world.seed;
+  header_.physics_step = spec_.world.step;
+  header_.physics_step_ns = world_->step_length();
+  header_.control_period = spec_.control_period;
+  header_.duration = spec_.duration;
+  for (const auto& rs : spec_.robots) {
+    RunRobot r{rs.def.name, rs.def.colour, rs.diagram, rs.def.start, json::object()};
+    for (const auto& [k, v] : rs.params) r.params[k] = value_to_json(v);
+    header_.robots.push_back(std::move(r));
+  }
+  for (const auto& o : spec_.obstacles) header_.obstacles.push_back(o.def);
+  header_.operator_robot = spec_.operator_robot;
+  header_.operator_live = spec_.operator_live;
+}
 
 void ScenarioRunner::log(Time t, json event) {
   RunEvent e;
@@ -332,6 +349,51 @@ void ScenarioRunner::apply_due(Time t) {
     for (const auto& [k, v] : step.buttons) r.buttons[k] = v;
     if (r.instance != UINT32_MAX) runtime_->notify(r.instance, channel_operator_, t, Value());
   }
+  apply_inputs(t);
+}
+
+// The live operator's inputs due at t, after the timeline's: the diagram hears one
+// notification for all of them.
+void ScenarioRunner::apply_inputs(Time t) {
+  if (pending_inputs_.empty() || pending_inputs_.front().at > t) return;
+  RobotState& r = *robots_[static_cast<size_t>(operator_robot_)];
+  while (!pending_inputs_.empty() && pending_inputs_.front().at <= t) {
+    const OperatorInput& in = pending_inputs_.front().input;
+    for (const auto& [k, v] : in.axes) r.axes[k] = v;
+    for (const auto& [k, v] : in.buttons) r.buttons[k] = v;
+    sinks_.input(operator_input_line(t, spec_.operator_robot, in.axes, in.buttons));
+    pending_inputs_.pop_front();
+  }
+  if (r.instance != UINT32_MAX) runtime_->notify(r.instance, channel_operator_, t, Value());
+}
+
+Time ScenarioRunner::operator_input(OperatorInput input) {
+  return operator_input_at(world_->now() + world_->step_length(), std::move(input));
+}
+
+Time ScenarioRunner::operator_input_at(Time at, OperatorInput input) {
+  const std::string where = "ScenarioRunner::operator_input: scenario '" + spec_.name + "'";
+  if (operator_robot_ < 0) {
+    throw std::logic_error(where + " has no operator (its \"operator\" names no robot)");
+  }
+  if (finished_) throw std::logic_error(where + ": the run is finished");
+  for (const auto& [name, v] : input.axes) {
+    if (!(std::fabs(v) <= 1.0)) {
+      throw std::invalid_argument(where + ": axis '" + name + "' is " + std::to_string(v) +
+                                  "; it must be in [-1, 1]");
+    }
+  }
+  const Time now = world_->now();
+  if (at <= now || (!pending_inputs_.empty() && at < pending_inputs_.back().at)) {
+    throw std::invalid_argument(where + ": an input at " + std::to_string(at) +
+                                " ns, not after now (" + std::to_string(now) +
+                                " ns) or before one already waiting");
+  }
+  // Steps fall at whole multiples of the step from now on.
+  const Time step = world_->step_length();
+  const Time due = now + (at - now + step - 1) / step * step;
+  pending_inputs_.push_back({due, std::move(input)});
+  return due;
 }
 
 void ScenarioRunner::drain_world() {
@@ -339,7 +401,12 @@ void ScenarioRunner::drain_world() {
   world_->drain_sensor_updates(updates_);
   for (const SensorUpdate& u : updates_) {
     const RobotState& r = *robots_[static_cast<size_t>(u.robot)];
-    if (r.instance == UINT32_MAX) continue;
+    if (r.instance == UINT32_MAX) {
+      if (u.sensor == SensorKind::Laser && sinks_want_scans_) {
+        sinks_.scan(RobotScan{u.t, u.robot, &world_->robot(u.robot).laser().scan()});
+      }
+      continue;
+    }
     switch (u.sensor) {
       case SensorKind::Gps:
         runtime_->notify(r.instance, channel_gps_, u.t, Value());
@@ -348,6 +415,9 @@ void ScenarioRunner::drain_world() {
         runtime_->notify(r.instance, channel_compass_, u.t, Value());
         break;
       case SensorKind::Laser:
+        if (sinks_want_scans_) {
+          sinks_.scan(RobotScan{u.t, u.robot, &world_->robot(u.robot).laser().scan()});
+        }
         runtime_->notify(r.instance, channel_laser_, u.t, Value());
         break;
       case SensorKind::Odometry:
@@ -443,22 +513,89 @@ void ScenarioRunner::record(Time t) {
     ++rows_recorded_;
     sinks_.row(row);
   }
+  record_obstacles(t);
 }
 
-void ScenarioRunner::start() {
-  if (!ok_ || started_) return;
+// The movable obstacles still in the world (obstacles.csv); static ones never move.
+void ScenarioRunner::record_obstacles(Time t) {
+  for (size_t i = 0; i < obstacles_.size(); ++i) {
+    if (!spec_.obstacles[i].def.movable) continue;
+    const Obstacle* o = world_->obstacle(obstacles_[i]);
+    if (o) sinks_.obstacle(ObstacleRow{t, static_cast<int>(i), o->pose()});
+  }
+}
+
+// The run so far without the waves at t = 0: those are the first physics step's.
+void ScenarioRunner::begin() {
   started_ = true;
   auto wall_start = std::chrono::steady_clock::now();
+  sinks_want_scans_ = sinks_.wants_scans();
   sinks_.begin(header_);
   world_->start();
   runtime_->start();
   apply_due(0);
   drain_world();
-  runtime_->run_until(0);
-  record(0);
-  next_row_ = spec_.control_period;
+  in_step_ = true;
+  step_time_ = 0;
   wall_seconds_ +=
       std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
+}
+
+void ScenarioRunner::start() {
+  if (!ok_ || started_) return;
+  begin();
+  runtime_->run_until(0);
+  end_step();
+}
+
+void ScenarioRunner::begin_step() {
+  auto t0 = std::chrono::steady_clock::now();
+  world_->step();
+  step_time_ = world_->now();
+  apply_due(step_time_);
+  drain_world();
+  in_step_ = true;
+  world_seconds_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+bool ScenarioRunner::wave_due() const {
+  const auto next = runtime_->next_event();
+  return next && next->t <= step_time_;
+}
+
+WaveRun ScenarioRunner::run_one_wave() {
+  WaveRun w;
+  w.at = *runtime_->next_event();
+  w.instance = *runtime_->next_instance();
+  w.robot = robot_of_instance(w.instance);
+  runtime_->step();
+  w.wave = runtime_->waves();
+  if (watch_) w.watch_hit = watch_(w.instance);
+  watch_hit_ = w.watch_hit;
+  return w;
+}
+
+// The waves of the current physics step: all of them, or, with a watch, up to the first
+// after which it says stop (true). Runtime::run_until is Runtime::step for every event up
+// to the step's time, then the runtime's clock set to it: so is the watch's path.
+bool ScenarioRunner::run_waves() {
+  auto t0 = std::chrono::steady_clock::now();
+  bool hit = false;
+  if (watch_) {
+    while (!hit && wave_due()) hit = run_one_wave().watch_hit;
+  }
+  if (!hit) runtime_->run_until(step_time_);
+  diagram_seconds_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return hit;
+}
+
+// The physics step's waves are done: its rows, if it is a control tick's (true).
+bool ScenarioRunner::end_step() {
+  in_step_ = false;
+  if (step_time_ < next_row_) return false;
+  record(step_time_);
+  next_row_ += spec_.control_period;
+  return true;
 }
 
 void ScenarioRunner::run(std::optional<Time> until) {
@@ -471,36 +608,72 @@ void ScenarioRunner::run(std::optional<Time> until) {
                                 std::to_string(to_seconds(*until)) + " s, before now (" +
                                 std::to_string(to_seconds(world_->now())) + " s)");
   }
-  start();
-  Time end = until ? std::min(*until, spec_.duration) : spec_.duration;
-  using clock = std::chrono::steady_clock;
-  auto wall_start = clock::now();
+  if (!started_) begin();
+  const Time end = until ? std::min(*until, spec_.duration) : spec_.duration;
+  auto wall_start = std::chrono::steady_clock::now();
+  watch_hit_ = false;
   // A stop is honoured only once the rows of a control tick are out: every wave up to
   // now has run, and the last row's time is the world's time (and the summary's).
-  bool stopping = stop_requested();
-  while (world_->now() < end && !stopping) {
-    auto t0 = clock::now();
-    world_->step();
-    Time t = world_->now();
-    apply_due(t);
-    drain_world();
-    auto t1 = clock::now();
-    runtime_->run_until(t);
-    auto t2 = clock::now();
-    world_seconds_ += std::chrono::duration<double>(t1 - t0).count();
-    diagram_seconds_ += std::chrono::duration<double>(t2 - t1).count();
-    if (t >= next_row_) {
-      record(t);
-      next_row_ += spec_.control_period;
-      stopping = stop_requested();
+  bool stopping = !in_step_ && stop_requested();
+  while (true) {
+    if (!in_step_) {
+      if (world_->now() >= end || stopping) break;
+      begin_step();
     }
+    if (run_waves()) break;  // the watch stopped it between two waves
+    if (end_step()) stopping = stop_requested();
   }
-  wall_seconds_ += std::chrono::duration<double>(clock::now() - wall_start).count();
+  wall_seconds_ +=
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
+}
+
+std::optional<WaveRun> ScenarioRunner::step_wave() {
+  if (!ok_) {
+    throw std::logic_error("ScenarioRunner::step_wave: scenario '" + spec_.name +
+                           "' did not build (see its diagnostics; check ok() first)");
+  }
+  if (!started_) begin();
+  watch_hit_ = false;
+  while (true) {
+    if (in_step_) {
+      if (wave_due()) return run_one_wave();
+      runtime_->run_until(step_time_);
+      end_step();
+    }
+    if (world_->now() >= spec_.duration) return std::nullopt;
+    begin_step();
+  }
+}
+
+int ScenarioRunner::find_robot(std::string_view name) const {
+  for (size_t i = 0; i < spec_.robots.size(); ++i) {
+    if (spec_.robots[i].def.name == name) return static_cast<int>(i);
+  }
+  return -1;
+}
+
+std::optional<InstanceId> ScenarioRunner::robot_instance(int robot) const {
+  if (robot < 0 || static_cast<size_t>(robot) >= robots_.size()) {
+    throw std::out_of_range("ScenarioRunner::robot_instance: no robot " + std::to_string(robot) +
+                            " (the scenario has " + std::to_string(robots_.size()) + ")");
+  }
+  const InstanceId id = robots_[static_cast<size_t>(robot)]->instance;
+  if (id == UINT32_MAX) return std::nullopt;
+  return id;
+}
+
+int ScenarioRunner::robot_of_instance(InstanceId id) const {
+  return id < robot_of_instance_.size() ? robot_of_instance_[id] : -1;
 }
 
 void ScenarioRunner::finish() {
   if (!ok_ || finished_) return;
   start();  // a run finished before it ran still has its t = 0 row
+  if (in_step_) {
+    // The rest of a step the watch stopped in: the files end with the step's rows.
+    runtime_->run_until(step_time_);
+    end_step();
+  }
   finished_ = true;
   sinks_.summary(summary_figures());
   sinks_.end();
