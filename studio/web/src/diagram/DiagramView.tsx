@@ -126,10 +126,14 @@ export function DiagramView({ root, values, selectedWire, onWire, onPlot }: Prop
   const cb = useRef({ onWire, onPlot });
   cb.current = { onWire, onPlot };
 
-  const keyOf = (from: string) => {
+  /** The wire's name as wire_probe.h gives it ("me/inputs.tick" inside sub-diagram me). */
+  const keyOf = (from: string) => wireKey(level.path, from);
+  /** Its value: by that name, else (a sub-diagram's input) the parent's wire into it. */
+  const valueOf = (v: WireValues, from: string) => {
+    const key = keyOf(from);
+    if (key in v) return v[key];
     const p = parsePort(from);
-    if (p.block === "inputs" && level.inputKeys[p.port]) return level.inputKeys[p.port];
-    return wireKey(level.path, from);
+    return p.block === "inputs" ? v[level.inputKeys[p.port] ?? ""] : undefined;
   };
 
   const open = (d: DiagramFile, blockId: string, type: string) => {
@@ -179,7 +183,7 @@ export function DiagramView({ root, values, selectedWire, onWire, onPlot }: Prop
           const f = parsePort(w.from);
           const t = parsePort(w.to);
           const key = keyOf(w.from);
-          const label = formatValue(member(v[key], f.member));
+          const label = formatValue(member(valueOf(v, w.from), f.member));
           const selected = key === selectedWire;
           return {
             id: `w${i}`,

@@ -78,22 +78,32 @@ export function BreakpointForm({ wire, list, onAdd, onRemove, enabled }: Breakpo
 export function PausedBanner({ paused }: { paused: PausedInfo }) {
   if (paused.reason !== "breakpoint") return null;
   const bp = (paused.breakpoint ?? {}) as Record<string, unknown>;
-  const values = (paused.values ?? (bp.values as WireValues | undefined) ?? {}) as WireValues;
+  // The hit (sim/breakpoints.h): wire, condition, operand, value, and every wire's value
+  // in that wave ("wires"), those that emitted in it first.
+  const values = (paused.values ?? bp.wires ?? bp.values ?? {}) as WireValues;
+  const emitted = new Set((bp.emitted as string[] | undefined) ?? []);
+  const rows = Object.entries(values).sort(([a], [b]) => Number(emitted.has(b)) - Number(emitted.has(a)));
+  const operand = bp.operand ?? null;
   return (
     <div className="paused" data-testid="paused-banner">
-      <b>Stopped at a breakpoint</b> at t = {paused.t.toFixed(3)} s: <code>{String(bp.wire ?? "?")}</code> {String(bp.condition ?? "").replace("_", " ")} {bp.value !== undefined ? String(bp.value) : ""}
+      <b>Stopped at a breakpoint</b> at t = {paused.t.toFixed(3)} s: <code>{String(bp.robot ?? "")} {String(bp.wire ?? "?")}</code> {String(bp.condition ?? "").replace("_", " ")}
+      {operand !== null && ` ${formatValue(operand)}`}
+      {"value" in bp && (
+        <span>
+          {" "}
+          — value <b data-testid="bp-hit-value">{formatValue(bp.value)}</b>
+        </span>
+      )}
       <table>
         <tbody>
-          {Object.entries(values)
-            .slice(0, 40)
-            .map(([k, v]) => (
-              <tr key={k} className={k === bp.wire ? "hit" : ""}>
+          {rows.slice(0, 60).map(([k, v]) => (
+              <tr key={k} className={k === bp.wire ? "hit" : emitted.has(k) ? "emitted" : ""}>
                 <td>
                   <code>{k}</code>
                 </td>
                 <td>{formatValue(v)}</td>
               </tr>
-            ))}
+          ))}
         </tbody>
       </table>
     </div>
