@@ -79,6 +79,7 @@ export function App({ inlined }: { inlined?: RunTexts }) {
       frame: (f) => run.onFrame(f),
       event: (e) => run.onEvent(e),
       paused: (p) => run.onPaused(p),
+      finished: (f) => run.onFinished(f),
       error: (m) => (run.error = m),
     });
   }, []);
@@ -157,6 +158,7 @@ export function App({ inlined }: { inlined?: RunTexts }) {
   hook.events = source?.events() ?? [];
   hook.paused = live?.paused ?? null;
   hook.selected = selected;
+  hook.operator = header?.operator ?? null;
   hook.wires = live?.lastWires ?? {};
 
   const control = (a: api.ControlAction, v?: number) => {
@@ -242,6 +244,7 @@ export function App({ inlined }: { inlined?: RunTexts }) {
         />
         {live && diagram.path && <BreakpointForm wire={selectedWire} list={breakpoints} onAdd={addBreakpoint} onRemove={removeBreakpoint} enabled={!!selected} />}
         {replay?.rec.summary && <Summary s={replay.rec.summary} />}
+        {live?.finished?.summary && <Summary s={live.finished.summary} />}
       </aside>
     </div>
   );

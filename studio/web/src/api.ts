@@ -2,7 +2,9 @@
 // change of the server's API is a change here only.
 import type {
   Breakpoint,
+  FinishedInfo,
   Frame,
+  Laser,
   Header,
   PausedInfo,
   Project,
@@ -120,7 +122,27 @@ export interface StreamHandlers {
   frame(f: Frame): void;
   event(e: RunEvent): void;
   paused(p: PausedInfo): void;
+  finished(f: FinishedInfo): void;
   error(message: string): void;
+}
+
+/** The scan as the server sends it ({first_angle, angle_step, max_range, ranges}, or the
+ *  doc's {angles: [min, max], ranges}) in the doc's shape. */
+function laserOf(raw: Record<string, unknown> | null | undefined): Laser | null {
+  if (!raw || !Array.isArray(raw.ranges)) return null;
+  const ranges = raw.ranges as number[];
+  let angles = raw.angles as [number, number] | undefined;
+  if (!angles && typeof raw.first_angle === "number") {
+    const step = typeof raw.angle_step === "number" ? raw.angle_step : 0;
+    angles = [raw.first_angle, raw.first_angle + step * Math.max(0, ranges.length - 1)];
+  }
+  if (!angles) return null;
+  const max = typeof raw.max_range === "number" ? raw.max_range : undefined;
+  return { robot: String(raw.robot ?? ""), angles, ranges, max_range: max };
+}
+
+function frameOf(raw: Frame): Frame {
+  return { ...raw, laser: laserOf(raw.laser as unknown as Record<string, unknown>), wires: raw.wires ?? null };
 }
 
 /** Opens the run's event stream; returns the function that closes it. */
@@ -132,9 +154,10 @@ export function openStream(id: number, robot: string | null, on: StreamHandlers)
   const es = new EventSource(`api/runs/${id}/stream?${params}`);
   const parse = <T>(fn: (v: T) => void) => (m: MessageEvent) => fn(JSON.parse(m.data) as T);
   es.addEventListener("header", parse(on.header));
-  es.addEventListener("frame", parse(on.frame));
+  es.addEventListener("frame", parse((f: Frame) => on.frame(frameOf(f))));
   es.addEventListener("event", parse(on.event));
   es.addEventListener("paused", parse(on.paused));
+  es.addEventListener("finished", parse(on.finished));
   es.onerror = () => {
     if (es.readyState === EventSource.CLOSED) on.error("the stream closed");
   };

@@ -2,7 +2,7 @@
 // run. Both answer the same questions (the frame to draw now, trails, event marks), so the
 // world view, the badges and the events log are the same code for both.
 import { frameAt, indexAt, lerpAngle, type Recording } from "./replay";
-import type { Frame, Header, PausedInfo, RunEvent, WireValues } from "./types";
+import type { FinishedInfo, Frame, Header, PausedInfo, RunEvent, WireValues } from "./types";
 
 export interface Trail {
   x: ArrayLike<number>;
@@ -70,6 +70,7 @@ export class LiveRun implements WorldSource {
   readonly kind = "live";
   header: Header | null = null;
   paused: PausedInfo | null = null;
+  finished: FinishedInfo | null = null;
   error: string | null = null;
   private prev: { f: Frame; at: number } | null = null;
   private cur: { f: Frame; at: number } | null = null;
@@ -126,6 +127,10 @@ export class LiveRun implements WorldSource {
   onPaused(p: PausedInfo) {
     this.paused = p;
     if (p.values) this.lastWires = { ...this.lastWires, ...p.values };
+  }
+
+  onFinished(f: FinishedInfo) {
+    this.finished = f;
   }
 
   watch(key: string) {

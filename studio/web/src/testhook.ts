@@ -23,6 +23,8 @@ export interface Hook {
   events: unknown[];
   paused: unknown;
   selected: string | null;
+  /** The header's operator: {robot, live, buttons}, or null. */
+  operator: unknown;
   wires: Record<string, unknown>;
   /** The last 120 intervals between drawn frames, ms. */
   frameTimes: number[];
@@ -40,6 +42,7 @@ export const hook: Hook = {
   events: [],
   paused: null,
   selected: null,
+  operator: null,
   wires: {},
   frameTimes: [],
   drawn: 0,

@@ -74,6 +74,7 @@ export interface RobotPose {
   target_x: number | null;
   target_z: number | null;
   error: number | null;
+  killed?: boolean;
 }
 
 export interface ObstaclePose {
@@ -83,10 +84,13 @@ export interface ObstaclePose {
   heading: number;
 }
 
+/** The selected robot's scan: bearings from `angles[0]` to `angles[1]` (radians, + left),
+ *  evenly spaced over the ranges (m); a miss reads `max_range`. */
 export interface Laser {
   robot: string;
   angles: [number, number];
   ranges: number[];
+  max_range?: number;
 }
 
 export type WireValues = Record<string, unknown>;
@@ -107,6 +111,13 @@ export interface RunEvent {
   kind: string;
   robot?: string;
   [field: string]: unknown;
+}
+
+/** The stream's `finished`: the run reached its end or was stopped; its summary.json. */
+export interface FinishedInfo {
+  t: number;
+  reason: string;
+  summary: Record<string, unknown> | null;
 }
 
 export interface PausedInfo {

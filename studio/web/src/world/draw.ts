@@ -123,9 +123,10 @@ function drawTrail(ctx: CanvasRenderingContext2D, tr: Trail, colour: string, sca
   ctx.globalAlpha = 1;
 }
 
-function drawRobot(ctx: CanvasRenderingContext2D, x: number, z: number, h: number, colour: string, selected: boolean, scale: number) {
+function drawRobot(ctx: CanvasRenderingContext2D, x: number, z: number, h: number, colour: string, selected: boolean, scale: number, killed = false) {
   ctx.save();
   bodyTransform(ctx, x, z, h);
+  if (killed) ctx.globalAlpha = 0.35;
   ctx.fillStyle = colour;
   ctx.strokeStyle = selected ? "#ffbf00" : "#111";
   ctx.lineWidth = (selected ? 3 : 1) / scale;
@@ -163,15 +164,20 @@ function drawLaser(ctx: CanvasRenderingContext2D, f: Frame, header: Header, scal
   if (!p) return;
   const n = l.ranges.length;
   const step = n > 1 ? (l.angles[1] - l.angles[0]) / (n - 1) : 0;
-  ctx.strokeStyle = "rgba(230, 40, 40, 0.25)";
-  ctx.lineWidth = 1 / scale;
-  ctx.beginPath();
-  for (let i = 0; i < n; i += n > 180 ? 2 : 1) {
-    const a = p.heading + l.angles[0] + i * step;
-    ctx.moveTo(p.x, p.z);
-    ctx.lineTo(p.x + l.ranges[i] * Math.sin(a), p.z + l.ranges[i] * Math.cos(a));
+  const max = l.max_range ?? Infinity;
+  // Rays that hit something are drawn stronger than misses (which read the maximum range).
+  for (const hits of [false, true]) {
+    ctx.strokeStyle = hits ? "rgba(230, 40, 40, 0.45)" : "rgba(230, 40, 40, 0.12)";
+    ctx.lineWidth = 1 / scale;
+    ctx.beginPath();
+    for (let i = 0; i < n; i += n > 180 ? 2 : 1) {
+      if (l.ranges[i] < max !== hits) continue;
+      const a = p.heading + l.angles[0] + i * step;
+      ctx.moveTo(p.x, p.z);
+      ctx.lineTo(p.x + l.ranges[i] * Math.sin(a), p.z + l.ranges[i] * Math.cos(a));
+    }
+    ctx.stroke();
   }
-  ctx.stroke();
 }
 
 const kMarkColour: Record<string, string> = {
@@ -253,7 +259,7 @@ export function drawScene(ctx: CanvasRenderingContext2D, v: View, dpr: number, s
     const info = s.header.robots[i];
     if (!info) return;
     if (p.target_x !== null && p.target_z !== null) drawTarget(ctx, p.target_x, p.target_z, info.colour, v.scale);
-    drawRobot(ctx, p.x, p.z, p.heading, info.colour, info.name === s.selected, v.scale);
+    drawRobot(ctx, p.x, p.z, p.heading, info.colour, info.name === s.selected, v.scale, p.killed);
   });
   drawMarks(ctx, v, s.marks, dpr);
   drawNames(ctx, v, s.frame, s.header, dpr);
