@@ -21,19 +21,6 @@ elseif(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/web/package.json AND NPM_EXECUTABLE)
     COMMENT "Building the studio's web application (Vite)"
     VERBATIM)
   add_custom_target(formica_studio_web ALL DEPENDS ${FORMICA_STUDIO_WEB_DIR}/index.html)
-  # The page's own tests (studio/web/tests/, node --test): its pure parts, and the browser
-  # tests that drive Debian's Chromium against `formica studio` (only where it is installed).
-  find_program(NODE_EXECUTABLE node)
-  find_program(CHROMIUM_EXECUTABLE chromium)
-  set(web_test_env "FORMICA_BUILD_DIR=${CMAKE_BINARY_DIR}" "FORMICA_STUDIO_DIST=${FORMICA_STUDIO_WEB_DIR}")
-  add_test(NAME StudioWeb.Units COMMAND ${NODE_EXECUTABLE} --test tests/units.test.mjs
-           WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/web)
-  if(CHROMIUM_EXECUTABLE)
-    add_test(NAME StudioWeb.Browser COMMAND ${NODE_EXECUTABLE} --test tests/studio.test.mjs
-             WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/web)
-    set_tests_properties(StudioWeb.Browser PROPERTIES ENVIRONMENT "${web_test_env};CHROMIUM=${CHROMIUM_EXECUTABLE}"
-                         TIMEOUT 900 RUN_SERIAL TRUE)
-  endif()
 elseif(NOT NPM_EXECUTABLE)
   message(WARNING "npm not found: the studio's web application is not built "
                   "(scripts/install-deps.sh installs Node and npm)")

@@ -49,3 +49,19 @@ if(Python3_Interpreter_FOUND)
            WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
   set_tests_properties(schema_validator_fails_on_a_broken_file PROPERTIES WILL_FAIL TRUE)
 endif()
+
+# The studio's web application (studio/web/tests/, node --test): its pure parts, and the
+# browser tests that drive Debian's Chromium against `formica studio` (only where it is).
+if(TARGET formica_studio_web)
+  find_program(NODE_EXECUTABLE node)
+  find_program(CHROMIUM_EXECUTABLE chromium)
+  add_test(NAME StudioWeb.Units COMMAND ${NODE_EXECUTABLE} --test tests/units.test.mjs
+           WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}/studio/web)
+  if(CHROMIUM_EXECUTABLE)
+    add_test(NAME StudioWeb.Browser COMMAND ${NODE_EXECUTABLE} --test tests/studio.test.mjs
+             WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}/studio/web)
+    set_tests_properties(StudioWeb.Browser PROPERTIES
+      ENVIRONMENT "FORMICA_BUILD_DIR=${CMAKE_BINARY_DIR};FORMICA_STUDIO_DIST=${CMAKE_BINARY_DIR}/studio/web-dist;CHROMIUM=${CHROMIUM_EXECUTABLE}"
+      TIMEOUT 900 RUN_SERIAL TRUE)
+  endif()
+endif()

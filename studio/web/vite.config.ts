@@ -12,6 +12,10 @@ export default defineConfig({
     assetsInlineLimit: 0,
     // Fixed names, one script and one style sheet: report.html inlines exactly these two.
     rollupOptions: {
+      // React Flow's "use client" means nothing outside React Server Components.
+      onwarn(warning, warn) {
+        if (warning.code !== "MODULE_LEVEL_DIRECTIVE") warn(warning);
+      },
       output: {
         entryFileNames: "assets/studio.js",
         chunkFileNames: "assets/[name].js",
