@@ -164,7 +164,7 @@ export function App({ inlined }: { inlined?: RunTexts }) {
   const control = (a: api.ControlAction, v?: number) => {
     if (live) api.control(live.id, a, v).catch((e) => setProblem({ message: String(e.message ?? e), diagnostics: [] }));
   };
-  const addBreakpoint = async (bp: { wire: string; condition: BreakCondition; value?: number }) => {
+  const addBreakpoint = async (bp: { wire: string; condition: BreakCondition; operand?: number }) => {
     if (!live || !selected) return;
     const full: Breakpoint = { robot: selected, ...bp };
     try {

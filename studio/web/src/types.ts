@@ -134,5 +134,6 @@ export interface Breakpoint {
   robot: string;
   wire: string;
   condition: BreakCondition;
-  value?: number;
+  /** X of above / below, as sim/breakpoints.h names it. */
+  operand?: number;
 }

@@ -32,7 +32,7 @@ export function RobotList({ header, frame, selected, onSelect }: { header: Heade
 interface BreakpointProps {
   wire: string | null;
   list: Breakpoint[];
-  onAdd(bp: { wire: string; condition: BreakCondition; value?: number }): void;
+  onAdd(bp: { wire: string; condition: BreakCondition; operand?: number }): void;
   onRemove(bp: Breakpoint): void;
   enabled: boolean;
 }
@@ -56,7 +56,7 @@ export function BreakpointForm({ wire, list, onAdd, onRemove, enabled }: Breakpo
         <button
           disabled={!wire || !enabled}
           data-testid="bp-add"
-          onClick={() => wire && onAdd({ wire, condition, ...(needsValue ? { value: parseFloat(value) } : {}) })}
+          onClick={() => wire && onAdd({ wire, condition, ...(needsValue ? { operand: parseFloat(value) } : {}) })}
         >
           Add
         </button>
@@ -64,7 +64,7 @@ export function BreakpointForm({ wire, list, onAdd, onRemove, enabled }: Breakpo
       <ul>
         {list.map((b, i) => (
           <li key={String(b.id ?? i)}>
-            <code>{b.wire}</code> {b.condition.replace("_", " ")} {b.value ?? ""}{" "}
+            <code>{b.wire}</code> {b.condition.replace("_", " ")} {b.operand ?? ""}{" "}
             <button className="small" onClick={() => onRemove(b)} title="remove">
               ✕
             </button>
