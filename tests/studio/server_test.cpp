@@ -241,6 +241,33 @@ TEST(StudioServer, AClientThatGoesAwayMidStreamIsForgotten) {
   EXPECT_EQ(c->Get("/api/project")->status, 200);
 }
 
+TEST(StudioServer, TwoTabsSeeTheSameRunAndClosingOneLeavesTheOther) {
+  LiveStudio studio(studio_project("tabs"));
+  auto c = studio.client();
+  auto created = c->Post(
+      "/api/runs", std::string(R"({"scenario": ")") + kPaper + R"(", "speed": 5, "play": true})",
+      "application/json");
+  std::string path = "/api/runs/" + std::to_string(json_of(created)["id"].get<int>()) + "/stream";
+  double first_t = -1;
+  std::thread first([&] {
+    auto tab = studio.client();
+    read_stream(*tab, path, [&](const std::string& name, const nlohmann::json& data) {
+      if (name == "frame") first_t = data["t"];
+      return first_t > 0.5;  // then this tab goes away
+    });
+  });
+  std::vector<double> second_t;
+  auto tab = studio.client();
+  read_stream(*tab, path, [&](const std::string& name, const nlohmann::json& data) {
+    if (name == "frame") second_t.push_back(data["t"]);
+    return !second_t.empty() && second_t.back() > first_t + 1 && first_t > 0.5;
+  });
+  first.join();
+  ASSERT_GE(second_t.size(), 3u);
+  EXPECT_GT(second_t.back(), first_t + 1);  // the second tab went on after the first left
+  EXPECT_TRUE(std::is_sorted(second_t.begin(), second_t.end()));
+}
+
 TEST(StudioServer, ABusyPortIsAClearError) {
   LiveStudio first(studio_project("busy"));
   ASSERT_TRUE(first.ok());
