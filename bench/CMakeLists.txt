@@ -7,3 +7,5 @@ foreach(src ${BENCH_SOURCES})
   target_link_libraries(${name} PRIVATE formica_sim benchmark::benchmark benchmark::benchmark_main)
   target_compile_definitions(${name} PRIVATE FORMICA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 endforeach()
+# The studio's streaming cost runs a LiveRun (studio/server/live_run.h).
+target_link_libraries(studio_bench PRIVATE formica_studio)

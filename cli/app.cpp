@@ -125,6 +125,14 @@ Command run_command(CLI::App& formica, Io io) {
                 "robot, ranges in mm); repeatable")
       ->check(one_of({"laser"}))
       ->type_name("WHAT");
+  c->add_flag("--report,!--no-report", o->report,
+              "scenarios, with --out: also write report.html, the run as one self-contained "
+              "page (default: on)");
+  c->add_option("--report-rows", o->report_rows,
+                "scenarios: at most this many trajectory rows in report.html (default 200000; "
+                "more are decimated, every k-th control tick)")
+      ->check(CLI::PositiveNumber)
+      ->type_name("N");
   auto progress = std::make_shared<bool>(false);
   CLI::Option* progressed = c->add_flag(
       "--progress,!--no-progress", *progress,

@@ -75,6 +75,8 @@ struct RunOptions {
   std::optional<bool> progress;           // scenarios: the progress line; unset: if err is a
                                           // terminal (std::cerr on a tty)
   std::vector<std::string> record;        // scenarios, with out_dir: "laser" (laser.jsonl)
+  bool report = true;                     // scenarios, with out_dir: report.html (cli/report.h)
+  size_t report_rows = 200000;            // at most this many trajectory rows in report.html
 };
 /// `formica run FILE`: a scenario or a diagram, by file_kind(). An option that does not
 /// apply to the kind of file is refused (kExitUsage), never ignored.

@@ -14,6 +14,7 @@
 
 #include "blocks/library.h"
 #include "cli/commands.h"
+#include "cli/report.h"
 #include "cli/run_console.h"
 #include "engine/compile/compiler.h"
 #include "engine/json/json_source.h"
@@ -184,6 +185,8 @@ int run_diagram(const RunOptions& options, std::ostream& out, std::ostream& err)
   if (!options.trace_robots.empty()) return refuse(err, "--trace-robot", reason);
   if (options.progress.value_or(false)) return refuse(err, "--progress", reason);
   if (!options.record.empty()) return refuse(err, "--record", reason);
+  if (!options.report) return refuse(err, "--no-report", reason);
+  if (options.report_rows != RunOptions{}.report_rows) return refuse(err, "--report-rows", reason);
 
   Diagnostics diags;
   auto spec = load_diagram_file(options.file, diags);
@@ -356,7 +359,7 @@ void describe_robots(const sim::ScenarioSpec& spec, std::ostream& err) {
 
 // After finish(): the summary (stdout), where the files are, how the run stopped.
 int report_scenario(sim::ScenarioRunner& runner, const RunOptions& options,
-                    const std::string& problem, int stopped_by, std::ostream& out,
+                    const std::string& problem, int stopped_by, bool page, std::ostream& out,
                     std::ostream& err) {
   if (!problem.empty()) {
     err << "formica: " << problem << "\n";
@@ -368,7 +371,7 @@ int report_scenario(sim::ScenarioRunner& runner, const RunOptions& options,
     out << "wrote " << options.out_dir
         << "/{run.json, trajectory.csv, obstacles.csv, events.jsonl, inputs.jsonl, "
            "summary.json, trajectory.svg"
-        << (laser ? ", laser.jsonl" : "") << "}\n";
+        << (laser ? ", laser.jsonl" : "") << (page ? ", report.html" : "") << "}\n";
   }
   if (options.verbose && !options.quiet && !options.out_dir.empty()) {
     err << "wrote " << runner.rows_recorded() << " rows to "
@@ -380,6 +383,19 @@ int report_scenario(sim::ScenarioRunner& runner, const RunOptions& options,
         << (stopped_by == SIGTERM ? "SIGTERM" : "SIGINT") << "\n";
   }
   return StopSignals::exit_code(stopped_by);
+}
+
+// report.html after summary.json (cli/report.h): whether it was written; a problem only
+// when it could not be written. Warnings (no bundle, no dot) never fail the run.
+bool write_page(const sim::ScenarioSpec& spec, const RunOptions& options, std::string& problem,
+                std::ostream& err) {
+  if (options.out_dir.empty() || !options.report) return false;
+  ReportOptions report;
+  report.max_rows = options.report_rows;
+  ReportResult r = write_report(options.out_dir, diagrams_used(spec), report);
+  for (const auto& w : r.warnings) err << "formica: warning: " << w << "\n";
+  problem = r.error;
+  return r.written;
 }
 
 }  // namespace
@@ -395,6 +411,11 @@ int run_scenario(const RunOptions& options, std::ostream& out, std::ostream& err
   }
   if (!options.record.empty() && options.out_dir.empty()) {
     return refuse(err, "--record", "needs --out DIR: the recording is a file of the run folder");
+  }
+  if ((!options.report || options.report_rows != RunOptions{}.report_rows) &&
+      options.out_dir.empty()) {
+    return refuse(err, options.report ? "--report-rows" : "--no-report",
+                  "needs --out DIR: report.html is a file of the run folder");
   }
   Diagnostics diags;
   auto spec = sim::load_scenario_file(options.file, diags);
@@ -468,7 +489,9 @@ int run_scenario(const RunOptions& options, std::ostream& out, std::ostream& err
     return kExitFailed;
   }
   runner.finish();
-  return report_scenario(runner, options, problem(), stopped_by, out, err);
+  std::string page_problem = problem();
+  const bool page = page_problem.empty() && write_page(*spec, options, page_problem, err);
+  return report_scenario(runner, options, page_problem, stopped_by, page, out, err);
 }
 
 }  // namespace formica::cli

@@ -6,7 +6,6 @@ import fs from "node:fs";
 import path from "node:path";
 import { after, before, describe, test } from "node:test";
 import { pathToFileURL } from "node:url";
-import { reportHtml } from "./report-page.mjs";
 import {
   dist,
   formica,
@@ -160,10 +159,9 @@ describe("report.html", () => {
     const out = path.join(dir, "out", "report-test");
     const r = spawnSync(formica, ["run", path.join(dir, "diagrams", "scenarios", "paper.scenario.json"), "--out", out, "--quiet"], { encoding: "utf8" });
     assert.equal(r.status, 0, r.stderr);
-    const read = (f) => (fs.existsSync(path.join(out, f)) ? fs.readFileSync(path.join(out, f), "utf8") : null);
-    const html = reportHtml(dist, { name: "paper", run: read("run.json"), trajectory: read("trajectory.csv"), events: read("events.jsonl"), summary: read("summary.json"), obstacles: read("obstacles.csv") });
+    // `formica run --out` writes the page itself (cli/report.h), with the bundle the build made.
     const file = path.join(out, "report.html");
-    fs.writeFileSync(file, html);
+    assert.ok(fs.existsSync(file), `formica run --out wrote no report.html: ${r.stderr}`);
     const { page, errors, requests } = await openStudioPage(browser, pathToFileURL(file).href);
     await waitFor(page, () => window.__formica.mode === "replay" && window.__formica.robots.length === 4);
     const at = {};
@@ -176,6 +174,9 @@ describe("report.html", () => {
     }
     assert.ok(Math.abs(at[30].py - at[5].py) > 20, `the leader is drawn at y ${at[5].py}, then ${at[30].py}`);
     await page.locator("[data-testid=summary]").waitFor();
+    // A picture of every diagram the run used, inline: the leader's and the follower's at least.
+    const pictures = await page.locator("#report-diagrams figure svg").count();
+    assert.ok(pictures >= 2, `${pictures} diagram pictures`);
     await screenshot(page, "7-report-html");
     assert.deepEqual(requests.filter((u) => !u.startsWith("file://") && !u.startsWith("data:")), []);
     assert.deepEqual(errors, []);
