@@ -7,11 +7,14 @@
 //   headless_s, studio_s       wall seconds to the end of the run
 //   headless_rtf, studio_rtf   simulated seconds per wall second
 //   ratio                      studio_rtf / headless_rtf (the target: >= 0.90)
+//   cpu_ratio                  headless_cpu_s / studio_cpu_s: the process's CPU seconds
+//                              (every thread), steadier than wall time on a shared machine
 //   frames                     frames the stream delivered
 // Run with --benchmark_repetitions=7 and read the medians.
 #include <benchmark/benchmark.h>
 
 #include <chrono>
+#include <ctime>
 #include <filesystem>
 #include <thread>
 
@@ -26,6 +29,12 @@ namespace {
 
 namespace fs = std::filesystem;
 using Clock = std::chrono::steady_clock;
+
+double process_cpu_seconds() {
+  timespec ts{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
+  return double(ts.tv_sec) + double(ts.tv_nsec) * 1e-9;
+}
 
 const std::string kPaper =
     std::string(FORMICA_SOURCE_DIR) + "/diagrams/scenarios/paper.scenario.json";
@@ -97,16 +106,26 @@ void BM_StudioStreamingCost(benchmark::State& state) {
   Diagnostics diags;
   const double simulated = to_seconds(sim::load_scenario_file(kPaper, diags)->duration);
   static int round = 0;
-  double headless = 0, studio = 0;
+  double headless = 0, studio = 0, headless_cpu = 0, studio_cpu = 0;
   size_t frames = 0;
   std::string headless_hash, studio_hash;
+  auto run_headless = [&] {
+    const double c0 = process_cpu_seconds();
+    headless = headless_seconds(headless_hash);
+    headless_cpu = process_cpu_seconds() - c0;
+  };
+  auto run_studio = [&] {
+    const double c0 = process_cpu_seconds();
+    studio = studio_seconds(frames, studio_hash);
+    studio_cpu = process_cpu_seconds() - c0;
+  };
   for (auto _ : state) {
     if (round++ % 2 == 0) {
-      headless = headless_seconds(headless_hash);
-      studio = studio_seconds(frames, studio_hash);
+      run_headless();
+      run_studio();
     } else {
-      studio = studio_seconds(frames, studio_hash);
-      headless = headless_seconds(headless_hash);
+      run_studio();
+      run_headless();
     }
   }
   // Both ran the whole scenario, the same run.
@@ -117,6 +136,9 @@ void BM_StudioStreamingCost(benchmark::State& state) {
   state.counters["headless_rtf"] = simulated / headless;
   state.counters["studio_rtf"] = simulated / studio;
   state.counters["ratio"] = headless / studio;
+  state.counters["headless_cpu_s"] = headless_cpu;
+  state.counters["studio_cpu_s"] = studio_cpu;
+  state.counters["cpu_ratio"] = headless_cpu / studio_cpu;
   state.counters["frames"] = double(frames);
 }
 BENCHMARK(BM_StudioStreamingCost)->Iterations(1)->Unit(benchmark::kMillisecond)->UseRealTime();
