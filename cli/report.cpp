@@ -213,12 +213,13 @@ constexpr std::string_view kReportCss =
 
 // The run's texts, as studio/web/src/replay.ts's RunTexts; trajectory and obstacles cut to
 // the budget (the notes say so).
-nlohmann::json run_texts(const fs::path& dir, size_t max_rows, std::vector<std::string>& notes) {
+nlohmann::json run_texts(const fs::path& dir, const std::string& name, size_t max_rows,
+                         std::vector<std::string>& notes) {
   auto text = [&](const char* name) -> nlohmann::json {
     auto t = read_text(dir / name);
     return t ? nlohmann::json(*t) : nlohmann::json();
   };
-  nlohmann::json run = {{"name", dir.filename().string()},
+  nlohmann::json run = {{"name", name},
                         {"run", text("run.json")},
                         {"events", text("events.jsonl")},
                         {"summary", text("summary.json")},
@@ -273,23 +274,27 @@ ReportResult write_report(const fs::path& run_dir, const std::vector<std::string
                           const ReportOptions& options) {
   ReportResult result;
   const fs::path web = options.web_dir.empty() ? studio::default_web_dir() : options.web_dir;
-  auto js = read_text(web / "assets" / "studio.js");
-  auto css = read_text(web / "assets" / "studio.css");
-  if (web.empty() || !js || !css) {
-    result.warnings.push_back("no report.html: the studio's viewer is not built (" +
-                              (web.empty() ? std::string("no bundle folder") : web.string()) +
-                              "/assets/studio.js; build the project with npm present)");
+  std::optional<std::string> js, css;
+  if (!web.empty()) {
+    js = read_text(web / "assets" / "studio.js");
+    css = read_text(web / "assets" / "studio.css");
+  }
+  if (!js || !css) {
+    const std::string where = web.empty() ? std::string("this build has no bundle folder")
+                                          : (web / "assets").string() + " has no studio.js";
+    result.warnings.push_back("no report.html: the studio's viewer is not built (" + where +
+                              "; build the project with npm present)");
     return result;
   }
+  std::string name = run_dir.filename().string();
+  if (name.empty()) name = run_dir.parent_path().filename().string();
   std::vector<std::string> notes;
-  nlohmann::json data = {{"run", run_texts(run_dir, options.max_rows, notes)},
+  nlohmann::json data = {{"run", run_texts(run_dir, name, options.max_rows, notes)},
                          {"files", diagram_texts(diagram_files)}};
   std::vector<std::string> picture_warnings;
   std::string pictures = pictures_section(diagram_files, picture_warnings);
   for (const auto& w : picture_warnings) notes.push_back(w);
   result.warnings.insert(result.warnings.end(), picture_warnings.begin(), picture_warnings.end());
-  std::string name = run_dir.filename().string();
-  if (name.empty()) name = run_dir.parent_path().filename().string();
   std::string text = page(name, data, *js, *css, notes, pictures);
   if (!sim::write_file_atomically((run_dir / "report.html").string(), text, result.error)) {
     return result;

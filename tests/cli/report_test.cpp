@@ -30,7 +30,7 @@ fs::path fake_bundle() {
   return web;
 }
 
-// The environment variable for this process and the formica it starts.
+// The environment variable for this process and the programs it starts.
 struct Env {
   Env(const char* name, const std::string& value) : name_(name) {
     if (const char* old = std::getenv(name)) old_ = old;
