@@ -2,7 +2,7 @@
 // run's controls and its events, the selected robot on the right.
 import { useCallback, useEffect, useRef, useState } from "react";
 import * as api from "./api";
-import { loadRobotDiagram } from "./diagram/load";
+import { fromView, loadRobotDiagram, registerDiagram, type DiagramFile } from "./diagram/load";
 import { LiveRun, ReplayRun, type WireSeries } from "./model";
 import { LiveControls, ReplayControls, ViewButtons } from "./panels/Controls";
 import { EventsLog } from "./panels/EventsLog";
@@ -56,6 +56,23 @@ function useProject(enabled: boolean) {
 
 const emptySeries = new Map<string, WireSeries>();
 
+interface DiagramState {
+  path: string | null;
+  error: string | null;
+  /** Every wire's probe name (the server's view; none for a file). */
+  probes: string[];
+}
+
+function probesOf(d: DiagramFile): string[] {
+  const out = new Set<string>();
+  const walk = (x: DiagramFile) => {
+    for (const w of x.wires) if (w.probe) out.add(w.probe);
+    Object.values(x.subs ?? {}).forEach(walk);
+  };
+  walk(d);
+  return [...out].sort();
+}
+
 export function App({ inlined }: { inlined?: RunTexts }) {
   const { project, error, runFolders, refresh } = useProject(!inlined);
   const [source, setSource] = useState<Source | null>(null);
@@ -64,7 +81,7 @@ export function App({ inlined }: { inlined?: RunTexts }) {
   const [problem, setProblem] = useState<RunProblem | null>(null);
   const [selected, setSelected] = useState<string | null>(null);
   const [mode, setMode] = useState<ViewMode>("fit");
-  const [diagram, setDiagram] = useState<{ path: string | null; error: string | null }>({ path: null, error: null });
+  const [diagram, setDiagram] = useState<DiagramState>({ path: null, error: null, probes: [] });
   const [plotted, setPlotted] = useState<string[]>([]);
   const [selectedWire, setSelectedWire] = useState<string | null>(null);
   const [breakpoints, setBreakpoints] = useState<Breakpoint[]>([]);
@@ -74,6 +91,8 @@ export function App({ inlined }: { inlined?: RunTexts }) {
 
   const stream = useCallback((run: LiveRun, robot: string | null) => {
     closeStream.current?.();
+    run.robot = robot;
+    run.lastWires = {};
     closeStream.current = api.openStream(run.id, robot, {
       header: (h) => run.onHeader(h),
       frame: (f) => run.onFrame(f),
@@ -95,7 +114,7 @@ export function App({ inlined }: { inlined?: RunTexts }) {
     setSelectedWire(null);
     setBreakpoints([]);
     setProblem(null);
-    setDiagram({ path: null, error: null });
+    setDiagram({ path: null, error: null, probes: [] });
     setMode("fit");
   };
 
@@ -130,20 +149,32 @@ export function App({ inlined }: { inlined?: RunTexts }) {
     // eslint-disable-next-line react-hooks/exhaustive-deps
   }, [inlined]);
 
+  const live = source instanceof LiveRun ? source : null;
+  const replay = source instanceof ReplayRun ? source : null;
+
   const select = (name: string | null) => {
     setSelected(name);
     setPlotted([]);
     setSelectedWire(null);
     if (source instanceof LiveRun) stream(source, name);
     const info = source?.header?.robots.find((r) => r.name === name);
-    if (!info) return setDiagram({ path: null, error: null });
-    loadRobotDiagram(scenarioPath, inProject(info.diagram, project?.dir))
-      .then((d) => setDiagram({ path: d.path, error: null }))
-      .catch((e) => setDiagram({ path: null, error: `Cannot open ${info.diagram}: ${e.message ?? e}` }));
+    if (!info || !name) return setDiagram({ path: null, error: null, probes: [] });
+    const file = () => loadRobotDiagram(scenarioPath, inProject(info.diagram, project?.dir));
+    // A live run: the server's view of the robot's diagram (with the wires' probe names);
+    // the file itself only when that fails (and for a replay).
+    const view = live
+      ? api.getRunDiagram(live.id, name).then((v) => {
+          const d = fromView(v, `run:${live.id}:${name}`);
+          registerDiagram(d);
+          return d;
+        })
+      : Promise.reject(new Error("no live run"));
+    view
+      .catch(file)
+      .then((d) => setDiagram({ path: d.path, error: null, probes: probesOf(d) }))
+      .catch((e) => setDiagram({ path: null, error: `Cannot open ${info.diagram}: ${e.message ?? e}`, probes: [] }));
   };
 
-  const live = source instanceof LiveRun ? source : null;
-  const replay = source instanceof ReplayRun ? source : null;
   const frame = source?.latest() ?? null;
   const header = source?.header ?? null;
 
@@ -164,20 +195,25 @@ export function App({ inlined }: { inlined?: RunTexts }) {
   const control = (a: api.ControlAction, v?: number) => {
     if (live) api.control(live.id, a, v).catch((e) => setProblem({ message: String(e.message ?? e), diagnostics: [] }));
   };
-  const addBreakpoint = async (bp: { wire: string; condition: BreakCondition; operand?: number }) => {
+  const addBreakpoint = async (bp: { wire: string; condition: BreakCondition; value?: number }) => {
     if (!live || !selected) return;
-    const full: Breakpoint = { robot: selected, ...bp };
     try {
-      const r = await api.addBreakpoint(live.id, full);
-      setBreakpoints((l) => [...l, { ...full, id: r?.id }]);
+      const r = await api.addBreakpoint(live.id, { robot: selected, ...bp });
+      setBreakpoints(r.breakpoints);
+      setProblem(null);
     } catch (e) {
       setProblem({ message: `Breakpoint not set: ${(e as Error).message}`, diagnostics: [] });
     }
   };
-  const removeBreakpoint = (bp: Breakpoint) => {
-    if (live && bp.id !== undefined) api.removeBreakpoint(live.id, bp.id).catch(() => undefined);
-    setBreakpoints((l) => l.filter((x) => x !== bp));
+  const removeBreakpoint = (index: number) => {
+    if (!live) return;
+    api
+      .removeBreakpoint(live.id, index)
+      .then(() => api.listBreakpoints(live.id))
+      .then(setBreakpoints)
+      .catch((e) => setProblem({ message: `Breakpoint not removed: ${(e as Error).message}`, diagnostics: [] }));
   };
+  const hitWire = live?.paused?.reason === "breakpoint" && live.paused.robot === selected ? (live.paused.wire ?? null) : null;
 
   return (
     <div className={`app${inlined ? " report" : ""}`}>
@@ -196,7 +232,7 @@ export function App({ inlined }: { inlined?: RunTexts }) {
             onScenario={startRun}
             onDiagram={(f) => {
               reset(null, f.path);
-              setDiagram({ path: f.path, error: null });
+              setDiagram({ path: f.path, error: null, probes: [] });
             }}
             onRunFolder={(d) => void openReplay(d)}
             onRefresh={refresh}
@@ -240,9 +276,10 @@ export function App({ inlined }: { inlined?: RunTexts }) {
             k.forEach((key) => live?.watch(key));
           }}
           selectedWire={selectedWire}
+          hitWire={hitWire}
           setSelectedWire={setSelectedWire}
         />
-        {live && diagram.path && <BreakpointForm wire={selectedWire} list={breakpoints} onAdd={addBreakpoint} onRemove={removeBreakpoint} enabled={!!selected} />}
+        {live && diagram.path && <BreakpointForm wire={selectedWire} probes={diagram.probes} list={breakpoints} onAdd={addBreakpoint} onRemove={removeBreakpoint} enabled={!!selected} />}
         {replay?.rec.summary && <Summary s={replay.rec.summary} />}
         {live?.finished?.summary && <Summary s={live.finished.summary} />}
       </aside>

@@ -111,11 +111,22 @@ export const sendOperator = (id: number, input: OperatorInput) =>
 
 export const deleteRun = (id: number) => json("DELETE", `api/runs/${id}`);
 
-/** Breakpoints: not yet in docs/studio-api.md; the shape the wire-probe work proposes. */
+/** The robot's diagram as the server draws it (docs/studio-api.md): a probe on every wire,
+ *  each sub-diagram block with its own view. */
+export const getRunDiagram = (id: number, robot: string) =>
+  json<Record<string, unknown>>("GET", `api/runs/${id}/diagram?robot=${q(robot)}`);
+
+export interface BreakpointAdded {
+  index: number;
+  id?: number | string;
+  breakpoints: Breakpoint[];
+}
 export const addBreakpoint = (id: number, bp: Breakpoint) =>
-  json<{ id: number | string }>("POST", `api/runs/${id}/breakpoints`, bp);
-export const removeBreakpoint = (id: number, bpId: number | string) =>
-  json("DELETE", `api/runs/${id}/breakpoints/${q(String(bpId))}`);
+  json<BreakpointAdded>("POST", `api/runs/${id}/breakpoints`, bp);
+export const listBreakpoints = (id: number) => json<Breakpoint[]>("GET", `api/runs/${id}/breakpoints`);
+/** Removes breakpoint number `index` (its place in the list). */
+export const removeBreakpoint = (id: number, index: number) => json("DELETE", `api/runs/${id}/breakpoints/${index}`);
+export const clearBreakpoints = (id: number) => json("DELETE", `api/runs/${id}/breakpoints`);
 
 export interface StreamHandlers {
   header(h: Header): void;

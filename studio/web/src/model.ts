@@ -79,6 +79,8 @@ export class LiveRun implements WorldSource {
   private markList: Mark[] = [];
   readonly series = new Map<string, WireSeries>();
   lastWires: WireValues = {};
+  /** The robot whose wires the stream carries (`?robot=`). */
+  robot: string | null = null;
 
   constructor(public readonly id: number) {}
 
@@ -126,7 +128,9 @@ export class LiveRun implements WorldSource {
 
   onPaused(p: PausedInfo) {
     this.paused = p;
-    if (p.values) this.lastWires = { ...this.lastWires, ...p.values };
+    // The hit's wires are its robot's: the panel shows them when it is the selected one.
+    const w = p.wires;
+    if (w && typeof w === "object" && !Array.isArray(w) && p.robot === this.robot) this.lastWires = { ...this.lastWires, ...w };
   }
 
   onFinished(f: FinishedInfo) {

@@ -120,20 +120,32 @@ export interface FinishedInfo {
   summary: Record<string, unknown> | null;
 }
 
+/** The stream's `paused`: for a breakpoint, its hit (sim/breakpoints.h) at the top level:
+ *  breakpoint (its index), robot, wire, condition, operand, value, wires, emitted, wave;
+ *  for step_wave ("wave"): robot, wave, microstep. */
 export interface PausedInfo {
   t: number;
-  reason: "breakpoint" | "user" | "end" | string;
-  breakpoint?: Record<string, unknown> | null;
-  values?: WireValues | null;
+  reason: "breakpoint" | "wave" | string;
+  breakpoint?: number;
+  robot?: string;
+  wire?: string;
+  condition?: string;
+  operand?: unknown;
+  value?: unknown;
+  wires?: WireValues | null;
+  emitted?: string[];
+  wave?: number;
+  microstep?: number;
 }
 
-export type BreakCondition = "becomes_true" | "changes" | "above" | "below";
+export type BreakCondition = "becomes_true" | "changes" | "above" | "below" | "equals";
 
 export interface Breakpoint {
   id?: number | string;
   robot: string;
   wire: string;
   condition: BreakCondition;
-  /** X of above / below, as sim/breakpoints.h names it. */
-  operand?: number;
+  /** X of above / below / equals: "value" in a request, "operand" in the server's list. */
+  value?: number;
+  operand?: unknown;
 }

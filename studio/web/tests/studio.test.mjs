@@ -128,6 +128,48 @@ describe("the paper scenario, live", () => {
   });
 });
 
+describe("breakpoints and wire values", () => {
+  test("a 'becomes true' breakpoint on the leader's look-out wire stops the run; step_wave says whose wave", async () => {
+    const { page, errors } = await openStudioPage(browser, studio.url);
+    await page.locator(".file.scenario").first().waitFor();
+    await runScenario(page, "paper");
+    await page.locator("[data-robot=leader]").click();
+    await page.locator(".react-flow__node").nth(10).waitFor();
+    // The form lists the server's probe names: pick the look-out's "ahead" in it.
+    const wires = await page.locator("[data-testid=bp-wire] option").allTextContents();
+    const ahead = wires.find((w) => /^look[^/]*\.ahead$/.test(w));
+    assert.ok(ahead, `a probe look*.ahead among ${wires.length}: ${wires.slice(0, 12).join(", ")}`);
+    await page.locator("[data-testid=bp-wire]").selectOption(ahead);
+    await page.locator("[data-testid=bp-condition]").selectOption("becomes_true");
+    await page.locator("[data-testid=bp-add]").click();
+    await page.locator("[data-testid=bp-list] li", { hasText: ahead }).waitFor();
+    await speedMaxAndPlay(page);
+    await page.locator("[data-testid=bp-hit-value]").waitFor({ timeout: 60000 });
+    await waitFor(page, () => window.__formica.state === "paused");
+    const s = await state(page);
+    console.log(`# stopped at ${s.paused.wire} = ${JSON.stringify(s.paused.value)} at t = ${s.t.toFixed(3)} s (wave ${s.paused.wave})`);
+    assert.equal(s.paused.reason, "breakpoint");
+    assert.equal(s.paused.wire, ahead);
+    assert.ok(s.t > 0 && s.t < 70, `stopped at t = ${s.t}`);
+    assert.equal(await page.locator("[data-testid=bp-hit-value]").textContent(), "true");
+    assert.equal((await page.locator("[data-testid=bp-hit-wire]").textContent()).trim(), `leader ${ahead}`);
+    // The wire is drawn highlighted, labelled with its value; other wires carry values too.
+    await page.locator(".react-flow__edge.wire.hit").first().waitFor();
+    const labels = await page.locator(".react-flow__edge-textwrapper").allTextContents();
+    assert.ok(labels.filter((l) => l.trim()).length >= 10, `edge labels: ${labels.join(" | ")}`);
+    await screenshot(page, "10-breakpoint-hit");
+    await page.getByRole("button", { name: "Step wave" }).click();
+    await page.locator("[data-testid=paused-wave]", { hasText: "wave of" }).waitFor();
+    const w = await state(page);
+    assert.equal(w.paused.reason, "wave");
+    const text = await page.locator("[data-testid=paused-wave]").textContent();
+    console.log(`# ${text}`);
+    assert.match(text, new RegExp(`^paused: wave of ${w.paused.robot} at t = `));
+    assert.ok(w.paused.t >= s.t - 1e-9, `the wave at t = ${w.paused.t}, after the hit at ${s.t}`);
+    assert.deepEqual(errors, []);
+  });
+});
+
 describe("replay of a run folder", () => {
   test("open the paper's folder and scrub: the page shows the recorded poses", async () => {
     const { page, errors } = await openStudioPage(browser, studio.url);

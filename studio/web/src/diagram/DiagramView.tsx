@@ -25,6 +25,7 @@ import {
   parsePort,
   portsOf,
   type DiagramFile,
+  type WireSpec,
   type NodePorts,
 } from "./load";
 
@@ -74,6 +75,8 @@ const BlockNode = memo(function BlockNode({ data }: NodeProps<Node<BlockData>>) 
 });
 
 const nodeTypes = { block: BlockNode };
+/** The whole diagram in its panel, never larger than life. */
+const kFit = { padding: 0.04, minZoom: 0.05, maxZoom: 1 };
 
 interface Level {
   path: string[];
@@ -86,6 +89,8 @@ interface Props {
   root: string;
   values: () => WireValues;
   selectedWire: string | null;
+  /** The wire a breakpoint stopped at (its probe), drawn highlighted. */
+  hitWire?: string | null;
   onWire(key: string): void;
   onPlot(key: string): void;
 }
@@ -117,7 +122,7 @@ function useTick(ms: number) {
   }, [ms]);
 }
 
-export function DiagramView({ root, values, selectedWire, onWire, onPlot }: Props) {
+export function DiagramView({ root, values, selectedWire, hitWire, onWire, onPlot }: Props) {
   const [stack, setStack] = useState<Level[]>([{ path: [], file: root, inputKeys: {} }]);
   useEffect(() => setStack([{ path: [], file: root, inputKeys: {} }]), [root]);
   const level = stack[stack.length - 1];
@@ -126,23 +131,35 @@ export function DiagramView({ root, values, selectedWire, onWire, onPlot }: Prop
   const cb = useRef({ onWire, onPlot });
   cb.current = { onWire, onPlot };
 
-  /** The wire's name as wire_probe.h gives it ("me/inputs.tick" inside sub-diagram me). */
-  const keyOf = (from: string) => wireKey(level.path, from);
-  /** Its value: by that name, else (a sub-diagram's input) the parent's wire into it. */
-  const valueOf = (v: WireValues, from: string) => {
-    const key = keyOf(from);
-    if (key in v) return v[key];
-    const p = parsePort(from);
-    return p.block === "inputs" ? v[level.inputKeys[p.port] ?? ""] : undefined;
+  /** The wire's name: the server's probe, else as wire_probe.h gives it ("me/inputs.tick"
+   *  inside sub-diagram me). */
+  const keyOf = (from: string, probe?: string | null) => probe ?? wireKey(level.path, from);
+  const wireOf = (w: WireSpec) => keyOf(w.from, w.probe);
+  /** Its value: by that name, else its source port's value (a field of it), else (a
+   *  sub-diagram's input) the parent's wire into it. */
+  const valueOf = (v: WireValues, w: WireSpec) => {
+    const p = parsePort(w.from);
+    if (w.probe && w.probe in v) return v[w.probe];
+    const key = wireKey(level.path, w.from);
+    if (key in v) return member(v[key], p.member);
+    const port = wireKey(level.path, `${p.block}.${p.port}`);
+    if (port in v) return member(v[port], p.member);
+    return p.block === "inputs" ? member(v[level.inputKeys[p.port] ?? ""], p.member) : undefined;
+  };
+  /** An output port's name: the probe of a wire that leaves it as a whole. */
+  const portKey = (d: DiagramFile, from: string) => {
+    const w = d.wires.find((x) => x.from === from && x.probe);
+    return keyOf(from, w?.probe);
   };
 
   const open = (d: DiagramFile, blockId: string, type: string) => {
     const inputKeys: Record<string, string> = {};
     for (const w of d.wires) {
       const t = parsePort(w.to);
-      if (t.block === blockId) inputKeys[t.port] = keyOf(w.from);
+      if (t.block === blockId) inputKeys[t.port] = wireOf(w);
     }
-    setStack([...stack, { path: [...level.path, blockId], file: joinPath(dirname(level.file), type), inputKeys }]);
+    const file = d.subs?.[blockId]?.path ?? joinPath(dirname(level.file), type);
+    setStack([...stack, { path: [...level.path, blockId], file, inputKeys }]);
   };
 
   const nodes = useMemo<Node<BlockData>[]>(() => {
@@ -161,9 +178,9 @@ export function DiagramView({ root, values, selectedWire, onWire, onPlot }: Prop
           type: b?.type ?? (id === "inputs" ? "diagram inputs" : "diagram outputs"),
           doc: b?.doc,
           ports: ports.get(id)!,
-          sub: b ? isSubDiagram(b) : false,
+          sub: b ? isSubDiagram(b) || !!d.subs?.[id] : false,
           onPort: (port: string) => {
-            const key = keyOf(`${id}.${port}`);
+            const key = portKey(d, `${id}.${port}`);
             cb.current.onWire(key);
             cb.current.onPlot(key);
           },
@@ -182,9 +199,10 @@ export function DiagramView({ root, values, selectedWire, onWire, onPlot }: Prop
       : state.d.wires.map((w, i) => {
           const f = parsePort(w.from);
           const t = parsePort(w.to);
-          const key = keyOf(w.from);
-          const label = formatValue(member(valueOf(v, w.from), f.member));
+          const key = wireOf(w);
+          const label = formatValue(valueOf(v, w));
           const selected = key === selectedWire;
+          const hit = !!hitWire && key === hitWire;
           return {
             id: `w${i}`,
             source: f.block,
@@ -193,10 +211,11 @@ export function DiagramView({ root, values, selectedWire, onWire, onPlot }: Prop
             targetHandle: t.port,
             label: label || undefined,
             data: { key },
-            className: selected ? "wire selected" : "wire",
+            className: `wire${selected ? " selected" : ""}${hit ? " hit" : ""}`,
             labelBgPadding: [3, 1] as [number, number],
             labelStyle: { fontSize: 10 },
-            animated: selected,
+            labelBgStyle: hit ? { fill: "#ffe27a" } : undefined,
+            animated: selected || hit,
           };
         });
 
@@ -223,7 +242,8 @@ export function DiagramView({ root, values, selectedWire, onWire, onPlot }: Prop
           nodesConnectable={false}
           elementsSelectable={true}
           fitView
-          fitViewOptions={{ minZoom: 0.6, maxZoom: 1 }}
+          fitViewOptions={kFit}
+          onInit={(flow) => requestAnimationFrame(() => void flow.fitView(kFit))}
           minZoom={0.1}
           proOptions={{ hideAttribution: true }}
           onEdgeClick={(_, e) => {
@@ -233,7 +253,7 @@ export function DiagramView({ root, values, selectedWire, onWire, onPlot }: Prop
           }}
           onNodeClick={(_, n) => {
             const b = state && !("error" in state) ? state.d.blocks.find((x) => x.id === n.id) : undefined;
-            if (b && isSubDiagram(b) && state && !("error" in state)) open(state.d, b.id, b.type);
+            if (b && state && !("error" in state) && (isSubDiagram(b) || state.d.subs?.[b.id])) open(state.d, b.id, b.type);
           }}
         >
           <Background />

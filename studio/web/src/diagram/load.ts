@@ -15,6 +15,8 @@ export interface WireSpec {
   from: string;
   to: string;
   doc?: string;
+  /** The wire's name in frames and breakpoints (the server's view); null: none. */
+  probe?: string | null;
 }
 
 export interface DiagramFile {
@@ -26,6 +28,8 @@ export interface DiagramFile {
   inputs: Record<string, unknown>;
   outputs: Record<string, unknown>;
   view: Record<string, [number, number]>;
+  /** The server's view: each sub-diagram block's own view, by block id. */
+  subs?: Record<string, DiagramFile>;
 }
 
 export interface PortRef {
@@ -59,6 +63,41 @@ export function joinPath(base: string, rel: string): string {
 export const isSubDiagram = (b: BlockSpec) => b.type.endsWith(".diagram.json");
 
 const cache = new Map<string, Promise<DiagramFile>>();
+
+interface ViewPort {
+  name: string;
+  type?: string;
+  doc?: string;
+}
+interface ViewJson {
+  name?: string;
+  file?: string;
+  doc?: string;
+  inputs?: ViewPort[];
+  outputs?: ViewPort[];
+  blocks?: (BlockSpec & { position?: [number, number]; diagram?: ViewJson })[];
+  wires?: WireSpec[];
+}
+
+/** A diagram view of the server (GET api/runs/ID/diagram) as the diagram view draws it;
+ *  `key` names it (and, with "#block", each of its sub-diagrams). */
+export function fromView(v: ViewJson, key: string): DiagramFile {
+  const ports = (l: ViewPort[] | undefined) => Object.fromEntries((l ?? []).map((p) => [p.name, p]));
+  const view: Record<string, [number, number]> = {};
+  const subs: Record<string, DiagramFile> = {};
+  for (const b of v.blocks ?? []) {
+    if (b.position) view[b.id] = b.position;
+    if (b.diagram) subs[b.id] = fromView(b.diagram, `${key}#${b.id}`);
+  }
+  const blocks = (v.blocks ?? []).map((b) => ({ id: b.id, type: b.type, doc: b.doc, params: b.params }));
+  return { path: key, name: v.name ?? v.file ?? key, doc: v.doc ?? "", blocks, wires: v.wires ?? [], inputs: ports(v.inputs), outputs: ports(v.outputs), view, subs };
+}
+
+/** Makes `d` (and its sub-diagrams) what loadDiagram(d.path) gives. */
+export function registerDiagram(d: DiagramFile) {
+  cache.set(d.path, Promise.resolve(d));
+  for (const s of Object.values(d.subs ?? {})) registerDiagram(s);
+}
 
 export function loadDiagram(path: string): Promise<DiagramFile> {
   let p = cache.get(path);

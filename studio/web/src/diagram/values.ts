@@ -9,13 +9,25 @@ export function wireKey(path: string[], from: string): string {
   return [...path, p.block].join("/") + "." + p.port;
 }
 
-export function formatValue(v: unknown): string {
+const num = (v: number) => (Number.isInteger(v) ? String(v) : v.toPrecision(3).replace(/(\.\d*?)0+($|e)/, "$1$2").replace(/\.($|e)/, "$1"));
+
+/** A value as an edge label: short and readable. Numbers to 3 significant digits, a record
+ *  as its first fields ("{x 1.2, z -3.4, …}"), a list as its length and first items. */
+export function formatValue(v: unknown, max = 32): string {
   if (v === undefined) return "";
-  if (typeof v === "number") return Number.isInteger(v) ? String(v) : v.toPrecision(4).replace(/\.?0+$/, "");
+  if (typeof v === "number") return num(v);
   if (typeof v === "string") return JSON.stringify(v);
   if (typeof v === "boolean" || v === null) return String(v);
-  const s = JSON.stringify(v, (_, x) => (typeof x === "number" && !Number.isInteger(x) ? Number(x.toFixed(3)) : x));
-  return s.length > 48 ? s.slice(0, 46) + "…" : s;
+  const cut = (s: string) => (s.length > max ? s.slice(0, max - 1) + "…" : s);
+  if (Array.isArray(v)) return cut(`[${v.length}: ${v.slice(0, 4).map((x) => formatValue(x, 12)).join(", ")}${v.length > 4 ? ", …" : ""}]`);
+  const parts = Object.entries(v as Record<string, unknown>).map(([k, x]) => `${k} ${formatValue(x, 12)}`);
+  let s = "{";
+  for (let i = 0; i < parts.length; i++) {
+    const next = (i ? ", " : "") + parts[i];
+    if (s.length + next.length > max - 2) return s + (i ? ", …}" : "…}");
+    s += next;
+  }
+  return s + "}";
 }
 
 export function member(v: unknown, path: string[]): unknown {

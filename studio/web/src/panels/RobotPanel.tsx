@@ -1,6 +1,6 @@
 // Inside a robot: the robot list with each one's formation, the selected robot's diagram
 // with live wire values, the plot of picked wires, and wire breakpoints.
-import { useState } from "react";
+import { useEffect, useState } from "react";
 import { DiagramView } from "../diagram/DiagramView";
 import { formatValue } from "../diagram/values";
 import type { WireSeries } from "../model";
@@ -30,42 +30,59 @@ export function RobotList({ header, frame, selected, onSelect }: { header: Heade
 }
 
 interface BreakpointProps {
+  /** The wire picked in the diagram. */
   wire: string | null;
+  /** Every wire's probe name of the selected robot's diagram, to pick from. */
+  probes: string[];
   list: Breakpoint[];
-  onAdd(bp: { wire: string; condition: BreakCondition; operand?: number }): void;
-  onRemove(bp: Breakpoint): void;
+  onAdd(bp: { wire: string; condition: BreakCondition; value?: number }): void;
+  onRemove(index: number): void;
   enabled: boolean;
 }
 
-export function BreakpointForm({ wire, list, onAdd, onRemove, enabled }: BreakpointProps) {
+export function BreakpointForm({ wire, probes, list, onAdd, onRemove, enabled }: BreakpointProps) {
   const [condition, setCondition] = useState<BreakCondition>("becomes_true");
   const [value, setValue] = useState("0");
-  const needsValue = condition === "above" || condition === "below";
+  const [chosen, setChosen] = useState<string>("");
+  useEffect(() => setChosen(wire ?? ""), [wire]);
+  const needsValue = condition === "above" || condition === "below" || condition === "equals";
+  const names = chosen && !probes.includes(chosen) ? [chosen, ...probes] : probes;
   return (
     <div className="breakpoints" data-testid="breakpoints">
       <h4>Breakpoints</h4>
       <div className="bp-form">
-        <span className="wire-name">{wire ?? "pick a wire in the diagram"}</span>
+        <select value={chosen} onChange={(e) => setChosen(e.target.value)} data-testid="bp-wire" className="wire-name" title="the wire (click one in the diagram, or pick it here)">
+          <option value="">pick a wire…</option>
+          {names.map((n) => (
+            <option key={n} value={n}>
+              {n}
+            </option>
+          ))}
+        </select>
         <select value={condition} onChange={(e) => setCondition(e.target.value as BreakCondition)} data-testid="bp-condition">
           <option value="becomes_true">becomes true</option>
           <option value="changes">changes</option>
           <option value="above">above</option>
           <option value="below">below</option>
+          <option value="equals">equals</option>
         </select>
         {needsValue && <input type="number" step="any" value={value} onChange={(e) => setValue(e.target.value)} data-testid="bp-value" />}
         <button
-          disabled={!wire || !enabled}
+          disabled={!chosen || !enabled}
           data-testid="bp-add"
-          onClick={() => wire && onAdd({ wire, condition, ...(needsValue ? { operand: parseFloat(value) } : {}) })}
+          onClick={() => chosen && onAdd({ wire: chosen, condition, ...(needsValue ? { value: parseFloat(value) } : {}) })}
         >
           Add
         </button>
       </div>
-      <ul>
+      <ul data-testid="bp-list">
         {list.map((b, i) => (
-          <li key={String(b.id ?? i)}>
-            <code>{b.wire}</code> {b.condition.replace("_", " ")} {b.operand ?? ""}{" "}
-            <button className="small" onClick={() => onRemove(b)} title="remove">
+          <li key={`${i}-${b.robot}-${b.wire}`}>
+            <code>
+              {b.robot} {b.wire}
+            </code>{" "}
+            {b.condition.replace("_", " ")} {b.operand !== undefined && b.operand !== null ? formatValue(b.operand) : ""}{" "}
+            <button className="small" onClick={() => onRemove(i)} title="remove">
               ✕
             </button>
           </li>
@@ -75,34 +92,47 @@ export function BreakpointForm({ wire, list, onAdd, onRemove, enabled }: Breakpo
   );
 }
 
+/** What the run stopped at: a breakpoint's hit (the wire, its value, the time, and the
+ *  wires of that wave, those that emitted first), or the wave step_wave ran. */
 export function PausedBanner({ paused }: { paused: PausedInfo }) {
+  if (paused.reason === "wave") {
+    return (
+      <div className="paused wave" data-testid="paused-banner">
+        <b data-testid="paused-wave">
+          paused: wave of {paused.robot || "no robot"} at t = {paused.t.toFixed(3)} s
+        </b>
+        {paused.wave !== undefined && ` (wave ${paused.wave}, microstep ${paused.microstep ?? 0})`}
+      </div>
+    );
+  }
   if (paused.reason !== "breakpoint") return null;
-  const bp = (paused.breakpoint ?? {}) as Record<string, unknown>;
-  // The hit (sim/breakpoints.h): wire, condition, operand, value, and every wire's value
-  // in that wave ("wires"), those that emitted in it first.
-  const values = (paused.values ?? bp.wires ?? bp.values ?? {}) as WireValues;
-  const emitted = new Set((bp.emitted as string[] | undefined) ?? []);
+  const values = (paused.wires && typeof paused.wires === "object" ? paused.wires : {}) as WireValues;
+  const emitted = new Set(paused.emitted ?? []);
   const rows = Object.entries(values).sort(([a], [b]) => Number(emitted.has(b)) - Number(emitted.has(a)));
-  const operand = bp.operand ?? null;
+  const operand = paused.operand ?? null;
   return (
     <div className="paused" data-testid="paused-banner">
-      <b>Stopped at a breakpoint</b> at t = {paused.t.toFixed(3)} s: <code>{String(bp.robot ?? "")} {String(bp.wire ?? "?")}</code> {String(bp.condition ?? "").replace("_", " ")}
+      <b>Stopped at a breakpoint</b> at t = <span data-testid="bp-hit-t">{paused.t.toFixed(3)}</span> s:{" "}
+      <code data-testid="bp-hit-wire">
+        {paused.robot ?? ""} {paused.wire ?? "?"}
+      </code>{" "}
+      {String(paused.condition ?? "").replace("_", " ")}
       {operand !== null && ` ${formatValue(operand)}`}
-      {"value" in bp && (
+      {"value" in paused && (
         <span>
           {" "}
-          — value <b data-testid="bp-hit-value">{formatValue(bp.value)}</b>
+          — value <b data-testid="bp-hit-value">{formatValue(paused.value)}</b>
         </span>
       )}
-      <table>
+      <table className="hit-wires">
         <tbody>
           {rows.slice(0, 60).map(([k, v]) => (
-              <tr key={k} className={k === bp.wire ? "hit" : emitted.has(k) ? "emitted" : ""}>
-                <td>
-                  <code>{k}</code>
-                </td>
-                <td>{formatValue(v)}</td>
-              </tr>
+            <tr key={k} className={k === paused.wire ? "hit" : emitted.has(k) ? "emitted" : ""}>
+              <td>
+                <code>{k}</code>
+              </td>
+              <td>{formatValue(v, 48)}</td>
+            </tr>
           ))}
         </tbody>
       </table>
@@ -118,6 +148,7 @@ interface DiagramPanelProps {
   plotted: string[];
   setPlotted(k: string[]): void;
   selectedWire: string | null;
+  hitWire: string | null;
   setSelectedWire(k: string): void;
 }
 
@@ -130,6 +161,7 @@ export function DiagramPanel(p: DiagramPanelProps) {
         root={p.diagram}
         values={p.values}
         selectedWire={p.selectedWire}
+        hitWire={p.hitWire}
         onWire={p.setSelectedWire}
         onPlot={(k) => !p.plotted.includes(k) && p.setPlotted([...p.plotted, k])}
       />
