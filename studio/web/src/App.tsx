@@ -95,7 +95,10 @@ export function App({ inlined }: { inlined?: RunTexts }) {
     run.lastWires = {};
     closeStream.current = api.openStream(run.id, robot, {
       header: (h) => run.onHeader(h),
-      frame: (f) => run.onFrame(f),
+      frame: (f) => {
+        hook.received++;
+        run.onFrame(f);
+      },
       event: (e) => run.onEvent(e),
       paused: (p) => run.onPaused(p),
       finished: (f) => run.onFinished(f),

@@ -29,6 +29,8 @@ export interface Hook {
   /** The last 120 intervals between drawn frames, ms. */
   frameTimes: number[];
   drawn: number;
+  /** Frames received from the stream. */
+  received: number;
 }
 
 export const hook: Hook = {
@@ -46,6 +48,7 @@ export const hook: Hook = {
   wires: {},
   frameTimes: [],
   drawn: 0,
+  received: 0,
 };
 
 declare global {
