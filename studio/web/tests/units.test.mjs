@@ -15,7 +15,7 @@ before(async () => {
   const out = path.join(fs.mkdtempSync(path.join(os.tmpdir(), "formica-units-")), "units.mjs");
   await build({
     stdin: {
-      contents: `export * from "./replay"; export * from "./operator"; export * from "./diagram/values"; export { joinPath, portsOf } from "./diagram/load"; export { ReplayRun } from "./model"; export { align } from "./plot/align";`,
+      contents: `export * from "./replay"; export * from "./operator"; export * from "./diagram/values"; export { joinPath, portsOf, fromView } from "./diagram/load"; export { ReplayRun } from "./model"; export { align } from "./plot/align";`,
       resolveDir: src,
       loader: "ts",
     },
@@ -110,9 +110,43 @@ test("wire names: block path, a dot, the port; field access is left to the value
   assert.equal(m.wireKey([], "me.pose.heading"), "me.pose");
   assert.equal(m.wireKey(["me", "filter"], "gain.out"), "me/filter/gain.out");
   assert.equal(m.member({ pose: { x: 1 } }, ["pose", "x"]), 1);
-  assert.equal(m.formatValue(0.123456), "0.1235");
   assert.equal(m.formatValue(true), "true");
   assert.equal(m.joinPath("diagrams/scenarios", "../leader.diagram.json"), "diagrams/leader.diagram.json");
+});
+
+test("edge labels: numbers to 3 significant digits, records and lists abbreviated", () => {
+  assert.equal(m.formatValue(0.123456), "0.123");
+  assert.equal(m.formatValue(-4.8849), "-4.88");
+  assert.equal(m.formatValue(1234.5), "1.23e+3");
+  assert.equal(m.formatValue(2.5), "2.5");
+  assert.equal(m.formatValue(7), "7");
+  assert.equal(m.formatValue({ x: 1.23456, z: -2 }), "{x 1.23, z -2}");
+  const long = m.formatValue({ position: { x: 1, z: 2 }, heading: 0.5, speed: 0.25, name: "leader" });
+  assert.ok(long.length <= 32 && long.startsWith("{position") && long.endsWith("…}"), long);
+  const list = m.formatValue([8, 8, 7.5, 6, 5, 4]);
+  assert.ok(list.startsWith("[6: 8, 8, 7.5, 6") && list.includes("…"), list);
+});
+
+test("the server's diagram view: probes on wires, sub-diagrams nested by block id", () => {
+  const d = m.fromView(
+    {
+      name: "leader",
+      inputs: [{ name: "tick", type: "event" }],
+      outputs: [],
+      blocks: [
+        { id: "look", type: "parts/look.diagram.json", position: [10, 20], diagram: { name: "look", blocks: [{ id: "c", type: "x" }], wires: [{ from: "c.ahead", to: "outputs.ahead", probe: "look/c.ahead" }] } },
+        { id: "stop", type: "logic.not" },
+      ],
+      wires: [{ from: "look.ahead", to: "stop.in", type: "bool", probe: "look.ahead" }],
+    },
+    "run:1:leader",
+  );
+  assert.deepEqual(Object.keys(d.inputs), ["tick"]);
+  assert.deepEqual(d.view, { look: [10, 20] });
+  assert.equal(d.wires[0].probe, "look.ahead");
+  assert.equal(d.subs.look.path, "run:1:leader#look");
+  assert.equal(d.subs.look.wires[0].probe, "look/c.ahead");
+  assert.equal(d.subs.stop, undefined);
 });
 
 test("the ports of a diagram come from its wires, its own inputs and outputs", () => {
