@@ -147,7 +147,7 @@ describe("breakpoints and wire values", () => {
     await page.locator("[data-testid=bp-hit-value]").waitFor({ timeout: 60000 });
     await waitFor(page, () => window.__formica.state === "paused");
     const s = await state(page);
-    console.log(`# stopped at ${s.paused.wire} = ${JSON.stringify(s.paused.value)} at t = ${s.t.toFixed(3)} s (wave ${s.paused.wave})`);
+    console.log(`stopped at ${s.paused.wire} = ${JSON.stringify(s.paused.value)} at t = ${s.t.toFixed(3)} s (wave ${s.paused.wave})`);
     assert.equal(s.paused.reason, "breakpoint");
     assert.equal(s.paused.wire, ahead);
     assert.ok(s.t > 0 && s.t < 70, `stopped at t = ${s.t}`);
@@ -163,7 +163,7 @@ describe("breakpoints and wire values", () => {
     const w = await state(page);
     assert.equal(w.paused.reason, "wave");
     const text = await page.locator("[data-testid=paused-wave]").textContent();
-    console.log(`# ${text}`);
+    console.log(text);
     assert.match(text, new RegExp(`^paused: wave of ${w.paused.robot} at t = `));
     assert.ok(w.paused.t >= s.t - 1e-9, `the wave at t = ${w.paused.t}, after the hit at ${s.t}`);
     assert.deepEqual(errors, []);
