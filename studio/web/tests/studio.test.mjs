@@ -166,6 +166,13 @@ describe("breakpoints and wire values", () => {
     console.log(text);
     assert.match(text, new RegExp(`^paused: wave of ${w.paused.robot} at t = `));
     assert.ok(w.paused.t >= s.t - 1e-9, `the wave at t = ${w.paused.t}, after the hit at ${s.t}`);
+    // Removed, the breakpoint stops nothing: the run plays to its end (and its folder,
+    // the newest of the paper's, is whole for the replay test).
+    await page.locator("[data-testid=bp-list] li button").first().click();
+    await page.locator("[data-testid=bp-list] li").first().waitFor({ state: "detached" });
+    await page.getByRole("button", { name: "▶ Play" }).click();
+    await waitFor(page, () => window.__formica.state === "finished", undefined, 120000);
+    assert.ok((await state(page)).t > 69, "the run reached its end");
     assert.deepEqual(errors, []);
   });
 });
