@@ -64,8 +64,9 @@ export async function openBrowser() {
 }
 
 /** A page of the studio at `url`, 1600 x 950, with console errors collected. */
-export async function openStudioPage(browser, url) {
+export async function openStudioPage(browser, url, { initScript } = {}) {
   const page = await browser.newPage({ viewport: { width: 1600, height: 950 } });
+  if (initScript) await page.addInitScript(initScript);
   const errors = [];
   page.on("pageerror", (e) => errors.push(String(e)));
   // A 404 is an answer the page handles (a file that is not there), not an error.

@@ -265,4 +265,28 @@ describe("the live operator", { skip: !fs.existsSync(driveScenario) && "no diagr
     await screenshot(page, "9-operator-line");
     assert.deepEqual(errors, []);
   });
+
+  test("a gamepad drives the leader: its left stick up and to the left", async (t) => {
+    // No gamepad can be plugged in here: the Gamepad API is given one whose stick is held
+    // up and to the left, as the browser would report it.
+    const initScript = () => {
+      const pad = { id: "test pad", connected: true, axes: [-0.6, -1, 0, 0], buttons: [{ pressed: false }, { pressed: false }] };
+      navigator.getGamepads = () => [pad];
+    };
+    const { page, errors } = await openStudioPage(browser, studio.url, { initScript });
+    await page.locator(".file.scenario").first().waitFor();
+    await runScenario(page, "drive");
+    const op = (await state(page)).operator;
+    if (!op?.live) return t.skip("no live operator for drive");
+    await page.locator("[data-testid=operator]", { hasText: "test pad" }).waitFor();
+    await page.getByRole("button", { name: "▶ Play" }).click();
+    await waitFor(page, () => window.__formica.state === "running");
+    const s0 = await state(page);
+    await page.waitForTimeout(2500);
+    const s1 = await state(page);
+    const turned = s1.robots[0].heading - s0.robots[0].heading;
+    assert.ok(turned > 0.2, `the leader turned left by ${turned} rad`);
+    assert.ok(Math.hypot(s1.robots[0].x - s0.robots[0].x, s1.robots[0].z - s0.robots[0].z) > 0.3, "and drove");
+    assert.deepEqual(errors, []);
+  });
 });
