@@ -393,7 +393,10 @@ bool write_page(const sim::ScenarioSpec& spec, const RunOptions& options, std::s
   ReportOptions report;
   report.max_rows = options.report_rows;
   ReportResult r = write_report(options.out_dir, diagrams_used(spec), report);
-  for (const auto& w : r.warnings) err << "formica: warning: " << w << "\n";
+  // --quiet prints nothing but errors: a page that could not be made is not one.
+  if (!options.quiet) {
+    for (const auto& w : r.warnings) err << "formica: warning: " << w << "\n";
+  }
   problem = r.error;
   return r.written;
 }

@@ -96,7 +96,9 @@ std::set<std::string> diagram_files_of(const fs::path& run_dir) {
 }
 
 testing::Ran run_paper(const fs::path& dir, std::vector<std::string> extra = {}) {
-  std::vector<std::string> args = {"run", kPaper, "--duration", "5", "--out", dir.string(), "-q"};
+  // Not --quiet: that prints nothing but errors, and these tests read the warnings.
+  std::vector<std::string> args = {"run",   kPaper,       "--duration",   "5",
+                                   "--out", dir.string(), "--no-progress"};
   args.insert(args.end(), extra.begin(), extra.end());
   return testing::run_formica(args);
 }
@@ -186,7 +188,7 @@ TEST(CliReport, WithoutDotThePageAndAWarningSaySoAndTheRunSucceeds) {
   {
     Env path("PATH", testing::scratch_dir("report-no-dot-path").string());
     code = cli::run_command_line({"run", (testing::source_dir() / kPaper).string(), "--duration",
-                                  "2", "--out", dir.string(), "-q"},
+                                  "2", "--out", dir.string(), "--no-progress"},
                                  out, err);
   }
   ASSERT_EQ(code, cli::kExitOk) << err.str();
