@@ -12,6 +12,7 @@
 #include <string>
 #include <thread>
 
+#include "cli/formica_process.h"  // read_text
 #include "studio/server/studio_server.h"
 #include "support/paths.h"
 
@@ -57,11 +58,6 @@ class LiveStudio {
   bool ok_ = false;
   std::thread thread_;
 };
-
-inline std::string read_text(const std::filesystem::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  return std::string(std::istreambuf_iterator<char>(in), {});
-}
 
 inline nlohmann::json json_of(const httplib::Result& r) {
   return r ? nlohmann::json::parse(r->body, nullptr, false) : nlohmann::json();
