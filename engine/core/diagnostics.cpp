@@ -24,7 +24,7 @@ Diagnostic& Diagnostics::add(std::string_view code, SourceLoc loc, std::string m
     if (!truncated_) {
       truncated_ = true;
       items_.push_back(Diagnostic{
-          Severity::Note, "N001", {}, {}, "too many diagnostics; the rest are not shown", {}});
+          Severity::Note, "N001", {}, {}, "too many diagnostics; the rest are not shown", {}, 0});
     }
     sink = std::move(d);
     return sink;
@@ -36,7 +36,7 @@ Diagnostic& Diagnostics::add(std::string_view code, SourceLoc loc, std::string m
 void Diagnostics::append(const Diagnostics& other) {
   for (const auto& d : other.items_) {
     if (d.code == "N001") continue;
-    add(d.code, d.loc, d.message, d.hint, d.block);
+    add(d.code, d.loc, d.message, d.hint, d.block).expr_column = d.expr_column;
   }
 }
 

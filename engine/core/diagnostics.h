@@ -61,6 +61,9 @@ struct Diagnostic {
   std::string block;  // block path, e.g. "formation/follower/target"
   std::string message;
   std::string hint;
+  /// In an expression's diagnostic: the column (1-based, in code points) inside the
+  /// expression's text where the problem is; 0 when unknown or not an expression.
+  int expr_column = 0;
 };
 
 /// One entry of the table of every diagnostic code (engine/core/diagnostic_codes.cpp).

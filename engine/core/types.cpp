@@ -163,6 +163,8 @@ struct TypeParser {
   std::optional<Type> type() {
     if (eat('{')) return record_body("");
     std::string name = ident();
+    // A named record with its fields, as str() writes one: "pose{x: number, ...}".
+    if (!name.empty() && name != "list" && eat('{')) return record_body(name);
     if (name == "any") return Type::any();
     if (name == "bool") return Type::boolean();
     if (name == "int") return Type::integer();
@@ -177,7 +179,6 @@ struct TypeParser {
       if (!element || !eat('>')) return std::nullopt;
       return Type::list(*element);
     }
-    if (!name.empty() && eat('{')) return record_body(name);
     return std::nullopt;
   }
   std::optional<Type> record_body(const std::string& name) {

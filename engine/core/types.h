@@ -53,7 +53,7 @@ class Type {
   bool operator==(const Type& other) const;
   bool operator!=(const Type& other) const { return !(*this == other); }
 
-  /// Parses "number", "list<int>", "vec2", "pose", "{a: number, b: bool}".
+  /// Parses "number", "list<int>", "pose", "{a: number, b: pose}": all str() writes.
   static std::optional<Type> parse(std::string_view text);
 
  private:

@@ -17,14 +17,13 @@ namespace detail {
 void Reporter::error(std::string_view code, int offset, std::string message, std::string hint) {
   SourceLoc at = loc_;
   // Columns count characters, not bytes, as editors do: skip UTF-8 continuation bytes.
-  if (at.column > 0) {
-    int chars = 0;
-    for (int k = 0; k < offset && k < static_cast<int>(text_.size()); ++k) {
-      if ((static_cast<unsigned char>(text_[k]) & 0xC0) != 0x80) ++chars;
-    }
-    at.column += 1 + chars;
+  int chars = 0;
+  for (int k = 0; k < offset && k < static_cast<int>(text_.size()); ++k) {
+    if ((static_cast<unsigned char>(text_[k]) & 0xC0) != 0x80) ++chars;
   }
-  diags_.add(code, std::move(at), std::move(message), std::move(hint), block_);
+  if (at.column > 0) at.column += 1 + chars;
+  diags_.add(code, std::move(at), std::move(message), std::move(hint), block_).expr_column =
+      1 + chars;
   ++errors_;
 }
 

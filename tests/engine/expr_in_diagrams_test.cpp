@@ -72,6 +72,36 @@ TEST(ExprInDiagrams, ABlockThatNeverFiresStillChecksItsParameterNames) {
   }
 }
 
+// The column inside the expression's text, for an editor that marks it there: an unknown
+// name in a Calculate, a syntax error in an If's condition, a name after an escaped quote.
+TEST(ExprInDiagrams, AnExpressionsDiagnosticsKnowTheirColumnInsideTheExpression) {
+  struct Case {
+    const char* from;
+    const char* to;
+    const char* code;
+    const char* at;  // where in `to` the diagnostic points (a name after "param.")
+  };
+  for (const Case& c :
+       {Case{"value * param.gain", "value * param.gian", "E051", "gian"},
+        Case{"value > param.limit", "value > > param.limit", "E050", "> param"},
+        Case{"value * param.gain", "value * \\\"x\\\" + param.gian", "E051", "gian"}}) {
+    std::string text = kThreeParams;
+    text.replace(text.find(c.from), std::string(c.from).size(), c.to);
+    Diagnostics diags = compile_text(text);
+    ASSERT_TRUE(diags.contains(c.code)) << c.to << "\n" << format_diagnostics(diags);
+    std::string expression = c.to;  // as it decodes: an escaped quote loses its backslash
+    for (size_t at; (at = expression.find("\\\"")) != std::string::npos;) {
+      expression.erase(at, 1);
+    }
+    for (const auto& d : diags.items()) {
+      if (d.code != c.code) continue;
+      EXPECT_EQ(d.expr_column, int(expression.rfind(c.at)) + 1) << c.to << ": " << d.message;
+    }
+  }
+  Diagnostics plain = compile_text(kThreeParams);
+  for (const auto& d : plain.items()) EXPECT_EQ(d.expr_column, 0) << d.code;
+}
+
 TEST(ExprInDiagrams, ASubDiagramUsedTwiceFoldsEachUsesValues) {
   Diagnostics diags;
   auto schedule =
