@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "engine/core/diagnostics.h"
+#include "sim/catalog.h"
 #include "sim/file_check.h"
 
 namespace formica::sim {
@@ -146,8 +147,8 @@ int blocks(CatalogFormat format, std::ostream& out);
 /// docs/blocks.md.
 std::string blocks_markdown();
 /// The whole catalog for programs (docs/cli.md): every block with its ports and
-/// parameters, and the expression functions.
-nlohmann::ordered_json blocks_json();
+/// parameters, and the expression functions (sim/catalog.h, which the studio serves too).
+using sim::blocks_json;
 
 /// `formica diagnostics`: every diagnostic code, one line each; docs/diagnostics.md with
 /// markdown.

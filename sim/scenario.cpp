@@ -681,8 +681,15 @@ const char* to_string(EventKind kind) {
 }
 
 std::optional<ScenarioSpec> load_scenario_file(const std::string& path, Diagnostics& diags) {
+  auto text = read_json_text(path, diags);
+  if (!text) return std::nullopt;
+  return load_scenario_text(*text, path, diags);
+}
+
+std::optional<ScenarioSpec> load_scenario_text(std::string_view text, const std::string& path,
+                                               Diagnostics& diags) {
   // Read through the position index, as diagrams are: no nlohmann tree is needed.
-  auto doc = read_json_file(path, diags, {}, JsonTree::Skip);
+  auto doc = parse_json(text, path, diags, {}, JsonTree::Skip);
   if (!doc) return std::nullopt;
   const JsonNode root = doc->node();
   ScenarioSpec spec;

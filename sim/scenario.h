@@ -169,6 +169,9 @@ struct ScenarioSpec {
 };
 
 std::optional<ScenarioSpec> load_scenario_file(const std::string& path, Diagnostics& diags);
+/// The same for text read from `path` already (the studio checks an editor's buffer so).
+std::optional<ScenarioSpec> load_scenario_text(std::string_view text, const std::string& path,
+                                               Diagnostics& diags);
 
 const char* to_string(EventKind kind);
 /// What an event's "do" may say, in the loader's order ("remove_obstacle", ...), and whether

@@ -449,6 +449,19 @@ std::string Compiler::find_sub_file(const std::string& type, const std::string& 
   return find_sub_diagram_file(type, from_file);
 }
 
+std::string type_mismatch_reason(const Type& from, const Type& to, const std::string& input) {
+  return from.short_str() + " does not fit " +
+         (input.empty() ? "a " + to.short_str() + " input"
+                        : "input '" + input + "' (" + to.short_str() + ")");
+}
+
+std::string type_mismatch_hint(const Type& from, const Type& to, bool suggest_cast) {
+  bool narrowing = from.kind() == Kind::Number && to.kind() == Kind::Int;
+  return suggest_cast && narrowing ? "number does not narrow to int silently; convert with a "
+                                     "flow.calculate \"(int)value\""
+                                   : "int widens to number; nothing else converts silently";
+}
+
 std::string find_sub_diagram_file(const std::string& type, const std::string& from_file) {
   namespace fs = std::filesystem;
   fs::path dir = from_file.empty() ? fs::current_path() : fs::path(from_file).parent_path();
@@ -1053,16 +1066,10 @@ void Compiler::report_cycle(const std::vector<int>& remaining) {
 void Compiler::report_mismatch(const CompileNode& n, size_t k, const Type& arriving,
                                bool suggest_cast) {
   const auto& src = n.in_from[k];
-  bool narrowing = arriving.kind() == Kind::Number && n.inputs[k].type.kind() == Kind::Int;
-  diags_.add("E040", src.loc,
-             "type mismatch on wire " + src.wire_text() + ": " + arriving.short_str() +
-                 " does not fit input '" + n.inputs[k].name + "' (" + n.inputs[k].type.short_str() +
-                 ")",
-             suggest_cast && narrowing
-                 ? "number does not narrow to int silently; convert with a flow.calculate "
-                   "\"(int)value\""
-                 : "int widens to number; nothing else converts silently",
-             n.path);
+  diags_.add(kTypeMismatchCode, src.loc,
+             "type mismatch on wire " + src.wire_text() + ": " +
+                 type_mismatch_reason(arriving, n.inputs[k].type, n.inputs[k].name),
+             type_mismatch_hint(arriving, n.inputs[k].type, suggest_cast), n.path);
 }
 
 void Compiler::setup_all(const std::vector<int>& order) {

@@ -30,6 +30,15 @@ std::shared_ptr<const Schedule> compile_file(const std::string& path, const Bloc
                                              Diagnostics& diags,
                                              const CompileOptions& options = {});
 
+/// A wire whose value's type is not assignable() to its input's (E040), in the checker's
+/// words: "pose does not fit input 'in' (number)", or without an input name "pose does not
+/// fit a number input"; the hint says what converts. The compiler's E040 message is
+/// "type mismatch on wire W: " and the reason; the studio's /api/assignable gives both.
+inline constexpr const char* kTypeMismatchCode = "E040";
+std::string type_mismatch_reason(const Type& from, const Type& to, const std::string& input = {});
+/// suggest_cast: a number into an int input may be converted with "(int)value".
+std::string type_mismatch_hint(const Type& from, const Type& to, bool suggest_cast);
+
 /// The file a sub-diagram block's type names ("parts/x.diagram.json", or "x" for
 /// x.diagram.json), beside the diagram file that uses it; "" when there is none.
 std::string find_sub_diagram_file(const std::string& type, const std::string& from_file);

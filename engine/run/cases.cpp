@@ -78,10 +78,11 @@ struct CaseFile {
   std::shared_ptr<const Schedule> schedule;
 };
 
-CaseFile load_case_file(const std::string& path, const BlockRegistry& registry,
-                        Diagnostics& diags) {
+// `text`: the file's text when read already, else nullptr.
+CaseFile load_case_file(const std::string& path, const std::string_view* text,
+                        const BlockRegistry& registry, Diagnostics& diags) {
   CaseFile loaded;
-  loaded.doc = read_json_file(path, diags);
+  loaded.doc = text ? parse_json(*text, path, diags) : read_json_file(path, diags);
   if (!loaded.doc) return loaded;
   const JsonDocument* doc = &*loaded.doc;
   const json& root = doc->root;
@@ -120,13 +121,18 @@ CaseFile load_case_file(const std::string& path, const BlockRegistry& registry,
 }  // namespace
 
 bool check_case_file(const std::string& path, const BlockRegistry& registry, Diagnostics& diags) {
-  return load_case_file(path, registry, diags).schedule != nullptr;
+  return load_case_file(path, nullptr, registry, diags).schedule != nullptr;
+}
+
+bool check_case_text(std::string_view text, const std::string& path, const BlockRegistry& registry,
+                     Diagnostics& diags) {
+  return load_case_file(path, &text, registry, diags).schedule != nullptr;
 }
 
 std::vector<CaseResult> run_case_file(const std::string& path, const BlockRegistry& registry,
                                       Diagnostics& diags) {
   std::vector<CaseResult> results;
-  CaseFile loaded = load_case_file(path, registry, diags);
+  CaseFile loaded = load_case_file(path, nullptr, registry, diags);
   if (!loaded.schedule) return results;
   const std::shared_ptr<const Schedule>& schedule = loaded.schedule;
   const json& root = loaded.doc->root;

@@ -45,6 +45,9 @@ struct CaseResult {
 /// Loads a case file and compiles its diagram without running a case (`formica check`).
 /// Problems are added to `diags`; returns whether the cases could run.
 bool check_case_file(const std::string& path, const BlockRegistry& registry, Diagnostics& diags);
+/// The same for text read from `path` already: its diagram file resolves beside `path`.
+bool check_case_text(std::string_view text, const std::string& path, const BlockRegistry& registry,
+                     Diagnostics& diags);
 
 /// Runs every case of a case file. Load or compile problems are added to `diags`.
 std::vector<CaseResult> run_case_file(const std::string& path, const BlockRegistry& registry,
