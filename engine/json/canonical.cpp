@@ -86,6 +86,7 @@ struct Tree {
     std::string_view raw_key;  // an object member's key as written, quotes included
     std::string_view key;      // the same, unescaped
     std::vector<uint32_t> children;
+    std::optional<JsonNode> value;  // the reader's node: a scalar's decoded value
   };
   std::vector<Node> nodes;  // node 0 is the root
 };
@@ -106,6 +107,7 @@ class TreeBuilder {
     skip_space();
     const auto n = static_cast<uint32_t>(tree_.nodes.size());
     tree_.nodes.emplace_back();
+    tree_.nodes[n].value = j;
     const char c = i_ < s_.size() ? s_[i_] : '\0';
     if ((c == '{') != j.is_object() || (c == '[') != j.is_array()) disagree();
     if (c == '{' || c == '[') {
@@ -183,6 +185,41 @@ class TreeBuilder {
   size_t i_ = 0;
   Tree tree_;
 };
+
+// Whether two scalars decode to the same value: strings to the same text, numbers to the
+// same double (0 and 0.0), true, false and null to themselves.
+bool same_scalar(const JsonNode& a, const JsonNode& b) {
+  if (a.is_number() && b.is_number()) return a.number() == b.number();
+  if (a.type() != b.type()) return false;
+  if (a.is_string()) return a.string() == b.string();
+  return a.type() != JsonNode::value_t::boolean || a.boolean() == b.boolean();
+}
+
+// Gives `tree`'s scalars and keys the base's source text wherever the base has the same
+// decoded value at the same path (object members by key, array elements by index).
+void keep_base_text(Tree& tree, uint32_t n, const Tree& base, uint32_t b) {
+  Tree::Node& node = tree.nodes[n];
+  const Tree::Node& from = base.nodes[b];
+  if (node.kind != from.kind) return;
+  if (node.kind == Tree::Kind::Scalar) {
+    if (same_scalar(*node.value, *from.value)) node.text = from.text;
+    return;
+  }
+  const std::vector<uint32_t> children = node.children;  // tree.nodes is not resized here
+  for (size_t k = 0; k < children.size(); ++k) {
+    if (node.kind == Tree::Kind::Array) {
+      if (k < from.children.size()) keep_base_text(tree, children[k], base, from.children[k]);
+      continue;
+    }
+    Tree::Node& child = tree.nodes[children[k]];
+    for (uint32_t c : from.children) {
+      if (base.nodes[c].key != child.key) continue;
+      child.raw_key = base.nodes[c].raw_key;
+      keep_base_text(tree, children[k], base, c);
+      break;
+    }
+  }
+}
 
 class Writer {
  public:
@@ -312,6 +349,21 @@ const CanonicalForm* canonical_form(std::string_view format) {
     if (f.format == format) return &f;
   }
   return nullptr;
+}
+
+std::optional<std::string> canonical_text(std::string_view text, std::string_view base,
+                                          const std::string& file, Diagnostics& diags) {
+  auto doc = parse_json(text, file, diags, {}, JsonTree::Skip);
+  if (!doc) return std::nullopt;
+  const CanonicalForm* form = form_of(*doc, diags);
+  if (!form) return std::nullopt;
+  Tree tree = TreeBuilder(text).build(doc->node());
+  Diagnostics ignored;  // a base that is not JSON gives nothing to keep
+  if (auto base_doc = parse_json(base, file, ignored, {}, JsonTree::Skip)) {
+    const Tree base_tree = TreeBuilder(base).build(base_doc->node());
+    keep_base_text(tree, 0, base_tree, 0);
+  }
+  return Writer(tree, *form).write();
 }
 
 std::optional<std::string> canonical_text(std::string_view text, const std::string& file,

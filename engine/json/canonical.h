@@ -60,6 +60,13 @@ const CanonicalForm* canonical_form(std::string_view format);
 /// canonical form. file is used only in the diagnostics.
 std::optional<std::string> canonical_text(std::string_view text, const std::string& file,
                                           Diagnostics& diags);
+/// The same, merged with `base` (the text as it was opened, before a client decoded and
+/// re-encoded it): every scalar and key of `text` whose decoded value equals the base's at
+/// the same path (object members by key, array elements by index) keeps the base's exact
+/// source text, so that "\u00e9" and 0.0 survive a round trip through JSON.parse and
+/// JSON.stringify. Everything else is text's own. A base that is not JSON is ignored.
+std::optional<std::string> canonical_text(std::string_view text, std::string_view base,
+                                          const std::string& file, Diagnostics& diags);
 /// The same with the form given, whatever the file says its format is.
 std::optional<std::string> canonical_text(std::string_view text, const CanonicalForm& form,
                                           const std::string& file, Diagnostics& diags);

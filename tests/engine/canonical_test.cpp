@@ -366,5 +366,79 @@ TEST(CanonicalForm, RandomMutationsOfShippedFilesNeverThrowAndStayIdempotent) {
   EXPECT_GT(accepted, 0);
 }
 
+// The editor's round trip: the browser decodes the file (JSON.parse) and writes it back
+// (JSON.stringify), which spells "\u00e9" as "é" and 0.0 as 0; merged with the text as
+// opened, nothing it did not change changes.
+const char* const kOpened = R"({
+  "format": "formica-diagram/1",
+  "name": "caf\u00e9",
+  "doc": "tab\tand \"quote\"",
+  "params": {
+    "k": {"type": "number", "default": 0.0, "unit": "m\u00b2"},
+    "big": {"type": "number", "default": 1e3}
+  },
+  "blocks": [],
+  "wires": [],
+  "view": {}
+}
+)";
+// JSON.stringify(JSON.parse(kOpened)), written out by hand.
+const char* const kStringified =
+    R"({"format":"formica-diagram/1","name":"café","doc":"tab\tand \"quote\"",)"
+    R"("params":{"k":{"type":"number","default":0,"unit":"m²"},"big":{"type":"number",)"
+    R"("default":1000}},"blocks":[],"wires":[],"view":{}})";
+
+std::string merged(std::string_view text, std::string_view base) {
+  Diagnostics diags;
+  auto out = canonical_text(text, base, "test.diagram.json", diags);
+  EXPECT_TRUE(out) << format_diagnostics(diags);
+  return out.value_or("");
+}
+
+TEST(CanonicalMerge, ATextThroughJsonParseAndStringifyComesBackByteIdentical) {
+  ASSERT_EQ(canonical(kOpened), kOpened);       // the file as opened is canonical
+  EXPECT_NE(canonical(kStringified), kOpened);  // the round trip alone loses the spelling
+  EXPECT_EQ(merged(kStringified, kOpened), kOpened);
+}
+
+TEST(CanonicalMerge, AChangedValueTakesTheNewTextAndTheRestKeepsTheBase) {
+  std::string edited = kStringified;
+  edited.replace(edited.find("café"), std::string("café").size(), "thé");
+  edited.replace(edited.find("\"default\":0,"), 12, "\"default\":0.5,");
+  const std::string out = merged(edited, kOpened);
+  EXPECT_EQ(line_with(out, "\"name\""), "  \"name\": \"thé\",");
+  EXPECT_NE(line_with(out, "\"k\"").find("\"default\": 0.5, \"unit\": \"m\\u00b2\""),
+            std::string::npos)
+      << out;
+  EXPECT_NE(line_with(out, "\"big\"").find("1e3"), std::string::npos) << out;
+  // The same value as another type is a change: "0.0" is not 0.0.
+  std::string retyped = kStringified;
+  retyped.replace(retyped.find("\"default\":0,"), 12, "\"default\":\"0.0\",");
+  EXPECT_NE(line_with(merged(retyped, kOpened), "\"k\"").find("\"default\": \"0.0\""),
+            std::string::npos);
+}
+
+TEST(CanonicalMerge, MovingABlockChangesExactlyItsViewLine) {
+  const std::string file = read(testing::source_dir() / "diagrams/examples/counter.diagram.json");
+  auto decoded = nlohmann::ordered_json::parse(file);
+  ASSERT_TRUE(decoded["view"].contains("store"));
+  decoded["view"]["store"] = {1360, 1040};
+  const auto before = lines(file);
+  const auto after = lines(merged(decoded.dump(), file));
+  ASSERT_EQ(before.size(), after.size());
+  std::vector<std::string> changed;
+  for (size_t i = 0; i < before.size(); ++i) {
+    if (before[i] != after[i]) changed.push_back(after[i]);
+  }
+  EXPECT_EQ(changed, std::vector<std::string>{"    \"store\": [1360, 1040],"});
+}
+
+TEST(CanonicalMerge, ABaseThatIsNotJsonIsIgnoredAndBrokenTextIsRefused) {
+  EXPECT_EQ(merged(kStringified, "{not json"), canonical(kStringified));
+  Diagnostics diags;
+  EXPECT_FALSE(canonical_text("{\"format\": ", kOpened, "x.diagram.json", diags));
+  EXPECT_TRUE(diags.contains("E001"));
+}
+
 }  // namespace
 }  // namespace formica
