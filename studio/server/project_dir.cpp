@@ -92,6 +92,14 @@ std::string ProjectDir::relative(const fs::path& path) const {
   return path.lexically_relative(root_).generic_string();
 }
 
+std::vector<fs::path> ProjectDir::files(std::string_view suffix) const {
+  std::vector<fs::path> found;
+  for (auto& f : json_files(root_)) {
+    if (f.filename().string().ends_with(suffix)) found.push_back(std::move(f));
+  }
+  return found;
+}
+
 nlohmann::ordered_json ProjectDir::listing() {
   std::vector<fs::path> files = json_files(root_);
   std::string stamp;

@@ -8,6 +8,7 @@
 #include <optional>
 #include <string>
 #include <string_view>
+#include <vector>
 
 namespace formica::studio {
 
@@ -24,6 +25,10 @@ class ProjectDir {
   std::optional<std::filesystem::path> resolve(std::string_view relative) const;
   /// `path` (inside the folder) as the requests name it: relative, with '/'.
   std::string relative(const std::filesystem::path& path) const;
+
+  /// Every file under the folder whose name ends with `suffix` (".diagram.json"), in path
+  /// order, with the folders listing() leaves out left out.
+  std::vector<std::filesystem::path> files(std::string_view suffix) const;
 
   /// {"dir", "files": [{path, kind, name, doc, errors, warnings, diagnostics}]}: every
   /// Formica file (a .json whose "format" is formica-*) under the folder, by path, checked

@@ -12,6 +12,7 @@
 #include "engine/load/loader.h"
 #include "sim/file_check.h"
 #include "studio/server/access.h"
+#include "studio/server/editor_routes.h"
 #include "studio/server/live_run.h"
 #include "studio/server/project_dir.h"
 
@@ -152,6 +153,7 @@ void StudioServer::Impl::routes() {
         "text/html");
   });
   project_routes();
+  add_editor_routes(server, project);
   run_routes();
   robot_routes();
 }
@@ -169,7 +171,11 @@ void StudioServer::Impl::project_routes() {
     if (!path) return fail(res, 403, "'" + rel + "' is not inside the project folder");
     std::error_code ec;
     if (!fs::is_regular_file(*path, ec)) return fail(res, 404, "no file '" + rel + "'");
-    res.set_content(read_text(*path), content_type(*path));
+    std::string bytes = read_text(*path);
+    std::string stamp = file_stamp(bytes);  // PUT /api/file's expect_stamp
+    res.set_header("X-Formica-Stamp", stamp);
+    res.set_header("ETag", "\"" + stamp + "\"");
+    res.set_content(bytes, content_type(*path));
   });
 }
 
