@@ -9,3 +9,5 @@ foreach(src ${BENCH_SOURCES})
 endforeach()
 # The studio's streaming cost runs a LiveRun (studio/server/live_run.h).
 target_link_libraries(studio_bench PRIVATE formica_studio)
+# The editor's live check talks to a StudioServer.
+target_link_libraries(editor_check_bench PRIVATE formica_studio)
