@@ -55,6 +55,7 @@ struct Receive {
           return true;
         })
         .on_start([](FireContext& c) { c.subscribe(radio_channel(c[topic])); })
+        .restart_on_retune()  // another topic is another subscription
         .on_event([](FireContext& c, const Value& payload, uint64_t) { c.emit(out, payload); });
   }
 };

@@ -339,6 +339,20 @@ struct MovingAverage {
           s.samples.assign(static_cast<size_t>(c[window]), 0.0);
           s.next = s.count = 0;
         })
+        .on_retune([](FireContext& c) {
+          // Another window: the latest samples that fit, oldest first.
+          auto& s = c.state<AverageState>();
+          const size_t size = static_cast<size_t>(c[window]);
+          if (size == s.samples.size()) return;
+          std::vector<double> ring(size, 0.0);
+          const size_t keep = std::min(s.count, size);
+          for (size_t i = 0; i < keep; ++i) {
+            ring[i] = s.samples[(s.next + s.samples.size() - keep + i) % s.samples.size()];
+          }
+          s.samples = std::move(ring);
+          s.count = keep;
+          s.next = keep % size;
+        })
         .on_fire([](FireContext& c) {
           if (!ready(c)) return;
           auto& s = c.state<AverageState>();

@@ -32,6 +32,7 @@ struct Data {
         .on_start([](FireContext& c) {
           if (!c.connected(trigger)) c.schedule(0);
         })
+        .restart_on_retune()  // a new constant is sent again, as at start
         .on_event([](FireContext& c, const Value&, uint64_t) { c.emit(out, c[value]); })
         .on_fire([](FireContext& c) { c.emit(out, c[value]); });
   }
@@ -489,6 +490,7 @@ struct Latest {
         .ports_from({"inputs"})
         .on_setup(setup)
         .on_start(start)
+        .restart_on_retune()  // its state is sized by its inputs
         .on_fire(fire);
   }
 };
@@ -585,7 +587,10 @@ struct Start {
 };
 
 struct ClockState {
-  uint64_t ticks = 0;
+  Time origin = 0;     // tick number 0 of `ticks`: the phase, or where a retune left it
+  uint64_t ticks = 0;  // since origin
+  uint64_t sent = 0;   // ticks sent, for `count`
+  Time next = 0;       // the pending tick's time
 };
 
 struct Clock {
@@ -594,10 +599,30 @@ struct Clock {
   static constexpr Param<double> phase{1};
   static constexpr Param<int64_t> count{2};
 
-  // When tick number `ticks` is due (the first is 0).
-  static Time due(FireContext& c, uint64_t ticks) {
-    // Absolute times, so a period such as 0.1 s never drifts by accumulation.
-    return from_seconds(c[phase]) + static_cast<Time>(ticks) * from_seconds(c[period]);
+  // Absolute times, so a period such as 0.1 s never drifts by accumulation.
+  static void schedule_next(FireContext& c, ClockState& s) {
+    s.next = s.origin + static_cast<Time>(s.ticks) * from_seconds(c[period]);
+    c.schedule(s.next - c.now().t);
+  }
+
+  // At t = 0 the first tick is at the phase; a clock started later (added to a running
+  // diagram) ticks on the same grid from now on, never catching up on ticks it missed.
+  static void start(FireContext& c) {
+    auto& s = c.state<ClockState>();
+    s = ClockState{};
+    s.origin = from_seconds(c[phase]);
+    const Time now = c.now().t;
+    const Time step = from_seconds(c[period]);
+    if (now > s.origin) s.ticks = static_cast<uint64_t>((now - s.origin + step - 1) / step);
+    schedule_next(c, s);
+  }
+
+  // A new period or count while it runs: the pending tick stays where it is, and the
+  // ticks after it follow the new period from there (the phase was for the start).
+  static void retune(FireContext& c) {
+    auto& s = c.state<ClockState>();
+    s.origin = s.next;
+    s.ticks = 0;
   }
 
   static BlockInfo info() {
@@ -610,18 +635,15 @@ struct Clock {
         .param(count, "count", Type::integer(), Value(0), "", "ticks to send; 0 = forever")
         .non_negative()
         .state<ClockState>()
-        .on_start([](FireContext& c) {
-          c.state<ClockState>().ticks = 0;
-          c.schedule(due(c, 0) - c.now().t);
-        })
+        .on_start(start)
+        .on_retune(retune)
         .on_event([](FireContext& c, const Value&, uint64_t) {
           auto& s = c.state<ClockState>();
           c.emit(tick, to_seconds(c.now().t));
           ++s.ticks;
+          ++s.sent;
           int64_t count = c[Clock::count];
-          if (count == 0 || static_cast<int64_t>(s.ticks) < count) {
-            c.schedule(due(c, s.ticks) - c.now().t);
-          }
+          if (count == 0 || static_cast<int64_t>(s.sent) < count) schedule_next(c, s);
         });
   }
 };

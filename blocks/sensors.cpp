@@ -65,6 +65,7 @@ struct Gps {
         .on_start([](FireContext& c) {
           if (c[notify]) c.subscribe(kChannelGps);
         })
+        .restart_on_retune()  // `notify` decides the subscription
         .on_event([](FireContext& c, const Value&, uint64_t) { emit_fix(c); })
         .on_fire(emit_fix);
   }
@@ -89,6 +90,7 @@ struct Compass {
         .on_start([](FireContext& c) {
           if (c[notify]) c.subscribe(kChannelCompass);
         })
+        .restart_on_retune()  // `notify` decides the subscription
         .on_event([](FireContext& c, const Value&, uint64_t) { emit_heading(c); })
         .on_fire(emit_heading);
   }
@@ -147,6 +149,7 @@ struct Laser {
         .on_start([](FireContext& c) {
           if (c[notify]) c.subscribe(kChannelLaser);
         })
+        .restart_on_retune()  // `notify` decides the subscription
         .on_event([](FireContext& c, const Value&, uint64_t) { emit_scan(c); })
         .on_fire(emit_scan);
   }

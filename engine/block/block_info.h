@@ -8,6 +8,7 @@
 #include <new>
 #include <string>
 #include <typeinfo>
+#include <utility>
 #include <vector>
 
 #include "engine/block/handles.h"
@@ -93,6 +94,9 @@ struct StateOps {
   size_t align = 1;
   void (*construct)(void*) = nullptr;
   void (*destroy)(void*) = nullptr;
+  /// Moves the state at `from` into the constructed state at `to` (Runtime::replace_schedule
+  /// carries a block's state into a new schedule this way).
+  void (*move)(void* to, void* from) = nullptr;
 };
 
 class BlockInfo {
@@ -211,6 +215,9 @@ class BlockInfo {
     state_ops.align = alignof(State);
     state_ops.construct = [](void* p) { new (p) State(); };
     state_ops.destroy = [](void* p) { static_cast<State*>(p)->~State(); };
+    state_ops.move = [](void* to, void* from) {
+      *static_cast<State*>(to) = std::move(*static_cast<State*>(from));
+    };
     return *this;
   }
   /// The type of the immutable configuration that setup builds (SetupContext::set_config)
@@ -244,6 +251,23 @@ class BlockInfo {
   }
   BlockInfo& on_event(EventFn f) {
     event = f;
+    return *this;
+  }
+  /// Called when a running diagram is replaced (Runtime::replace_schedule) and this block is
+  /// kept with other parameters or port types: its state, pending events and subscriptions
+  /// are carried over, then `retune` makes them fit the new parameters (a clock's next
+  /// ticks, a ring buffer's size). Without it the state is kept as it is: parameters are
+  /// tunable, as in Simulink.
+  BlockInfo& on_retune(FireFn f) {
+    retune = f;
+    return *this;
+  }
+  /// A kept block whose parameters or port types changed starts again instead: state
+  /// reset, pending events and subscriptions dropped, start run again. For blocks whose
+  /// start reads its parameters to subscribe or to size its state, where no retune can
+  /// keep anything (a sensor's `notify`, a radio topic, flow.latest's inputs).
+  BlockInfo& restart_on_retune() {
+    restarts_on_retune = true;
     return *this;
   }
   BlockInfo& on_setup(SetupFn f) {
@@ -287,6 +311,8 @@ class BlockInfo {
   FireFn update = nullptr;
   FireFn start = nullptr;
   EventFn event = nullptr;
+  FireFn retune = nullptr;
+  bool restarts_on_retune = false;
   SetupFn setup = nullptr;
   PortsFn ports = nullptr;
   std::vector<std::string> ports_params;  // what `ports` reads (ports_from)

@@ -101,9 +101,21 @@ const BlockInfo& field_info() {
 // Diagrams on the stack of sub-diagrams are compared by canonical path: "./x.diagram.json"
 // and "/abs/x.diagram.json" are the same file when a diagram uses itself.
 std::string canonical_key(const std::string& path) {
-  std::error_code ec;
-  auto canonical = std::filesystem::weakly_canonical(path, ec);
-  return ec ? path : canonical.lexically_normal().string();
+  return canonical_path(path);
+}
+
+// The files a sub-diagram block's type may name, beside the diagram that uses it.
+std::vector<std::filesystem::path> sub_diagram_candidates(const std::string& type,
+                                                          const std::string& from_file) {
+  namespace fs = std::filesystem;
+  fs::path dir = from_file.empty() ? fs::current_path() : fs::path(from_file).parent_path();
+  std::vector<fs::path> candidates;
+  if (type.size() > 13 && type.ends_with(".diagram.json")) {
+    candidates.push_back(dir / type);
+  } else if (is_valid_id(type)) {
+    candidates.push_back(dir / (type + ".diagram.json"));
+  }
+  return candidates;
 }
 
 std::string wire_text(const WireSpec& w) {
@@ -284,8 +296,20 @@ class Compiler {
   };
   static void fuse_runs(Schedule& s, std::vector<WaveStep>& steps, RunStamps& stamps);
 
+  // CompileOptions::block_params for the block at `path`, checked against its parameters
+  // (`info` for a library block, `decls` for a sub-diagram): the values, by position.
+  std::vector<std::pair<size_t, Value>> edited_params(const std::string& path,
+                                                      const std::string& what,
+                                                      const std::vector<std::string>& names,
+                                                      const std::vector<Type>& types,
+                                                      const BlockInfo* info, const SourceRef& loc);
+  void report_unknown_edited_blocks();
+
   const BlockRegistry& registry_;
   Diagnostics& diags_;
+  const CompileOptions* options_ = nullptr;
+  std::set<std::string> edited_blocks_;   // block_params paths that named a block
+  std::vector<std::string> block_paths_;  // every block and sub-diagram block, for hints
   std::vector<CompileNode> nodes_;
   std::vector<Level> levels_;
   uint32_t var_count_ = 0;
@@ -446,30 +470,46 @@ void SetupContext::set_config_ptr(std::shared_ptr<const void> p, const std::type
 // Flattening
 
 std::string Compiler::find_sub_file(const std::string& type, const std::string& from_file) const {
-  return find_sub_diagram_file(type, from_file);
+  for (const auto& c : sub_diagram_candidates(type, from_file)) {
+    std::error_code ec;
+    const std::string path = c.lexically_normal().string();
+    if (overlay_text(options_->files, path) || std::filesystem::is_regular_file(c, ec)) return path;
+  }
+  return {};
 }
 
 std::string find_sub_diagram_file(const std::string& type, const std::string& from_file) {
-  namespace fs = std::filesystem;
-  fs::path dir = from_file.empty() ? fs::current_path() : fs::path(from_file).parent_path();
-  std::vector<fs::path> candidates;
-  if (type.size() > 13 && type.ends_with(".diagram.json")) {
-    candidates.push_back(dir / type);
-  } else if (is_valid_id(type)) {
-    candidates.push_back(dir / (type + ".diagram.json"));
-  }
-  for (const auto& c : candidates) {
+  for (const auto& c : sub_diagram_candidates(type, from_file)) {
     std::error_code ec;
-    if (fs::is_regular_file(c, ec)) return c.lexically_normal().string();
+    if (std::filesystem::is_regular_file(c, ec)) return c.lexically_normal().string();
   }
   return {};
+}
+
+std::string canonical_path(const std::string& path) {
+  std::error_code ec;
+  auto canonical = std::filesystem::weakly_canonical(path, ec);
+  return ec ? path : canonical.lexically_normal().string();
+}
+
+const std::string* overlay_text(const std::map<std::string, std::string>& files,
+                                const std::string& path) {
+  if (files.empty()) return nullptr;
+  auto it = files.find(path);
+  if (it != files.end()) return &it->second;
+  const std::string key = canonical_path(path);
+  for (const auto& [file, text] : files) {
+    if (canonical_path(file) == key) return &text;
+  }
+  return nullptr;
 }
 
 const DiagramSpec* Compiler::load_sub(const std::string& path) {
   auto it = sub_cache_.find(path);
   if (it != sub_cache_.end()) return it->second.get();
   Diagnostics local;
-  auto spec = load_diagram_file(path, local);
+  const std::string* text = overlay_text(options_->files, path);
+  auto spec = text ? load_diagram_text(*text, path, local) : load_diagram_file(path, local);
   diags_.append(local);
   std::unique_ptr<DiagramSpec> owned =
       spec && !local.has_errors() ? std::make_unique<DiagramSpec>(std::move(*spec)) : nullptr;
@@ -672,7 +712,49 @@ std::vector<Value> Compiler::sub_param_values(FlattenScope& scope, const BlockSp
       values[k] = *v;
     }
   }
+  std::vector<Type> types;
+  for (const auto& d : sub.params) types.push_back(d.type);
+  for (auto& [k, v] :
+       edited_params(path, "diagram '" + b.type + "'", declared, types, nullptr, b.loc)) {
+    values[k] = std::move(v);
+  }
   return values;
+}
+
+std::vector<std::pair<size_t, Value>> Compiler::edited_params(
+    const std::string& path, const std::string& what, const std::vector<std::string>& names,
+    const std::vector<Type>& types, const BlockInfo* info, const SourceRef& loc) {
+  block_paths_.push_back(path);
+  std::vector<std::pair<size_t, Value>> out;
+  auto it = options_->block_params.find(path);
+  if (it == options_->block_params.end()) return out;
+  edited_blocks_.insert(path);
+  const std::string id = path.substr(path.rfind('/') + 1);
+  for (const auto& [name, value] : it->second) {
+    auto at = std::find(names.begin(), names.end(), name);
+    if (at == names.end()) {
+      diags_.add("E030", loc, what + " has no parameter '" + name + "'",
+                 names.empty() ? what + " takes no parameters"
+                               : did_you_mean(name, names, "one of its parameters"),
+                 path);
+      continue;
+    }
+    const size_t k = static_cast<size_t>(at - names.begin());
+    Value v = value;
+    if (check_param_value(v, types[k], info ? &info->params[k] : nullptr, name, id, path, loc)) {
+      out.emplace_back(k, std::move(v));
+    }
+  }
+  return out;
+}
+
+void Compiler::report_unknown_edited_blocks() {
+  for (const auto& [path, params] : options_->block_params) {
+    if (edited_blocks_.count(path)) continue;
+    diags_.add("E030", options_->params_loc,
+               "the diagram has no block '" + path + "' whose parameters could be set",
+               did_you_mean(path, block_paths_, "a block path (ids joined by \"/\")"), path);
+  }
 }
 
 int Compiler::add_block_node(FlattenScope& scope, const BlockSpec& b, const BlockInfo& info) {
@@ -720,6 +802,18 @@ bool Compiler::set_block_params(FlattenScope& scope, const BlockSpec& b, Compile
         check_param_value(*v, info.params[k].type, &info.params[k], p.name, b.id, n.path, p.loc)) {
       n.params[k] = *v;
     }
+  }
+  std::vector<std::string> names;
+  std::vector<Type> types;
+  for (const auto& q : info.params) {
+    names.push_back(q.name);
+    types.push_back(q.type);
+  }
+  for (auto& [k, v] :
+       edited_params(n.path, "block type " + info.type, names, types, &info, b.loc)) {
+    if (info.params[k].expression) mark_params_read(scope, v);
+    n.given[k] = true;
+    n.params[k] = std::move(v);
   }
   bool params_ok = true;
   for (size_t k = 0; k < info.params.size(); ++k) {
@@ -1494,6 +1588,7 @@ void Compiler::analyse_waves(Schedule& s, const std::vector<int>& order) {
 
 std::shared_ptr<const Schedule> Compiler::run(const DiagramSpec& root,
                                               const CompileOptions& options) {
+  options_ = &options;
   std::vector<Value> values;
   for (const auto& d : root.params) values.push_back(d.value);
   const SourceRef params_loc = SourceRef::fixed(options.params_loc);
@@ -1519,6 +1614,7 @@ std::shared_ptr<const Schedule> Compiler::run(const DiagramSpec& root,
   std::vector<std::string> stack;
   if (!root.file.empty()) stack.push_back(canonical_key(root.file));
   flatten(root, "", values, true, stack);
+  report_unknown_edited_blocks();
   std::vector<int> order;
   if (!sort(order)) return nullptr;
   setup_all(order);
@@ -1541,7 +1637,8 @@ std::shared_ptr<const Schedule> compile(const DiagramSpec& root, const BlockRegi
 
 std::shared_ptr<const Schedule> compile_file(const std::string& path, const BlockRegistry& registry,
                                              Diagnostics& diags, const CompileOptions& options) {
-  auto spec = load_diagram_file(path, diags);
+  const std::string* text = overlay_text(options.files, path);
+  auto spec = text ? load_diagram_text(*text, path, diags) : load_diagram_file(path, diags);
   if (!spec) return nullptr;
   auto schedule = compile(*spec, registry, diags, options);
   return diags.has_errors() ? nullptr : schedule;

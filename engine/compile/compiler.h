@@ -20,7 +20,22 @@ struct CompileOptions {
   std::map<std::string, Value> params;
   /// Where the parameter overrides come from, for diagnostics.
   SourceLoc params_loc;
+  /// Parameters of blocks by block path, ids joined by "/" through sub-diagrams as in
+  /// BlockMeta::path ("formation/target" -> {"k": 2}), over what the files give and checked
+  /// as theirs are: E030 for a block or parameter that does not exist, E031 for a value of
+  /// the wrong type, E032 out of range. A sub-diagram block's path sets that diagram's
+  /// parameters. How a live edit tunes one robot without touching its files.
+  std::map<std::string, std::map<std::string, Value>> block_params;
+  /// File texts by path, read instead of the disk for the root (compile_file) and for every
+  /// sub-diagram file (an edit not saved). Paths match as canonical_path() makes them.
+  std::map<std::string, std::string> files;
 };
+
+/// The path as a key: absolute, symlinks resolved, normalised (the file need not exist).
+std::string canonical_path(const std::string& path);
+/// The text that `files` gives for `path`, or null.
+const std::string* overlay_text(const std::map<std::string, std::string>& files,
+                                const std::string& path);
 
 /// Compiles a parsed diagram. Returns null if there were errors (all are in diags).
 std::shared_ptr<const Schedule> compile(const DiagramSpec& root, const BlockRegistry& registry,

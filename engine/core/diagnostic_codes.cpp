@@ -57,7 +57,9 @@ const std::vector<DiagnosticCode>& diagnostic_codes() {
        "fields cannot be checked."},
       // Parameters
       {"E030", Severity::Error, "unknown parameter",
-       "The block type has no parameter of that name."},
+       "The block type has no parameter of that name; or a live edit "
+       "(CompileOptions::block_params) "
+       "names a block path the diagram does not have."},
       {"E031", Severity::Error, "wrong parameter type",
        "The parameter's value does not have the declared type, or is one its block cannot take "
        "(a flow.switch without cases, a flow.latest input named like its own ports or field)."},

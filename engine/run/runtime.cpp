@@ -220,7 +220,37 @@ void Runtime::connect(InstanceId from, std::string_view output, InstanceId to,
     throw std::invalid_argument("Runtime::connect: " + what + ": the output carries " +
                                 from_type.str() + ", the input takes " + to_type.str());
   }
-  links_[{from, static_cast<uint32_t>(out)}].push_back({to, static_cast<uint32_t>(in)});
+  connections_.push_back({from, std::string(output), to, std::string(input)});
+}
+
+// Per instance, per block: the root output it is and the links it feeds, from the
+// connections by name. One whose port is gone or no longer fits (after replace_schedule)
+// is left out, and named in `dropped`.
+void Runtime::build_routes(std::vector<std::string>* dropped) {
+  routes_.assign(instances_.size(), {});
+  for (const auto& inst : instances_) {
+    const Schedule& s = *inst->schedule;
+    auto& routes = routes_[inst->index];
+    routes.resize(s.blocks.size());
+    for (const auto& [name, block] : s.outputs) routes[block].output = &name;
+  }
+  for (const Connection& c : connections_) {
+    const Schedule& a = *instances_[c.from]->schedule;
+    const Schedule& b = *instances_[c.to]->schedule;
+    const int out = a.find_output(c.output);
+    const int in = b.find_input(c.input);
+    const bool fits = out >= 0 && in >= 0 &&
+                      assignable(a.meta[static_cast<size_t>(out)].inputs.at(0).type,
+                                 b.meta[static_cast<size_t>(in)].outputs.at(0).type);
+    if (!fits) {
+      if (dropped) {
+        dropped->push_back(instances_[c.from]->name + "." + c.output + " -> " +
+                           instances_[c.to]->name + "." + c.input);
+      }
+      continue;
+    }
+    routes_[c.from][static_cast<size_t>(out)].links.push_back({c.to, static_cast<uint32_t>(in)});
+  }
 }
 
 void Runtime::set_trace(TraceSink* trace) {
@@ -258,17 +288,7 @@ void Runtime::start() {
   std::sort(by_name.begin(), by_name.end(),
             [](const InstanceState* a, const InstanceState* b) { return a->name < b->name; });
   for (size_t r = 0; r < by_name.size(); ++r) by_name[r]->rank = static_cast<uint32_t>(r);
-  routes_.assign(instances_.size(), {});
-  for (const auto& inst : instances_) {
-    const Schedule& s = *inst->schedule;
-    auto& routes = routes_[inst->index];
-    routes.resize(s.blocks.size());
-    for (const auto& [name, block] : s.outputs) {
-      routes[block].output = &name;
-      auto it = links_.find({inst->index, block});
-      if (it != links_.end()) routes[block].links = it->second;
-    }
-  }
+  build_routes(nullptr);
   now_ = Instant{0, 0};
   for (InstanceState* inst : by_name) {
     reset(*inst);
@@ -428,7 +448,9 @@ bool Runtime::step() {
   now_ = e.at;
   InstanceState& inst = *instances_[e.instance];
   inst.now = e.at;
+  in_wave_ = true;
   wave(inst, e.block, payload, e.tag);
+  in_wave_ = false;
   return true;
 }
 

@@ -23,6 +23,22 @@ namespace formica {
 
 using InstanceId = uint32_t;
 
+/// What Runtime::replace_schedule carried from an instance's old schedule into its new one.
+/// Blocks are matched by path (BlockMeta::path) and type; lists are in the new schedule's
+/// order (dropped ones in the old's).
+struct ScheduleReplacement {
+  std::vector<std::string> kept;       // blocks with state whose state was carried over
+  std::vector<std::string> retuned;    // kept with other parameters or port types
+  std::vector<std::string> restarted;  // the same, restart_on_retune: started again
+  std::vector<std::string> added;      // new paths (or a new type): reset and started
+  std::vector<std::string> dropped;    // gone, or of another type: state and events dropped
+  std::vector<std::string> variables_kept;
+  std::vector<std::string> variables_reset;  // new, or their old value no longer fits
+  std::vector<std::string> links_dropped;    // connections whose port is gone or misfits
+  size_t events_kept = 0;
+  size_t events_dropped = 0;
+};
+
 class Runtime {
  public:
   Runtime();
@@ -72,6 +88,16 @@ class Runtime {
   void notify(InstanceId id, int channel, Time at, const Value& payload);
   bool subscribed(InstanceId id, int channel) const;
 
+  /// Replaces a running instance's schedule between two waves (after start(), never from
+  /// inside one). Every block whose path still exists with the same type keeps its state,
+  /// its pending events and its subscriptions; a kept block whose parameters or port types
+  /// changed is retuned (BlockInfo::on_retune) or restarted (restart_on_retune). Variables
+  /// whose path still exists with a type their value fits keep it. New blocks are reset and
+  /// their start functions run at now(); kept blocks' start does not run again. Connections
+  /// are made again by port name. Other instances are untouched. docs/semantics.md,
+  /// "Replacing a running diagram".
+  ScheduleReplacement replace_schedule(InstanceId id, std::shared_ptr<const Schedule> schedule);
+
   Instant now() const { return now_; }
   uint64_t waves() const { return waves_; }
   size_t instance_count() const { return instances_.size(); }
@@ -110,6 +136,13 @@ class Runtime {
     InstanceId to;
     uint32_t block;
   };
+  // A connect() call, by name: replace_schedule resolves it again.
+  struct Connection {
+    InstanceId from;
+    std::string output;
+    InstanceId to;
+    std::string input;
+  };
   // The instance, or std::out_of_range naming `fn`.
   InstanceState& checked(InstanceId id, const char* fn) const;
   // Whether an event from outside cannot be posted at `at`: before start(), or in the past.
@@ -125,6 +158,17 @@ class Runtime {
   void push(InstanceState& inst, uint32_t block, Instant at, Value&& payload, uint64_t tag);
   void wave(InstanceState& inst, uint32_t source, const Value& payload, uint64_t tag);
   void reset(InstanceState& inst);
+  void build_routes(std::vector<std::string>* dropped);
+  // Per old block: its new index, or kNoSlot (gone, another type, restarted).
+  std::vector<uint32_t> match_blocks(const Schedule& old, const Schedule& next,
+                                     std::vector<unsigned char>& fresh,
+                                     std::vector<unsigned char>& retune,
+                                     ScheduleReplacement& report) const;
+  void move_state(InstanceState& inst, const Schedule& next, const std::vector<uint32_t>& map);
+  void carry_slots(InstanceState& inst, const Schedule& next, const std::vector<uint32_t>& map);
+  void carry_variables(InstanceState& inst, const Schedule& next, ScheduleReplacement& report);
+  void remap_events(InstanceId id, const std::vector<uint32_t>& map, ScheduleReplacement& report);
+  void remap_subscriptions(InstanceId id, const std::vector<uint32_t>& map);
 
   std::vector<std::unique_ptr<InstanceState>> instances_;
   std::vector<std::vector<uint32_t>> fired_;  // per instance, per block: epoch it last fired
@@ -132,7 +176,7 @@ class Runtime {
   std::priority_queue<Event, std::vector<Event>, Later> queue_;
   std::vector<Value> payloads_;
   std::vector<uint32_t> free_payloads_;
-  std::map<std::pair<InstanceId, uint32_t>, std::vector<Link>> links_;  // (instance, output block)
+  std::vector<Connection> connections_;
   // Resolved at start(), so that a message leaving an output looks nothing up by name:
   // per instance, per block, the name of the root output it is and the links it feeds.
   struct Route {
@@ -150,6 +194,7 @@ class Runtime {
   uint64_t seq_ = 0;
   uint64_t waves_ = 0;
   bool started_ = false;
+  bool in_wave_ = false;
 };
 
 }  // namespace formica
