@@ -11,6 +11,7 @@
 
 #include "blocks/library.h"
 #include "cli/commands.h"
+#include "engine/load/loader.h"
 #include "sim/run_files.h"
 #include "sim/runner.h"
 #include "sim/scenario.h"
@@ -27,7 +28,14 @@ constexpr std::string_view kReplay = "replay";
 // One line of inputs.jsonl, read back.
 struct RecordedInput {
   Time t = 0;
+  std::string kind;  // operator, param, diagram
   sim::OperatorInput input;
+  std::string robot;
+  std::string block;  // a param edit of a block's parameter
+  std::string name;
+  Value value;
+  std::string file;
+  std::string text;
 };
 
 // What a run folder holds for a replay.
@@ -100,6 +108,33 @@ bool operator_values(const json& line, sim::OperatorInput& in) {
   return true;
 }
 
+bool string_field(const json& line, const char* key, std::string& into) {
+  if (!line.contains(key) || !line[key].is_string()) return false;
+  into = line[key].get<std::string>();
+  return true;
+}
+
+// A `param` line's robot, block, name and value, or a `diagram` line's robot, file and text.
+std::string edit_values(const json& line, const std::string& where, RecordedInput& into) {
+  if (!string_field(line, "robot", into.robot)) return where + ": no \"robot\" (a string)";
+  if (into.kind == "diagram") {
+    if (!string_field(line, "file", into.file) || !string_field(line, "text", into.text)) {
+      return where + ": a diagram edit needs \"file\" and \"text\" (strings)";
+    }
+    return {};
+  }
+  if (!string_field(line, "name", into.name)) return where + ": no \"name\" (a string)";
+  if (line.contains("block") && !string_field(line, "block", into.block)) {
+    return where + ": \"block\" must be a string (a block path)";
+  }
+  auto value = line.contains("value")
+                   ? value_from_json(nlohmann::ordered_json::parse(line["value"].dump()))
+                   : std::nullopt;
+  if (!value) return where + ": no \"value\" (a Formica value)";
+  into.value = *value;
+  return {};
+}
+
 // Line `n` of inputs.jsonl, or why it cannot be replayed.
 std::string read_input_line(const std::string& text, const std::string& where, Time after,
                             RecordedInput& into) {
@@ -113,12 +148,9 @@ std::string read_input_line(const std::string& text, const std::string& where, T
     return where + ": t_ns " + std::to_string(into.t) +
            " is not after 0 and the line before (inputs are in time order)";
   }
-  const std::string kind = line.value("kind", "");
-  if (kind == "param" || kind == "diagram") {
-    return where + ": kind '" + kind +
-           "' is reserved for a later Formica; this one cannot replay it";
-  }
-  if (kind != "operator")
+  into.kind = line.value("kind", "");
+  if (into.kind == "param" || into.kind == "diagram") return edit_values(line, where, into);
+  if (into.kind != "operator")
     return where + ": unknown kind " + line.value("kind", json("none")).dump();
   if (!operator_values(line, into.input)) {
     return where + ": \"axes\" must map names to numbers and \"buttons\" names to booleans";
@@ -267,6 +299,24 @@ int verdict(const RecordedRun& rec, const nlohmann::ordered_json& got,
   return kExitFailed;
 }
 
+// A recorded input given back to the runner at its time.
+void give_back(sim::ScenarioRunner& runner, RecordedInput& in) {
+  if (in.kind == "operator") {
+    runner.operator_input_at(in.t, std::move(in.input));
+    return;
+  }
+  const int robot = runner.find_robot(in.robot);
+  if (robot < 0) throw std::invalid_argument("the scenario has no robot '" + in.robot + "'");
+  if (in.kind == "diagram") {
+    runner.edit_diagram_at(in.t, robot, std::move(in.file), std::move(in.text));
+  } else if (in.block.empty()) {
+    runner.edit_param_at(in.t, robot, std::move(in.name), std::move(in.value));
+  } else {
+    runner.edit_block_param_at(in.t, robot, std::move(in.block), std::move(in.name),
+                               std::move(in.value));
+  }
+}
+
 }  // namespace
 
 int replay(const ReplayOptions& options, std::ostream& out, std::ostream& err) {
@@ -289,7 +339,11 @@ int replay(const ReplayOptions& options, std::ostream& out, std::ostream& err) {
   if (!runner.ok()) return kExitFailed;
   runner.set_overrides(recorded_overrides(rec.run));
   try {
-    for (auto& in : rec.inputs) runner.operator_input_at(in.t, std::move(in.input));
+    for (auto& in : rec.inputs) give_back(runner, in);
+  } catch (const sim::EditRefused& e) {
+    err << format_diagnostics(e.diagnostics())
+        << "formica: replay: " << (dir / "inputs.jsonl").string() << ": " << e.what() << "\n";
+    return kExitFailed;
   } catch (const std::exception& e) {
     err << "formica: replay: " << (dir / "inputs.jsonl").string() << ": " << e.what() << "\n";
     return kExitFailed;

@@ -78,6 +78,7 @@ const std::vector<RunEventKind>& run_event_kinds() {
       {"collision_end", {"robot", "with", "x", "z"}},
       {"drive_fault", {"robot", "fault"}},
       {"robot_killed", {"robot"}},
+      {"edit", {"robot", "edit"}},
   };
   return kinds;
 }

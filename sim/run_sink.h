@@ -97,7 +97,8 @@ struct ObstacleRow {
 
 /// What came into the run from outside the scenario file: one line of inputs.jsonl, `json`
 /// the whole line. Kinds: "operator" (a live operator's axes and buttons,
-/// ScenarioRunner::operator_input); "param" and "diagram" are reserved (docs/runs.md).
+/// ScenarioRunner::operator_input), "param" and "diagram" (a live edit of a robot's diagram,
+/// ScenarioRunner::edit_param and the others; docs/runs.md).
 /// `t` is the physics step it took effect at, exact; the line has it as "t" (seconds) and
 /// "t_ns" (integer nanoseconds, what a replay reads).
 struct RunInput {

@@ -1,5 +1,6 @@
 #include "sim/runner.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -111,6 +112,7 @@ struct ScenarioRunner::RobotState : public OperatorService, public RadioService 
   int index = 0;
   InstanceId instance = 0;
   RobotServices services;
+  CompileOptions options;  // the scenario's params, then every edit
   std::map<std::string, double> axes;
   std::map<std::string, bool> buttons;
   std::string formation;
@@ -135,7 +137,8 @@ ScenarioRunner::ScenarioRunner(const ScenarioSpec& spec, const BlockRegistry& re
                                Diagnostics& diags)
     : spec_(spec),
       world_(std::make_unique<World>(spec.world)),
-      runtime_(std::make_unique<Runtime>()) {
+      runtime_(std::make_unique<Runtime>()),
+      registry_(&registry) {
   for (const auto& o : spec_.obstacles) obstacles_.push_back(world_->add_obstacle(o.def));
   // Diagrams are compiled once per (file, parameters): four followers share one schedule.
   std::map<std::pair<std::string, std::string>, std::shared_ptr<const Schedule>> cache;
@@ -154,6 +157,8 @@ ScenarioRunner::ScenarioRunner(const ScenarioSpec& spec, const BlockRegistry& re
     state->services.laser = from_world.laser;
     state->services.bumpers = from_world.bumpers;
     state->services.radio = state.get();
+    state->options.params = rs.params;
+    state->options.params_loc = rs.params_loc;
     if (rs.def.name == spec_.operator_robot) {
       state->services.operator_input = state.get();
       operator_robot_ = index;
@@ -304,6 +309,7 @@ void ScenarioRunner::publish(int from_robot, const std::string& topic, const Val
 }
 
 void ScenarioRunner::apply_due(Time t) {
+  apply_edits(t);  // first: a live edit given between two steps was applied before them
   while (next_event_ < spec_.events.size() && spec_.events[next_event_].at <= t) {
     const ScenarioEvent& e = spec_.events[next_event_++];
     json j{{"kind", "world"}, {"event", to_string(e.kind)}, {"target", e.target}};
@@ -394,6 +400,212 @@ Time ScenarioRunner::operator_input_at(Time at, OperatorInput input) {
   const Time due = now + (at - now + step - 1) / step * step;
   pending_inputs_.push_back({due, std::move(input)});
   return due;
+}
+
+// Live tuning ------------------------------------------------------------------------------
+
+namespace {
+
+json replacement_json(const ScheduleReplacement& r) {
+  return json{{"blocks", r.kept},
+              {"retuned", r.retuned},
+              {"restarted", r.restarted},
+              {"added", r.added},
+              {"dropped", r.dropped},
+              {"variables", r.variables_kept},
+              {"variables_reset", r.variables_reset},
+              {"links_dropped", r.links_dropped},
+              {"events", r.events_kept},
+              {"events_dropped", r.events_dropped}};
+}
+
+}  // namespace
+
+json EditReport::to_json() const {
+  return json{{"t", to_seconds(at)},
+              {"t_ns", at},
+              {"applied", applied},
+              {"kept", applied ? replacement_json(replacement) : json(nullptr)}};
+}
+
+const CompileOptions& ScenarioRunner::robot_options(int robot) const {
+  robot_instance(robot);  // throws for no such robot
+  return robots_[static_cast<size_t>(robot)]->options;
+}
+
+// The robot's diagram compiled with `options`, its root outputs checked (E110): null with
+// the problems in diags.
+std::shared_ptr<const Schedule> ScenarioRunner::compile_robot(int robot,
+                                                              const CompileOptions& options,
+                                                              Diagnostics& diags) const {
+  const RobotSpec& rs = spec_.robots[static_cast<size_t>(robot)];
+  const std::string* text = overlay_text(options.files, rs.diagram);
+  auto diagram =
+      text ? load_diagram_text(*text, rs.diagram, diags) : load_diagram_file(rs.diagram, diags);
+  if (!diagram || diags.has_errors()) return nullptr;
+  auto schedule = compile(*diagram, *registry_, diags, options);
+  check_outputs(*diagram, rs.def.name, diags);
+  return diags.has_errors() ? nullptr : schedule;
+}
+
+Time ScenarioRunner::edit(std::optional<Time> at, int robot, const EditFn& change, json line) {
+  const auto id = robot_instance(robot);  // throws for no such robot
+  const std::string& name = spec_.robots[static_cast<size_t>(robot)].def.name;
+  const std::string where = "ScenarioRunner::edit: robot '" + name + "'";
+  if (!id) throw std::logic_error(where + " has no diagram to edit");
+  if (finished_) throw std::logic_error(where + ": the run is finished");
+  const Time now = world_->now();
+  const Time step = world_->step_length();
+  if (at && (*at <= now || (!pending_edits_.empty() && *at < pending_edits_.back().at))) {
+    throw std::invalid_argument(where + ": an edit at " + std::to_string(*at) +
+                                " ns, not after now (" + std::to_string(now) +
+                                " ns) or before one already waiting");
+  }
+  RobotState& r = *robots_[static_cast<size_t>(robot)];
+  CompileOptions options = r.options;
+  change(options);
+  Diagnostics diags;
+  auto schedule = compile_robot(robot, options, diags);
+  if (!schedule) throw EditRefused(where + ": the edited diagram does not check", diags);
+  r.options = std::move(options);
+  const Time due = at ? now + (*at - now + step - 1) / step * step : now + step;
+  line["t"] = to_seconds(due);
+  line["t_ns"] = due;
+  PendingEdit pending{due, robot, std::move(schedule), RunInput{due, {}}};
+  pending.line.json = json{{"t", line["t"]}, {"t_ns", due}};
+  for (auto& [k, v] : line.items()) pending.line.json[k] = v;
+  last_edit_ = EditReport{robot, due, false, {}};
+  // Between two steps, now is the wave boundary before the next one: nothing of the world
+  // or the diagrams happens between here and its first wave that the edit could change.
+  const bool waiting = !pending_edits_.empty() && pending_edits_.front().at <= due;
+  if (!at && started_ && !in_step_ && !waiting) {
+    apply_edit(pending);
+  } else {
+    auto after = std::upper_bound(pending_edits_.begin(), pending_edits_.end(), due,
+                                  [](Time t, const PendingEdit& e) { return t < e.at; });
+    pending_edits_.insert(after, std::move(pending));
+  }
+  return due;
+}
+
+void ScenarioRunner::apply_edit(PendingEdit& edit) {
+  const RobotState& r = *robots_[static_cast<size_t>(edit.robot)];
+  ScheduleReplacement kept = runtime_->replace_schedule(r.instance, std::move(edit.schedule));
+  sinks_.input(edit.line);
+  json event{{"kind", "edit"},
+             {"robot", spec_.robots[static_cast<size_t>(edit.robot)].def.name},
+             {"edit", edit.line.json.value("kind", "")}};
+  for (const char* key : {"block", "name", "value", "file"}) {
+    if (edit.line.json.contains(key)) event[key] = edit.line.json[key];
+  }
+  event["kept"] = replacement_json(kept);
+  if (last_edit_ && last_edit_->robot == edit.robot && last_edit_->at == edit.at) {
+    last_edit_->applied = true;
+    last_edit_->replacement = kept;
+  }
+  log(edit.at, std::move(event));
+}
+
+void ScenarioRunner::apply_edits(Time t) {
+  while (!pending_edits_.empty() && pending_edits_.front().at <= t) {
+    apply_edit(pending_edits_.front());
+    pending_edits_.pop_front();
+  }
+}
+
+namespace {
+
+json edit_line(const char* kind, const std::string& robot) {
+  return json{{"kind", kind}, {"robot", robot}};
+}
+
+}  // namespace
+
+Time ScenarioRunner::edit_param(int robot, std::string name, Value value) {
+  return edit_param_at_or_now(std::nullopt, robot, std::move(name), std::move(value));
+}
+
+Time ScenarioRunner::edit_param_at(Time at, int robot, std::string name, Value value) {
+  return edit_param_at_or_now(at, robot, std::move(name), std::move(value));
+}
+
+Time ScenarioRunner::edit_block_param(int robot, std::string block, std::string name, Value value) {
+  return edit_block_param_at_or_now(std::nullopt, robot, std::move(block), std::move(name),
+                                    std::move(value));
+}
+
+Time ScenarioRunner::edit_block_param_at(Time at, int robot, std::string block, std::string name,
+                                         Value value) {
+  return edit_block_param_at_or_now(at, robot, std::move(block), std::move(name), std::move(value));
+}
+
+Time ScenarioRunner::edit_diagram(int robot, std::string file, std::string text) {
+  return edit_diagram_at_or_now(std::nullopt, robot, std::move(file), std::move(text));
+}
+
+Time ScenarioRunner::edit_diagram_at(Time at, int robot, std::string file, std::string text) {
+  return edit_diagram_at_or_now(at, robot, std::move(file), std::move(text));
+}
+
+Time ScenarioRunner::edit_param_at_or_now(std::optional<Time> at, int robot, std::string name,
+                                          Value value) {
+  robot_instance(robot);
+  json line = edit_line("param", spec_.robots[static_cast<size_t>(robot)].def.name);
+  line["name"] = name;
+  line["value"] = value_to_json(value);
+  return edit(
+      at, robot, [&](CompileOptions& o) { o.params[name] = value; }, std::move(line));
+}
+
+Time ScenarioRunner::edit_block_param_at_or_now(std::optional<Time> at, int robot,
+                                                std::string block, std::string name, Value value) {
+  robot_instance(robot);
+  json line = edit_line("param", spec_.robots[static_cast<size_t>(robot)].def.name);
+  line["block"] = block;
+  line["name"] = name;
+  line["value"] = value_to_json(value);
+  return edit(
+      at, robot, [&](CompileOptions& o) { o.block_params[block][name] = value; }, std::move(line));
+}
+
+Time ScenarioRunner::edit_diagram_at_or_now(std::optional<Time> at, int robot, std::string file,
+                                            std::string text) {
+  robot_instance(robot);
+  json line = edit_line("diagram", spec_.robots[static_cast<size_t>(robot)].def.name);
+  line["file"] = file;
+  line["text"] = text;
+  return edit(
+      at, robot, [&](CompileOptions& o) { o.files[file] = text; }, std::move(line));
+}
+
+std::vector<int> ScenarioRunner::robots_using(const std::string& file) const {
+  const std::string key = canonical_path(file);
+  std::vector<int> out;
+  for (size_t i = 0; i < spec_.robots.size(); ++i) {
+    const RobotState& r = *robots_[i];
+    if (r.instance == UINT32_MAX) continue;
+    // Every diagram file the robot's diagram reads, from the edited texts where there are.
+    std::vector<std::string> todo = {spec_.robots[i].diagram};
+    std::set<std::string> seen;
+    bool uses = false;
+    while (!todo.empty() && !uses && seen.size() < 256) {
+      const std::string path = todo.back();
+      todo.pop_back();
+      if (!seen.insert(canonical_path(path)).second) continue;
+      uses = canonical_path(path) == key;
+      Diagnostics ignored;
+      const std::string* text = overlay_text(r.options.files, path);
+      auto spec = text ? load_diagram_text(*text, path, ignored) : load_diagram_file(path, ignored);
+      if (!spec) continue;
+      for (const auto& b : spec->blocks) {
+        if (registry_->find(b.type)) continue;
+        std::string sub = find_sub_diagram_file(b.type, path);
+        if (!sub.empty()) todo.push_back(sub);
+      }
+    }
+    if (uses) out.push_back(static_cast<int>(i));
+  }
+  return out;
 }
 
 void ScenarioRunner::drain_world() {

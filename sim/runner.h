@@ -26,10 +26,12 @@
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <optional>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
 #include "engine/block/block_info.h"
+#include "engine/compile/compiler.h"
 #include "engine/core/diagnostics.h"
 #include "engine/run/runtime.h"
 #include "sim/run_sink.h"
@@ -56,6 +58,28 @@ const RobotOutput* find_robot_output(std::string_view name);
 struct OperatorInput {
   std::map<std::string, double> axes;  // each in [-1, 1]
   std::map<std::string, bool> buttons;
+};
+
+/// An edit of a running robot's diagram that does not check (ScenarioRunner::edit_param and
+/// the others): the run is unchanged. diagnostics() are the edited diagram's own (with E110
+/// for a root output of a type the runner cannot read).
+class EditRefused : public std::runtime_error {
+ public:
+  EditRefused(const std::string& what, Diagnostics diagnostics)
+      : std::runtime_error(what), diagnostics_(std::move(diagnostics)) {}
+  const Diagnostics& diagnostics() const { return diagnostics_; }
+
+ private:
+  Diagnostics diagnostics_;
+};
+
+/// What the latest edit did (ScenarioRunner::last_edit).
+struct EditReport {
+  int robot = -1;
+  Time at = 0;           // the physics step from which the robot runs the edited diagram
+  bool applied = false;  // false while it waits for that step (given mid-step or for later)
+  ScheduleReplacement replacement;         // once applied
+  nlohmann::ordered_json to_json() const;  // {"t", "t_ns", "applied", "kept": {...}}
 };
 
 /// One wave that ScenarioRunner::step_wave() (or run() with a wave watch) ran.
@@ -137,6 +161,35 @@ class ScenarioRunner {
   /// already waiting (std::invalid_argument otherwise); returns the step's time.
   Time operator_input_at(Time at, OperatorInput input);
 
+  // Live tuning: a robot's diagram edited while it runs (docs/runs.md, "Editing a running
+  // diagram"). Each edit recompiles that robot's diagram alone, with every edit it had
+  // before, checks it as at construction, and from the next physics step (returned) the
+  // robot runs it: Runtime::replace_schedule carries state, events and variables over at
+  // the wave boundary before that step. Given between two physics steps it is applied at
+  // once (as it would be at the start of the next); given mid-step (a wave watch stopped
+  // the run) it waits for the next step. Every edit reaches the sinks as an input (kinds
+  // `param` and `diagram`) and an `edit` event. Throws EditRefused, changing nothing, for
+  // an edit that does not check; std::out_of_range for no such robot; std::logic_error for
+  // a robot without a diagram or a finished run. On the thread that runs the scenario.
+  /// The robot's root diagram parameter (what the scenario's per-robot params set).
+  Time edit_param(int robot, std::string name, Value value);
+  /// A block's parameter, by block path (BlockMeta::path: "formation/target").
+  Time edit_block_param(int robot, std::string block, std::string name, Value value);
+  /// The text of the robot's diagram file or of a sub-diagram file it uses, in place of the
+  /// file on disk (which is not touched).
+  Time edit_diagram(int robot, std::string file, std::string text);
+  /// The same from the first physics step at or after `at` (a replay's recorded edits):
+  /// `at` must be after now() and no earlier than an edit already waiting.
+  Time edit_param_at(Time at, int robot, std::string name, Value value);
+  Time edit_block_param_at(Time at, int robot, std::string block, std::string name, Value value);
+  Time edit_diagram_at(Time at, int robot, std::string file, std::string text);
+  /// The latest edit, or null.
+  const EditReport* last_edit() const { return last_edit_ ? &*last_edit_ : nullptr; }
+  /// What the robot's diagram is compiled with now: the scenario's params and every edit.
+  const CompileOptions& robot_options(int robot) const;
+  /// The robots whose diagram is `file` or uses it as a sub-diagram (at any depth).
+  std::vector<int> robots_using(const std::string& file) const;
+
   /// Sends the summary and end() to the sinks, once; later calls do nothing.
   void finish();
   bool finished() const { return finished_; }
@@ -171,6 +224,23 @@ class ScenarioRunner {
     Time at = 0;
     OperatorInput input;
   };
+  struct PendingEdit {
+    Time at = 0;
+    int robot = -1;
+    std::shared_ptr<const Schedule> schedule;
+    RunInput line;
+  };
+  using EditFn = std::function<void(CompileOptions&)>;
+  Time edit(std::optional<Time> at, int robot, const EditFn& change, nlohmann::ordered_json line);
+  Time edit_param_at_or_now(std::optional<Time> at, int robot, std::string name, Value value);
+  Time edit_block_param_at_or_now(std::optional<Time> at, int robot, std::string block,
+                                  std::string name, Value value);
+  Time edit_diagram_at_or_now(std::optional<Time> at, int robot, std::string file,
+                              std::string text);
+  std::shared_ptr<const Schedule> compile_robot(int robot, const CompileOptions& options,
+                                                Diagnostics& diags) const;
+  void apply_edit(PendingEdit& edit);
+  void apply_edits(Time t);
   void fill_header();
   void begin();
   void begin_step();
@@ -198,6 +268,9 @@ class ScenarioRunner {
   size_t next_operator_ = 0;
   int operator_robot_ = -1;
   std::deque<PendingInput> pending_inputs_;  // by time; a live operator's few at a time
+  std::deque<PendingEdit> pending_edits_;    // by time
+  std::optional<EditReport> last_edit_;
+  const BlockRegistry* registry_ = nullptr;
   bool sinks_want_scans_ = false;
   Time next_row_ = 0;
   bool started_ = false;

@@ -108,6 +108,70 @@ TEST(CliReplay, ChangingOneInputsValueMakesTheReplayDifferAndSaysWhen) {
   EXPECT_LE(t, 8.0) << r.err;
 }
 
+// The crate scenario into `dir` with a live edit of each kind, as the studio makes them: the
+// leader's top speed at 2 s, then its diagram with a block halving the stick at 4 s.
+void record_edited_run(const fs::path& dir) {
+  Diagnostics diags;
+  auto spec = sim::load_scenario_file(crate_file(), diags);
+  ASSERT_TRUE(spec && !diags.has_errors()) << format_diagnostics(diags);
+  sim::ScenarioRunner runner(*spec, standard_library(), diags);
+  sim::RunFileSink files(dir.string());
+  runner.add_sink(files);
+  runner.run(2 * kSecond);
+  runner.edit_param(0, "speed", Value(0.25));
+  runner.run(4 * kSecond);
+  const std::string file = spec->robots[0].diagram;
+  json d = json::parse(testing::read_text(file));
+  d["blocks"].push_back(
+      {{"id", "slow"}, {"type", "flow.calculate"}, {"params", {{"expression", "value * 0.5"}}}});
+  for (auto& w : d["wires"]) {
+    if (w["from"] == "stick.forward" && w["to"] == "speed.speed") w["to"] = "slow.in";
+  }
+  d["wires"].push_back({{"from", "slow.out"}, {"to", "speed.speed"}});
+  runner.edit_diagram(0, file, d.dump(2));
+  runner.run(6 * kSecond);
+  runner.finish();
+  ASSERT_EQ(files.error(), "");
+}
+
+TEST(CliReplay, ARunWithAParamEditAndADiagramEditReplaysIdentical) {
+  const auto dir = testing::scratch_dir("replay-edits") / "run";
+  record_edited_run(dir);
+  auto lines = lines_of(testing::read_text(dir / "inputs.jsonl"));
+  ASSERT_EQ(lines.size(), 2u);
+  EXPECT_EQ(json::parse(lines[0])["kind"], "param");
+  EXPECT_EQ(json::parse(lines[1])["kind"], "diagram");
+  testing::Ran r = testing::run_formica({"replay", dir.string()});
+  EXPECT_EQ(r.code, cli::kExitOk) << r.err;
+  EXPECT_TRUE(r.out.starts_with("replay: identical (")) << r.out;
+}
+
+TEST(CliReplay, ChangingARecordedEditMakesTheReplayDiffer) {
+  const auto scratch = testing::scratch_dir("replay-edits-changed");
+  record_edited_run(scratch / "run");
+  auto lines = lines_of(testing::read_text(scratch / "run" / "inputs.jsonl"));
+  ASSERT_EQ(lines.size(), 2u);
+  for (int which = 0; which < 2; ++which) {
+    fs::remove_all(scratch / "copy");
+    fs::copy(scratch / "run", scratch / "copy");
+    json param = json::parse(lines[0]);
+    json diagram = json::parse(lines[1]);
+    if (which == 0) {
+      param["value"] = 0.35;
+    } else {
+      const std::string text = diagram["text"];
+      diagram["text"] = text.substr(0, text.find("value * 0.5")) + "value * 0.6" +
+                        text.substr(text.find("value * 0.5") + 11);
+    }
+    std::ofstream(scratch / "copy" / "inputs.jsonl", std::ios::binary | std::ios::trunc)
+        << param.dump() << "\n"
+        << diagram.dump() << "\n";
+    testing::Ran r = testing::run_formica({"replay", (scratch / "copy").string()});
+    EXPECT_EQ(r.code, cli::kExitFailed) << which << ": " << r.out << r.err;
+    EXPECT_NE(r.err.find("replay: differs: trajectory_hash "), std::string::npos) << r.err;
+  }
+}
+
 TEST(CliReplay, AFolderThatIsNotAFinishedRunExitsTwoAndNamesTheFile) {
   const auto scratch = testing::scratch_dir("replay-not-a-run");
   testing::Ran none = testing::run_formica({"replay", (scratch / "nothing").string()});
@@ -127,7 +191,7 @@ TEST(CliReplay, AFolderThatIsNotAFinishedRunExitsTwoAndNamesTheFile) {
       {"summary.json", "not json", "summary.json is not a JSON object"},
       {"inputs.jsonl", "", "it has no inputs.jsonl"},
       {"inputs.jsonl", "{\"t\": 1, \"kind\": \"operator\"}\n", "inputs.jsonl:1: no \"t_ns\""},
-      {"inputs.jsonl", "{\"t_ns\": 100, \"kind\": \"param\"}\n", "kind 'param' is reserved"},
+      {"inputs.jsonl", "{\"t_ns\": 100, \"kind\": \"param\"}\n", "inputs.jsonl:1: no \"robot\""},
   };
   for (const Case& c : cases) {
     const auto dir = scratch / "copy";
