@@ -1,5 +1,6 @@
 #include "studio/server/live_run.h"
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <map>
@@ -8,6 +9,7 @@
 #include "blocks/library.h"
 #include "engine/compile/diagram_view.h"
 #include "engine/load/loader.h"
+#include "sim/file_check.h"
 
 namespace formica::studio {
 
@@ -125,7 +127,11 @@ class LiveRun::Tap : public sim::RunSink {
   void row(const sim::TrajectoryRow& row) override {
     if (size_t(row.robot) < latest.size()) latest[size_t(row.robot)] = row;
   }
-  void event(const sim::RunEvent& event) override { run_.broadcast(sse("event", event.json)); }
+  void event(const sim::RunEvent& event) override {
+    // An edited schedule has other slots: the breakpoints' probes are found again.
+    if (event.kind() == "edit") run_.rearm_breakpoints();
+    run_.broadcast(sse("event", event.json));
+  }
 
   std::vector<sim::TrajectoryRow> latest;
 
@@ -316,18 +322,126 @@ nlohmann::ordered_json LiveRun::breakpoints() const {
   return breakpoint_list_;
 }
 
+namespace {
+
+// The robot's root diagram as the run compiles it: the edited text, the edited root-level
+// block parameters, the run's parameter values as the declarations' defaults.
+std::optional<DiagramSpec> edited_spec(const std::string& file, const CompileOptions& options,
+                                       Diagnostics& diags) {
+  const std::string* text = overlay_text(options.files, file);
+  auto spec = text ? load_diagram_text(*text, file, diags) : load_diagram_file(file, diags);
+  if (!spec) return spec;
+  for (auto& d : spec->params) {
+    if (auto it = options.params.find(d.name); it != options.params.end()) d.value = it->second;
+  }
+  for (auto& b : spec->blocks) {
+    auto it = options.block_params.find(b.id);
+    if (it == options.block_params.end()) continue;
+    for (const auto& [name, value] : it->second) {
+      auto p = std::find_if(b.params.begin(), b.params.end(),
+                            [&](const ParamSpec& q) { return q.name == name; });
+      if (p == b.params.end()) p = b.params.insert(b.params.end(), ParamSpec{name, {}, {}, {}});
+      p->literal = value;
+      p->reference.clear();
+    }
+  }
+  return spec;
+}
+
+}  // namespace
+
 nlohmann::ordered_json LiveRun::diagram_view(const std::string& robot) {
-  int index = runner_->find_robot(robot);
-  if (index < 0) return nullptr;
-  auto id = runner_->robot_instance(index);
-  Diagnostics diags;
-  auto spec = load_diagram_file(spec_.robots[size_t(index)].diagram, diags);
-  if (!spec) return nullptr;
-  // The schedule is immutable once built: reading it here does not disturb the run.
-  const Schedule* schedule = id ? runner_->runtime().instance(*id).schedule : nullptr;
-  auto view = diagram_view_json(*spec, standard_library(), schedule);
-  view["robot"] = robot;
+  nlohmann::ordered_json view;
+  // On the run's thread: an edit replaces the schedule there.
+  call([&](sim::ScenarioRunner& runner) {
+    int index = runner.find_robot(robot);
+    if (index < 0) return;
+    auto id = runner.robot_instance(index);
+    Diagnostics diags;
+    auto spec =
+        edited_spec(spec_.robots[size_t(index)].diagram, runner.robot_options(index), diags);
+    if (!spec) return;
+    const Schedule* schedule = id ? runner.runtime().instance(*id).schedule : nullptr;
+    view = diagram_view_json(*spec, standard_library(), schedule);
+    view["robot"] = robot;
+    nlohmann::ordered_json params = nlohmann::ordered_json::object();
+    for (const auto& d : spec->params) params[d.name] = value_to_json(d.value);
+    view["params"] = std::move(params);
+  });
   return view;
+}
+
+nlohmann::ordered_json LiveRun::edit(const nlohmann::json& body) {
+  nlohmann::ordered_json result;
+  std::exception_ptr error;
+  post([&](sim::ScenarioRunner&) {
+    try {
+      result = edit_on_thread(body);
+    } catch (...) {
+      error = std::current_exception();
+    }
+  });
+  sync();
+  if (error) std::rethrow_exception(error);
+  return result;
+}
+
+nlohmann::ordered_json LiveRun::edit_on_thread(const nlohmann::json& body) {
+  const std::string robot = body.value("robot", "");
+  const std::string kind = body.value("kind", "");
+  const std::string file = body.value("file", "");
+  std::vector<int> robots;
+  if (robot == "*" && kind == "diagram") {
+    robots = runner_->robots_using(file);
+    if (robots.empty()) throw std::invalid_argument("no robot of this run uses '" + file + "'");
+  } else if (int index = runner_->find_robot(robot); index >= 0) {
+    robots.push_back(index);
+  } else {
+    throw std::invalid_argument("no robot '" + robot + "' in this run");
+  }
+  nlohmann::ordered_json kept = nlohmann::ordered_json::object();
+  nlohmann::ordered_json names = nlohmann::ordered_json::array();
+  Time at = 0;
+  bool applied = true;
+  for (int r : robots) {
+    if (kind == "diagram") {
+      at = runner_->edit_diagram(r, file, body.value("text", ""));
+    } else {
+      auto value = value_from_json(nlohmann::ordered_json::parse(body["value"].dump()));
+      if (!value) throw std::invalid_argument("the value is not a Formica value");
+      const std::string name = body.value("name", "");
+      at = body.contains("block")
+               ? runner_->edit_block_param(r, body.value("block", ""), name, *value)
+               : runner_->edit_param(r, name, *value);
+    }
+    const sim::EditReport* report = runner_->last_edit();
+    const std::string& robot_name = runner_->header().robots[size_t(r)].name;
+    names.push_back(robot_name);
+    applied = applied && report && report->applied;
+    kept[robot_name] = report ? report->to_json()["kept"] : nlohmann::ordered_json(nullptr);
+  }
+  last_frame_ = {};
+  return {{"t_ns", at},
+          {"t", to_seconds(at)},
+          {"applied", applied},
+          {"robots", names},
+          {"kept", robots.size() == 1 ? kept[names[0].get<std::string>()] : kept}};
+}
+
+void LiveRun::rearm_breakpoints() {
+  std::vector<sim::Breakpoint> armed = breakpoints_->list();
+  breakpoints_->clear();
+  std::lock_guard lock(mutex_);
+  nlohmann::ordered_json list = nlohmann::ordered_json::array();
+  for (size_t i = 0; i < armed.size(); ++i) {
+    try {
+      breakpoints_->add(armed[i]);
+      if (i < breakpoint_list_.size()) list.push_back(breakpoint_list_[i]);
+    } catch (const std::invalid_argument&) {
+      // Its wire is gone from the edited diagram: so is the breakpoint.
+    }
+  }
+  breakpoint_list_ = std::move(list);
 }
 
 void LiveRun::paused_at(const char* reason, nlohmann::ordered_json detail) {

@@ -108,8 +108,16 @@ class LiveRun {
   /// [{"robot", "wire", "condition", "operand"}]
   nlohmann::ordered_json breakpoints() const;
   /// The robot's diagram as the studio draws it (engine/compile/diagram_view.h), or null for
-  /// an unknown robot.
+  /// an unknown robot: as edited (edit()), with "params", the root diagram's parameter
+  /// values in this run.
   nlohmann::ordered_json diagram_view(const std::string& robot);
+  /// Edits a running robot's diagram (POST /api/runs/ID/edit, docs/studio-api.md) on the
+  /// run's thread, at the next wave boundary: `body` is {"robot", "kind": "param", "name",
+  /// "value", "block"?} or {"robot", "kind": "diagram", "file" (absolute), "text"}; robot
+  /// "*" edits every robot whose diagram uses the file. Returns {"t_ns", "t", "applied",
+  /// "robots": [...], "kept": {robot: {...}}}. Throws sim::EditRefused (the run unchanged)
+  /// or std::invalid_argument (no such robot, a bad body).
+  nlohmann::ordered_json edit(const nlohmann::json& body);
 
   /// A new stream: the header first, then frames and events. `robot` selects whose laser
   /// the frames carry ("" for none).
@@ -136,6 +144,8 @@ class LiveRun {
   void broadcast(const std::string& sse_text);
   void finish_run(const char* reason);
   void paused_at(const char* reason, nlohmann::ordered_json detail);
+  nlohmann::ordered_json edit_on_thread(const nlohmann::json& body);
+  void rearm_breakpoints();
   nlohmann::ordered_json frame_json(const std::string& robot);
   nlohmann::ordered_json make_header() const;
 

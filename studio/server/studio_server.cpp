@@ -105,6 +105,7 @@ struct StudioServer::Impl {
   void stream(const httplib::Request& req, httplib::Response& res);
   void operator_input(const httplib::Request& req, httplib::Response& res);
   void add_breakpoint(const httplib::Request& req, httplib::Response& res);
+  void edit(const httplib::Request& req, httplib::Response& res);
   void robot_routes();
 };
 
@@ -312,6 +313,8 @@ void StudioServer::Impl::robot_routes() {
                if (view.is_null()) return fail(res, 404, "no robot '" + robot + "' in this run");
                reply(res, 200, view);
              });
+  server.Post(R"(/api/runs/(\d+)/edit)",
+              [this](const httplib::Request& req, httplib::Response& res) { edit(req, res); });
   server.Get(R"(/api/runs/(\d+)/breakpoints)",
              [this](const httplib::Request& req, httplib::Response& res) {
                auto run = find_run(req.matches[1]);
@@ -393,6 +396,75 @@ void StudioServer::Impl::add_breakpoint(const httplib::Request& req, httplib::Re
     reply(res, 201, {{"index", index}, {"id", index}, {"breakpoints", run->breakpoints()}});
   } catch (const std::invalid_argument& e) {
     fail(res, 400, e.what());
+  }
+}
+
+namespace {
+
+// Why an edit's body is not one (api: docs/studio-api.md, "Live tuning"), or "".
+std::string bad_edit(const nlohmann::json& body) {
+  if (!body.contains("robot") || !body["robot"].is_string()) {
+    return "an edit needs \"robot\": a robot's name, or \"*\" for a diagram edit";
+  }
+  const std::string kind = body.value("kind", "");
+  if (kind == "diagram") {
+    if (!body.contains("file") || !body["file"].is_string() || !body.contains("text") ||
+        !body["text"].is_string()) {
+      return "a diagram edit needs \"file\" (a path in the project) and \"text\"";
+    }
+    return {};
+  }
+  if (kind != "param") return "unknown kind '" + kind + "' (param or diagram)";
+  if (body.value("robot", "") == "*") return "a param edit names one robot";
+  if (!body.contains("name") || !body["name"].is_string()) return "a param edit needs \"name\"";
+  if (body.contains("block") && !body["block"].is_string()) {
+    return "\"block\" is a block path: ids joined by \"/\"";
+  }
+  if (!body.contains("value") || body["value"].is_null()) return "a param edit needs \"value\"";
+  return {};
+}
+
+nlohmann::ordered_json diagnostics_json(const Diagnostics& diags) {
+  nlohmann::ordered_json items = nlohmann::ordered_json::array();
+  for (const auto& d : diags.items()) items.push_back(sim::diagnostic_json(d));
+  return items;
+}
+
+// Only E030: the edit names a parameter or a block that does not exist (a bad request,
+// not a diagram that does not check).
+bool unknown_names_only(const Diagnostics& diags) {
+  bool any = false;
+  for (const auto& d : diags.items()) {
+    if (d.severity != Severity::Error) continue;
+    if (d.code != "E030" && d.code != "E109") return false;
+    any = true;
+  }
+  return any;
+}
+
+}  // namespace
+
+void StudioServer::Impl::edit(const httplib::Request& req, httplib::Response& res) {
+  auto run = find_run(req.matches[1]);
+  if (!run) return fail(res, 404, "no run " + std::string(req.matches[1]));
+  auto body = body_json(req, res);
+  if (!body) return;
+  if (std::string why = bad_edit(*body); !why.empty()) return fail(res, 400, why);
+  if (body->value("kind", "") == "diagram") {
+    const std::string rel = body->value("file", "");
+    auto path = project.resolve(rel);
+    if (!path) return fail(res, 403, "'" + rel + "' is not inside the project folder");
+    (*body)["file"] = path->string();
+  }
+  try {
+    reply(res, 200, run->edit(*body));
+  } catch (const sim::EditRefused& e) {
+    const int status = unknown_names_only(e.diagnostics()) ? 400 : 422;
+    reply(res, status, {{"error", e.what()}, {"diagnostics", diagnostics_json(e.diagnostics())}});
+  } catch (const std::invalid_argument& e) {
+    fail(res, 400, e.what());
+  } catch (const std::logic_error& e) {
+    fail(res, 409, e.what());
   }
 }
 

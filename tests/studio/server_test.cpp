@@ -5,6 +5,7 @@
 #include <chrono>
 #include <cmath>
 #include <fstream>
+#include <mutex>
 #include <sstream>
 
 #include "cli/commands.h"
@@ -443,6 +444,109 @@ TEST(StudioServer, ABreakpointOnAWireStopsTheRunWithThatWavesValues) {
   auto left = c->Delete(base + "/breakpoints/0");
   EXPECT_EQ(left->status, 200);
   EXPECT_EQ(json_of(left), nlohmann::json::array());
+}
+
+}  // namespace
+}  // namespace formica::testing
+
+namespace formica::testing {
+namespace {
+
+// The leader's diagram in the scratch project with the stick's forward wire going to `to`.
+std::string leader_rewired(const fs::path& project, const std::string& to) {
+  auto d = nlohmann::ordered_json::parse(read_text(project / "diagrams" / "leader.diagram.json"));
+  d["blocks"].push_back(
+      {{"id", "slow"}, {"type", "flow.calculate"}, {"params", {{"expression", "value * 0.5"}}}});
+  for (auto& w : d["wires"]) {
+    if (w["from"] == "stick.forward" && w["to"] == "speed.speed") w["to"] = "slow.in";
+  }
+  d["wires"].push_back({{"from", "slow.out"}, {"to", to}});
+  return d.dump(2);
+}
+
+TEST(StudioServer, AnEditOnALiveRunShowsInItsFramesAndItsDiagramAndIsRecorded) {
+  fs::path dir = studio_project("edit");
+  LiveStudio studio(dir);
+  auto c = studio.client();
+  int id = create_run(*c, kPaper);
+  ASSERT_GT(id, 0);
+  const std::string base = "/api/runs/" + std::to_string(id);
+  std::vector<nlohmann::json> frames;
+  nlohmann::json edit_event;
+  std::mutex mutex;
+  std::thread reader([&] {
+    auto r = studio.client();
+    read_stream(*r, base + "/stream", [&](const std::string& name, const nlohmann::json& data) {
+      std::lock_guard lock(mutex);
+      if (name == "frame") frames.push_back(data);
+      if (name == "event" && data["kind"] == "edit") edit_event = data;
+      return name == "finished";
+    });
+  });
+  std::this_thread::sleep_for(200ms);
+  auto step_to = [&](double seconds, double t) {
+    post(*c, id, "control", R"({"action": "step", "seconds": )" + std::to_string(seconds) + "}");
+    wait_for_time(*c, id, t);
+    std::this_thread::sleep_for(100ms);  // the paused frame
+  };
+  step_to(2, 2);
+  step_to(1, 3);
+  auto edited = post(*c, id, "edit",
+                     R"({"robot": "leader", "kind": "param", "name": "speed", "value": 0.3})");
+  ASSERT_EQ(edited->status, 200) << edited->body;
+  auto reply = json_of(edited);
+  EXPECT_EQ(reply["t_ns"], 3010000000LL);
+  EXPECT_EQ(reply["applied"], true);
+  EXPECT_TRUE(reply["kept"]["blocks"].is_array()) << reply.dump();
+  EXPECT_EQ(json_of(c->Get(base + "/diagram?robot=leader"))["params"]["speed"], 0.3);
+  // 400: no such robot, parameter or block; 422: a diagram that does not check.
+  for (const char* body :
+       {R"({"robot": "nobody", "kind": "param", "name": "speed", "value": 0.3})",
+        R"({"robot": "leader", "kind": "param", "name": "sped", "value": 0.3})",
+        R"({"robot": "leader", "kind": "param", "block": "nothing", "name": "k", "value": 1})",
+        R"({"robot": "leader", "kind": "knob"})"}) {
+    EXPECT_EQ(post(*c, id, "edit", body)->status, 400) << body;
+  }
+  nlohmann::json broken = {{"robot", "leader"},
+                           {"kind", "diagram"},
+                           {"file", "diagrams/leader.diagram.json"},
+                           {"text", leader_rewired(dir, "speed.nope")}};
+  auto refused = post(*c, id, "edit", broken.dump());
+  ASSERT_EQ(refused->status, 422) << refused->body;
+  bool e021 = false;
+  const nlohmann::json diagnostics = json_of(refused)["diagnostics"];
+  for (auto& d : diagnostics) e021 = e021 || d["code"] == "E021";
+  EXPECT_TRUE(e021) << refused->body;
+  step_to(3, 6);
+  step_to(1, 7);
+  post(*c, id, "control", R"({"action": "stop"})");
+  reader.join();
+  // The leader's speed in the frames: 0.5 m/s before the edit, the new limit after it.
+  auto leader_at = [&](double t) {
+    std::lock_guard lock(mutex);
+    for (auto& f : frames) {
+      if (std::fabs(f["t"].get<double>() - t) < 1e-6) return f["robots"][0];
+    }
+    return nlohmann::json();
+  };
+  auto speed = [&](double a, double b) {
+    auto p = leader_at(a);
+    auto q = leader_at(b);
+    if (p.is_null() || q.is_null()) return -1.0;
+    return std::hypot(q["x"].get<double>() - p["x"].get<double>(),
+                      q["z"].get<double>() - p["z"].get<double>()) /
+           (b - a);
+  };
+  EXPECT_NEAR(speed(2, 3), 0.5, 0.05);
+  EXPECT_NEAR(speed(6, 7), 0.3, 0.03);
+  EXPECT_EQ(edit_event["robot"], "leader");
+  EXPECT_EQ(edit_event["edit"], "param");
+  // Recorded, and replayed headless to the same hashes.
+  fs::path out = dir / "out" / "studio" / ("paper-" + std::to_string(id));
+  std::string inputs = read_text(out / "inputs.jsonl");
+  EXPECT_EQ(std::count(inputs.begin(), inputs.end(), '\n'), 1) << inputs;
+  std::ostringstream o, e;
+  EXPECT_EQ(cli::run_command_line({"replay", out.string()}, o, e), 0) << o.str() << e.str();
 }
 
 }  // namespace
