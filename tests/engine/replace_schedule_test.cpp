@@ -228,6 +228,56 @@ TEST(ReplaceSchedule, ARetunedClockKeepsItsPendingTickAndFollowsTheNewPeriodFrom
   EXPECT_EQ(after, expected);
 }
 
+// A clock's tick times into a moving average of `window` samples, and a constant sent at
+// start.
+std::string average_text(int window, int constant) {
+  return R"({
+    "format": "formica-diagram/1", "name": "average",
+    "outputs": { "mean": { "type": "number" }, "constant": { "type": "int" } },
+    "blocks": [
+      { "id": "tick", "type": "flow.clock", "params": { "period": 0.1 } },
+      { "id": "mean", "type": "control.moving_average", "params": { "window": )" +
+         std::to_string(window) + R"( } },
+      { "id": "constant", "type": "flow.data", "params": { "value": )" +
+         std::to_string(constant) + R"( } }
+    ],
+    "wires": [
+      { "from": "tick.tick", "to": "mean.in" },
+      { "from": "mean.out", "to": "outputs.mean" },
+      { "from": "constant.out", "to": "outputs.constant" }
+    ]
+  })";
+}
+
+TEST(ReplaceSchedule, ARetunedMovingAverageKeepsTheLatestSamplesThatFitItsNewWindow) {
+  Session run(compiled(average_text(4, 1)));
+  run.runtime.run_until(kSecond);
+  ScheduleReplacement r = run.runtime.replace_schedule(0, compiled(average_text(2, 1)));
+  EXPECT_TRUE(has(r.retuned, "mean"));
+  EXPECT_TRUE(has(r.kept, "mean"));
+  run.runtime.run_until(kSecond + 2 * kTick);
+  // Each mean after the edit is of the last two ticks' times: the one before and its own.
+  for (Time t : {kSecond + kTick, kSecond + 2 * kTick}) {
+    const double expected = (to_seconds(t - kTick) + to_seconds(t)) / 2;
+    EXPECT_DOUBLE_EQ(run.at("mean", t).as_number(), expected) << to_seconds(t);
+  }
+  // Before it, the mean was of four.
+  EXPECT_DOUBLE_EQ(run.at("mean", kSecond).as_number(), (0.7 + 0.8 + 0.9 + 1.0) / 4);
+}
+
+TEST(ReplaceSchedule, ARestartOnRetuneBlockStartsAgainWithItsNewParameters) {
+  Session run(compiled(average_text(4, 1)));
+  run.runtime.run_until(kSecond);
+  ASSERT_EQ(run.times("constant"), std::vector<Time>{0});
+  ScheduleReplacement same = run.runtime.replace_schedule(0, compiled(average_text(4, 1)));
+  EXPECT_TRUE(same.restarted.empty());  // unchanged: kept, its start not run again
+  ScheduleReplacement r = run.runtime.replace_schedule(0, compiled(average_text(4, 7)));
+  EXPECT_TRUE(has(r.restarted, "constant"));
+  run.runtime.run_until(2 * kSecond);
+  ASSERT_EQ(run.times("constant"), (std::vector<Time>{0, kSecond}));
+  EXPECT_EQ(run.at("constant", kSecond), Value(int64_t{7}));
+}
+
 TEST(ReplaceSchedule, OtherInstancesKeepTheirSharedSchedule) {
   auto shared = compiled(diagram_text());
   Runtime runtime;
