@@ -2,7 +2,9 @@
 // run's controls and its events, the selected robot on the right.
 import { useCallback, useEffect, useRef, useState } from "react";
 import * as api from "./api";
-import { fromView, loadRobotDiagram, registerDiagram, type DiagramFile } from "./diagram/load";
+import { dirname, fromView, joinPath, loadRobotDiagram, registerDiagram, type DiagramFile } from "./diagram/load";
+import { Editor } from "./editor/Editor";
+import { NewDiagram, TabBar } from "./editor/Tabs";
 import { LiveRun, ReplayRun, type WireSeries } from "./model";
 import { LiveControls, ReplayControls, ViewButtons } from "./panels/Controls";
 import { EventsLog } from "./panels/EventsLog";
@@ -87,6 +89,16 @@ export function App({ inlined }: { inlined?: RunTexts }) {
   const [breakpoints, setBreakpoints] = useState<Breakpoint[]>([]);
   const closeStream = useRef<(() => void) | null>(null);
   const [, redraw] = useState(0);
+  // The editor's tabs (diagram files); "" is the world.
+  const [tabs, setTabs] = useState<string[]>([]);
+  const [tab, setTab] = useState("");
+  const [dirty, setDirty] = useState<Record<string, boolean>>({});
+  const [creating, setCreating] = useState(false);
+  const openTab = useCallback((path: string) => {
+    setTabs((t) => (t.includes(path) ? t : [...t, path]));
+    setTab(path);
+  }, []);
+  const onDirty = useCallback((path: string, d: boolean) => setDirty((x) => (x[path] === d ? x : { ...x, [path]: d })), []);
   useTick(100);
 
   const stream = useCallback((run: LiveRun, robot: string | null) => {
@@ -154,6 +166,13 @@ export function App({ inlined }: { inlined?: RunTexts }) {
 
   const live = source instanceof LiveRun ? source : null;
   const replay = source instanceof ReplayRun ? source : null;
+  /** The diagram files of the live run's robots, as project paths. */
+  const runFiles = new Set(
+    (live?.header?.robots ?? []).flatMap((r) => {
+      const d = inProject(r.diagram, project?.dir);
+      return [d, joinPath(dirname(scenarioPath), d)];
+    }),
+  );
 
   const select = (name: string | null) => {
     setSelected(name);
@@ -219,7 +238,7 @@ export function App({ inlined }: { inlined?: RunTexts }) {
   const hitWire = live?.paused?.reason === "breakpoint" && live.paused.robot === selected ? (live.paused.wire ?? null) : null;
 
   return (
-    <div className={`app${inlined ? " report" : ""}`}>
+    <div className={`app${inlined ? " report" : ""}${tab ? " editing" : ""}`}>
       <header className="top">
         <span className="logo">Formica Studio</span>
         <span className="what">{header ? `${replay ? "replay of " + replay.rec.name : "run " + (live?.id ?? "") + " of " + header.scenario}` : inlined ? "" : "pick a scenario on the left to run it, or a recorded run to replay it"}</span>
@@ -233,16 +252,28 @@ export function App({ inlined }: { inlined?: RunTexts }) {
             runFolders={runFolders}
             active={active}
             onScenario={startRun}
-            onDiagram={(f) => {
-              reset(null, f.path);
-              setDiagram({ path: f.path, error: null, probes: [] });
-            }}
+            onDiagram={(f) => openTab(f.path)}
             onRunFolder={(d) => void openReplay(d)}
             onRefresh={refresh}
           />
         </aside>
       )}
       <main className="centre">
+        {!inlined && <TabBar tabs={tabs} active={tab} dirty={dirty} onActive={setTab} onNew={() => setCreating(true)} onClose={(t) => {
+          setTabs((x) => x.filter((y) => y !== t));
+          setTab((a) => (a === t ? "" : a));
+        }} />}
+        {tabs.map((t) => (
+          <div key={t} className="editor-tab" style={{ display: tab === t ? "flex" : "none" }}>
+            <Editor path={t} active={tab === t} onOpen={openTab} onDirty={onDirty} live={live && live.finished === null ? { runId: live.id, uses: runFiles.has(t) || [...runFiles].some((f) => dirname(f) && t.startsWith(dirname(f) + "/")) } : null} />
+          </div>
+        ))}
+        {creating && <NewDiagram onCancel={() => setCreating(false)} onDone={(p) => {
+          setCreating(false);
+          refresh();
+          openTab(p);
+        }} />}
+        <div className="world-tab" style={{ display: tab ? "none" : "flex" }}>
         <div className="toolbar">
           {live && <LiveControls run={live} onControl={control} />}
           {replay && <ReplayControls run={replay} onChange={() => redraw((n) => n + 1)} />}
@@ -262,6 +293,7 @@ export function App({ inlined }: { inlined?: RunTexts }) {
           )}
         </div>
         <EventsLog events={source?.events() ?? []} />
+        </div>
       </main>
       <aside className="right">
         {header && <RobotList header={header} frame={frame} selected={selected} onSelect={select} />}

@@ -227,3 +227,104 @@ export async function loadRunFolder(dir: string): Promise<RunTexts> {
   ]);
   return { name: dir, run, trajectory, events, summary, inputs, obstacles };
 }
+
+// ---- The editor (docs/studio-api.md, "Editor") ----
+
+/** A file's text and its stamp (X-Formica-Stamp: the sha256 of its bytes; the ETag where
+ *  the server gives no stamp). */
+export async function getFileStamped(path: string): Promise<{ text: string; stamp: string | null }> {
+  const res = await request("GET", `api/file?path=${q(path)}`);
+  const stamp = res.headers.get("X-Formica-Stamp") ?? res.headers.get("ETag")?.replace(/^W\/|"/g, "") ?? null;
+  return { text: await res.text(), stamp };
+}
+
+export interface SaveReply {
+  stamp: string;
+  changed: boolean;
+}
+/** Writes the canonical form of `text` (the server formats it, keeping `base`'s spelling
+ *  of the values it did not change). 409 (an ApiError) when the file changed on disk. */
+export const putFile = (body: { path: string; text: string; base?: string; expect_stamp?: string | null; force?: boolean }) =>
+  json<SaveReply>("PUT", "api/file", body);
+
+export interface CheckReply {
+  ok: boolean;
+  ms: number;
+  diagnostics: import("./types").Diagnostic[];
+  view: Record<string, unknown> | null;
+}
+export const check = (path: string, text: string) => json<CheckReply>("POST", "api/check", { path, text });
+
+export interface CatalogPort {
+  name: string;
+  type: string;
+  doc?: string;
+  optional?: boolean;
+  fault?: boolean;
+}
+export interface CatalogParam {
+  name: string;
+  type: string;
+  required?: boolean;
+  default?: unknown;
+  default_text?: string;
+  unit?: string;
+  range?: { text?: string } | null;
+  expression?: boolean;
+  doc?: string;
+  /** A diagram's declared parameter: its default. */
+  values?: string[];
+}
+export interface CatalogBlock {
+  type: string;
+  family: string;
+  doc: string;
+  layout_only?: boolean;
+  inputs: CatalogPort[];
+  outputs: CatalogPort[];
+  params: CatalogParam[];
+  dynamic_ports?: { from: string[]; with_defaults: { inputs: CatalogPort[]; outputs: CatalogPort[] } | null } | null;
+}
+export interface CatalogDiagram {
+  type: string;
+  file: string;
+  name: string;
+  doc: string;
+  params: (CatalogParam | Record<string, unknown>)[] | Record<string, unknown>;
+  inputs: CatalogPort[];
+  outputs: CatalogPort[];
+}
+export interface Catalog {
+  blocks: CatalogBlock[];
+  diagrams?: CatalogDiagram[];
+  types?: { name: string; fields: { name: string; type: string }[] }[];
+}
+export const getCatalog = (forPath: string) => json<Catalog>("GET", `api/catalog?for=${q(forPath)}`);
+
+export interface Assignable {
+  ok: boolean;
+  reason?: string;
+  code?: string;
+}
+export const assignable = (from: string, to: string[]) =>
+  json<{ results: Assignable[] }>("POST", "api/assignable", { from, to }).then((r) => r.results);
+
+export interface Template {
+  name: string;
+  title: string;
+  doc: string;
+  text: string;
+}
+export const getTemplates = () => json<Template[]>("GET", "api/templates");
+export const newFile = (path: string, template: string, name?: string) =>
+  json<Record<string, unknown>>("POST", "api/file/new", { path, template, ...(name ? { name } : {}) });
+
+export type RunEdit =
+  | { robot: string; kind: "param"; name: string; value: unknown; block?: string }
+  | { robot: string; kind: "diagram"; file: string; text: string };
+export interface RunEditReply {
+  t_ns: number;
+  kept?: Record<string, unknown>;
+}
+/** A change to a running robot (a parameter, or a diagram's text: "apply to the run"). */
+export const editRun = (id: number, edit: RunEdit) => json<RunEditReply>("POST", `api/runs/${id}/edit`, edit);

@@ -12,6 +12,30 @@ export interface HookRobot {
   py: number;
 }
 
+/** An editor tab as the tests see it. */
+export interface HookEditorTab {
+  path: string;
+  dirty: boolean;
+  nodes: number;
+  edges: number;
+  selected: string[];
+  diagnostics: unknown[];
+  /** How many check replies arrived; `checkMs` the last one's time on the server. */
+  checked: number;
+  checkMs?: number;
+  /** Steps that undo and redo can take. */
+  undo: number;
+  redo: number;
+  /** The document serialised (what a save sends), and the text as opened or last saved. */
+  text?: string;
+  opened?: string;
+  status?: string;
+  lastSave?: unknown;
+  /** The last wire refused while dragging: the server's reason. */
+  refusal?: string;
+  assignable?: unknown;
+}
+
 export interface Hook {
   mode: "none" | "live" | "replay";
   state: string;
@@ -31,6 +55,8 @@ export interface Hook {
   drawn: number;
   /** Frames received from the stream. */
   received: number;
+  /** The editor: its open tabs, the active one ("" for the world). */
+  editor: { active: string; tabs: HookEditorTab[] };
 }
 
 export const hook: Hook = {
@@ -49,6 +75,7 @@ export const hook: Hook = {
   frameTimes: [],
   drawn: 0,
   received: 0,
+  editor: { active: "", tabs: [] },
 };
 
 declare global {

@@ -11,6 +11,8 @@ export interface Diagnostic {
   block?: string;
   message: string;
   hint?: string;
+  /** An expression's diagnostic: the 1-based column inside the expression string. */
+  expr_column?: number;
 }
 
 export interface ProjectFile {

@@ -1,0 +1,174 @@
+// The inspector of the selected block: its id and doc, and each parameter with its unit,
+// range and doc from the catalog; a `$name` picker for the diagram's own parameters; an
+// expression (flow.calculate, flow.if) in a monospace field with its diagnostic's column
+// marked.
+import { useEffect, useRef, useState } from "react";
+import type { CatalogParam } from "../api";
+import type { Diagnostic } from "../types";
+import { block, declared, jsonText, renameBlock, setBlockDoc, setParam, valueOf, type Doc, type Json, type Obj } from "./doc";
+import type { Entry } from "./model";
+
+interface Props {
+  doc: Doc;
+  id: string;
+  entry: Entry | undefined;
+  diagnostics: Diagnostic[];
+  edit(f: (d: Doc) => Doc): void;
+}
+
+/** A field's text for a value: a string as itself, anything else as its JSON. */
+const textOf = (v: Json | undefined) => (v === undefined ? "" : typeof v === "string" ? v : jsonText(v));
+
+/** A text field that commits on Enter, on leaving it, and after a pause in typing. */
+function Field({ value, onCommit, className, mono, testid, placeholder }: { value: string; onCommit(v: string): void; className?: string; mono?: boolean; testid?: string; placeholder?: string }) {
+  const [text, setText] = useState(value);
+  const timer = useRef<number | null>(null);
+  const latest = useRef(onCommit);
+  latest.current = onCommit;
+  useEffect(() => setText(value), [value]);
+  const commit = (v: string) => {
+    if (timer.current) window.clearTimeout(timer.current);
+    timer.current = null;
+    if (v !== value) latest.current(v);
+  };
+  return (
+    <input
+      className={`${className ?? ""}${mono ? " mono" : ""}`}
+      value={text}
+      placeholder={placeholder}
+      data-testid={testid}
+      spellCheck={false}
+      onChange={(e) => {
+        const v = e.target.value;
+        setText(v);
+        if (timer.current) window.clearTimeout(timer.current);
+        timer.current = window.setTimeout(() => commit(v), 400);
+      }}
+      onBlur={(e) => commit(e.target.value)}
+      onKeyDown={(e) => e.key === "Enter" && commit((e.target as HTMLInputElement).value)}
+    />
+  );
+}
+
+/** An expression with its diagnostics: the code and message under it, a caret at the column. */
+function ExprMarks({ text, list }: { text: string; list: Diagnostic[] }) {
+  return (
+    <>
+      {list.map((d, i) => {
+        const col = d.expr_column ?? 0;
+        return (
+          <div key={i} className={`expr-diag ${d.severity}`} data-testid="expr-diag" data-column={col || undefined}>
+            {col > 0 && (
+              <pre className="expr-caret">
+                {text}
+                {"\n"}
+                {" ".repeat(Math.max(0, col - 1))}^
+              </pre>
+            )}
+            <b>
+              {d.severity}[{d.code}]
+            </b>
+            {col > 0 ? ` at column ${col}` : ""}: {d.message}
+            {d.hint && <div className="hint">hint: {d.hint}</div>}
+          </div>
+        );
+      })}
+    </>
+  );
+}
+
+function ParamRow({ p, value, refs, diags, onSet }: { p: CatalogParam; value: Json | undefined; refs: string[]; diags: Diagnostic[]; onSet(v: Json | undefined): void }) {
+  const text = textOf(value);
+  const isRef = typeof value === "string" && value.startsWith("$");
+  const expr = !!p.expression && !isRef;
+  const field = (() => {
+    if (p.type === "bool" && !isRef)
+      return (
+        <select value={value === undefined ? "" : String(value)} onChange={(e) => onSet(e.target.value === "" ? undefined : e.target.value === "true")} data-testid={`param-${p.name}`}>
+          <option value="">default ({p.default_text || "none"})</option>
+          <option value="true">true</option>
+          <option value="false">false</option>
+        </select>
+      );
+    if (p.values?.length && !isRef)
+      return (
+        <select value={text} onChange={(e) => onSet(e.target.value || undefined)} data-testid={`param-${p.name}`}>
+          <option value="">default</option>
+          {p.values.map((v) => (
+            <option key={v}>{v}</option>
+          ))}
+        </select>
+      );
+    return (
+      <Field
+        value={text}
+        mono={expr}
+        className={expr ? "expr" : ""}
+        testid={`param-${p.name}`}
+        placeholder={p.default_text ? `default ${p.default_text}` : p.required ? "required" : ""}
+        onCommit={(v) => onSet(v === "" ? undefined : valueOf(v, p.type))}
+      />
+    );
+  })();
+  return (
+    <div className={`param${diags.some((d) => d.severity === "error") ? " bad" : ""}`}>
+      <div className="param-head" title={p.doc}>
+        <b>{p.name}</b> <span className="hint">{p.type}</span>
+        {p.unit && <span className="unit">[{p.unit}]</span>}
+        {p.range?.text && <span className="hint"> in {p.range.text}</span>}
+        {p.required && <span className="hint"> required</span>}
+      </div>
+      <div className="param-field">
+        {field}
+        {refs.length > 0 && (
+          <select className="ref-picker" value={isRef ? value : ""} title="use a parameter of this diagram" onChange={(e) => e.target.value && onSet(e.target.value)} data-testid={`ref-${p.name}`}>
+            <option value="">$…</option>
+            {refs.map((r) => (
+              <option key={r} value={`$${r}`}>
+                ${r}
+              </option>
+            ))}
+          </select>
+        )}
+      </div>
+      {p.doc && <div className="param-doc">{p.doc}</div>}
+      {diags.length > 0 && <ExprMarks text={text} list={diags} />}
+    </div>
+  );
+}
+
+export function Inspector({ doc, id, entry, diagnostics, edit }: Props) {
+  const b = block(doc, id);
+  if (!b) return null;
+  const params = (b.params && typeof b.params === "object" && !Array.isArray(b.params) ? b.params : {}) as Obj;
+  const known = entry?.params ?? [];
+  const extra = Object.keys(params)
+    .filter((n) => !known.some((p) => p.name === n))
+    .map((n) => ({ name: n, type: "any", doc: entry ? "not a parameter of this block" : "" }) as CatalogParam);
+  const refs = declared(doc, "params");
+  const paramOf = (d: Diagnostic) => /^\/blocks\/\d+\/params\/([^/]+)/.exec(d.pointer ?? "")?.[1];
+  const general = diagnostics.filter((d) => !paramOf(d));
+  return (
+    <div className="inspector" data-testid="inspector">
+      <div className="param">
+        <div className="param-head">
+          <b>id</b> <span className="hint">renames its wires too</span>
+        </div>
+        <Field value={b.id} onCommit={(v) => edit((d) => renameBlock(d, id, v.trim()))} testid="block-id" />
+      </div>
+      <div className="insp-type">
+        <code>{b.type}</code> <span className="hint">{entry?.doc ?? "not in the catalog"}</span>
+      </div>
+      <div className="param">
+        <div className="param-head">
+          <b>doc</b> <span className="hint">what this block is for</span>
+        </div>
+        <Field value={typeof b.doc === "string" ? b.doc : ""} onCommit={(v) => edit((d) => setBlockDoc(d, id, v))} testid="block-doc" />
+      </div>
+      {[...known, ...extra].map((p) => (
+        <ParamRow key={p.name} p={p} value={params[p.name]} refs={refs} diags={diagnostics.filter((d) => paramOf(d) === p.name)} onSet={(v) => edit((d) => setParam(d, id, p.name, v))} />
+      ))}
+      {general.length > 0 && <ExprMarks text="" list={general} />}
+    </div>
+  );
+}
