@@ -11,6 +11,7 @@ import { EventsLog } from "./panels/EventsLog";
 import { OperatorPanel } from "./panels/OperatorPanel";
 import { DiagnosticList, ProjectPanel } from "./panels/ProjectPanel";
 import { BreakpointForm, DiagramPanel, PausedBanner, RobotList } from "./panels/RobotPanel";
+import { TunePanel, type TunedBlock } from "./panels/TunePanel";
 import { parseRun, type RunTexts } from "./replay";
 import { hook } from "./testhook";
 import type { BreakCondition, Breakpoint, Diagnostic, Project, ProjectFile } from "./types";
@@ -94,6 +95,7 @@ export function App({ inlined }: { inlined?: RunTexts }) {
   const [tab, setTab] = useState("");
   const [dirty, setDirty] = useState<Record<string, boolean>>({});
   const [creating, setCreating] = useState(false);
+  const [tuned, setTuned] = useState<TunedBlock | null>(null);
   const openTab = useCallback((path: string) => {
     setTabs((t) => (t.includes(path) ? t : [...t, path]));
     setTab(path);
@@ -164,18 +166,19 @@ export function App({ inlined }: { inlined?: RunTexts }) {
     // eslint-disable-next-line react-hooks/exhaustive-deps
   }, [inlined]);
 
+  /** A robot's diagram file as a project path: the header names it absolute, or as the
+   *  scenario does (relative to the scenario's folder). */
+  const fileOfRobot = (diagram: string) => (diagram.startsWith("/") ? inProject(diagram, project?.dir) : joinPath(dirname(scenarioPath), diagram));
   const live = source instanceof LiveRun ? source : null;
   const replay = source instanceof ReplayRun ? source : null;
   /** The diagram files of the live run's robots, as project paths. */
   const runFiles = new Set(
-    (live?.header?.robots ?? []).flatMap((r) => {
-      const d = inProject(r.diagram, project?.dir);
-      return [d, joinPath(dirname(scenarioPath), d)];
-    }),
+    (live?.header?.robots ?? []).map((r) => fileOfRobot(r.diagram)),
   );
 
   const select = (name: string | null) => {
     setSelected(name);
+    setTuned(null);
     setPlotted([]);
     setSelectedWire(null);
     if (source instanceof LiveRun) stream(source, name);
@@ -197,6 +200,12 @@ export function App({ inlined }: { inlined?: RunTexts }) {
       .catch((e) => setDiagram({ path: null, error: `Cannot open ${info.diagram}: ${e.message ?? e}`, probes: [] }));
   };
 
+  /** The selected robot's diagram file as a project path (the header names it as the
+   *  scenario does, relative to the scenario's folder). */
+  const robotFile = (name: string) => {
+    const info = source?.header?.robots.find((r) => r.name === name);
+    return info ? fileOfRobot(info.diagram) : null;
+  };
   const frame = source?.latest() ?? null;
   const header = source?.header ?? null;
 
@@ -313,7 +322,11 @@ export function App({ inlined }: { inlined?: RunTexts }) {
           selectedWire={selectedWire}
           hitWire={hitWire}
           setSelectedWire={setSelectedWire}
+          onBlock={(path, b) => setTuned({ path, ...b })}
         />
+        {live && selected && !live.finished && (
+          <TunePanel runId={live.id} robot={selected} diagram={robotFile(selected)} block={tuned} />
+        )}
         {live && diagram.path && <BreakpointForm wire={selectedWire} probes={diagram.probes} list={breakpoints} onAdd={addBreakpoint} onRemove={removeBreakpoint} enabled={!!selected} />}
         {replay?.rec.summary && <Summary s={replay.rec.summary} />}
         {live?.finished?.summary && <Summary s={live.finished.summary} />}

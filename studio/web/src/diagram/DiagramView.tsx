@@ -93,6 +93,8 @@ interface Props {
   hitWire?: string | null;
   onWire(key: string): void;
   onPlot(key: string): void;
+  /** A block clicked: its path (ids joined by "/" through sub-diagrams), for tuning. */
+  onBlock?(path: string, block: { type: string; params: Record<string, unknown> }): void;
 }
 
 function useDiagram(file: string) {
@@ -122,7 +124,7 @@ function useTick(ms: number) {
   }, [ms]);
 }
 
-export function DiagramView({ root, values, selectedWire, hitWire, onWire, onPlot }: Props) {
+export function DiagramView({ root, values, selectedWire, hitWire, onWire, onPlot, onBlock }: Props) {
   const [stack, setStack] = useState<Level[]>([{ path: [], file: root, inputKeys: {} }]);
   useEffect(() => setStack([{ path: [], file: root, inputKeys: {} }]), [root]);
   const level = stack[stack.length - 1];
@@ -253,6 +255,7 @@ export function DiagramView({ root, values, selectedWire, hitWire, onWire, onPlo
           }}
           onNodeClick={(_, n) => {
             const b = state && !("error" in state) ? state.d.blocks.find((x) => x.id === n.id) : undefined;
+            if (b) onBlock?.([...level.path, b.id].join("/"), { type: b.type, params: b.params ?? {} });
             if (b && state && !("error" in state) && (isSubDiagram(b) || state.d.subs?.[b.id])) open(state.d, b.id, b.type);
           }}
         >

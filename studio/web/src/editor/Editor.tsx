@@ -104,6 +104,8 @@ function EditorInner({ path, active, live, onOpen, onDirty }: Props) {
   const [selected, setSelected] = useState<string[]>([]);
   const [selectedWires, setSelectedWires] = useState<number[]>([]);
   const [dragPos, setDragPos] = useState<Record<string, [number, number]>>({});
+  /** Each node's size as React Flow measured it (controlled nodes carry it back). */
+  const [measured, setMeasured] = useState<Record<string, { width: number; height: number }>>({});
   const [autoPos, setAutoPos] = useState<Map<string, [number, number]>>(new Map());
   const [status, setStatus] = useState<string>("");
   const [conflict, setConflict] = useState<string | null>(null);
@@ -177,6 +179,7 @@ function EditorInner({ path, active, live, onOpen, onDirty }: Props) {
         type: comment ? "note" : "block",
         position: { x, y },
         selected: selected.includes(b.id),
+        measured: measured[b.id],
         data: {
           id: b.id,
           type: b.type,
@@ -196,10 +199,10 @@ function EditorInner({ path, active, live, onOpen, onDirty }: Props) {
       const mid = ys.length ? (Math.min(...ys) + Math.max(...ys)) / 2 : 80;
       const def: [number, number] = own === "inputs" ? [Math.min(0, ...xs) - 220, mid] : [Math.max(0, ...xs) + 260, mid];
       const [x, y] = dragPos[own] ?? v[own] ?? def;
-      out.push({ id: own, type: "own", position: { x, y }, selected: selected.includes(own), deletable: false, data: { id: own, type: own, params: [], ports: ports.get(own)!, sub: false, diagnostics: placed.byBlock.get(own) ?? [] } });
+      out.push({ id: own, type: "own", position: { x, y }, measured: measured[own], selected: selected.includes(own), deletable: false, data: { id: own, type: own, params: [], ports: ports.get(own)!, sub: false, diagnostics: placed.byBlock.get(own) ?? [] } });
     }
     return out;
-  }, [doc, dragPos, autoPos, ports, selected, placed]);
+  }, [doc, dragPos, autoPos, ports, selected, placed, measured]);
 
   const edges = useMemo<Edge[]>(() => {
     if (!doc) return [];
@@ -330,7 +333,9 @@ function EditorInner({ path, active, live, onOpen, onDirty }: Props) {
     let sel: string[] | null = null;
     const moving: Record<string, [number, number]> = {};
     let stopped = false;
+    const sizes: Record<string, { width: number; height: number }> = {};
     for (const c of changes) {
+      if (c.type === "dimensions" && c.dimensions) sizes[c.id] = c.dimensions;
       if (c.type === "select") {
         sel = sel ?? [...selected];
         sel = c.selected ? [...new Set([...sel, c.id])] : sel.filter((s) => s !== c.id);
@@ -340,6 +345,7 @@ function EditorInner({ path, active, live, onOpen, onDirty }: Props) {
       } else if (c.type === "position" && c.dragging === false) stopped = true;
     }
     if (sel) setSelected(sel);
+    if (Object.keys(sizes).length) setMeasured((m) => ({ ...m, ...sizes }));
     if (Object.keys(moving).length || stopped) {
       const next = { ...dragPos, ...moving };
       if (stopped) {

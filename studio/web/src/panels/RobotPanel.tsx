@@ -150,6 +150,7 @@ interface DiagramPanelProps {
   selectedWire: string | null;
   hitWire: string | null;
   setSelectedWire(k: string): void;
+  onBlock?(path: string, block: { type: string; params: Record<string, unknown> }): void;
 }
 
 export function DiagramPanel(p: DiagramPanelProps) {
@@ -164,6 +165,7 @@ export function DiagramPanel(p: DiagramPanelProps) {
         hitWire={p.hitWire}
         onWire={p.setSelectedWire}
         onPlot={(k) => !p.plotted.includes(k) && p.setPlotted([...p.plotted, k])}
+        onBlock={p.onBlock}
       />
       <Plot keys={p.plotted} series={p.series} onRemove={(k) => p.setPlotted(p.plotted.filter((x) => x !== k))} />
     </>

@@ -1,0 +1,312 @@
+// Browser tests of the diagram editor (issue 13) against the real `formica studio`: the
+// graph of a file, edits saved through the server's formatter, the checker's diagnostics
+// and wire rule, and tuning a running robot. Screenshots go to build/studio-screens/.
+import assert from "node:assert/strict";
+import { spawnSync } from "node:child_process";
+import fs from "node:fs";
+import path from "node:path";
+import { after, before, describe, test } from "node:test";
+import { formica, openBrowser, repo, openStudioPage, projectCopy, runScenario, screenshot, startStudio, state, waitFor } from "./lib.mjs";
+
+let dir;
+let studio;
+let browser;
+
+before(async () => {
+  dir = projectCopy();
+  studio = await startStudio(dir);
+  browser = await openBrowser();
+});
+
+after(async () => {
+  await browser?.close();
+  await studio?.stop();
+  if (dir) fs.rmSync(dir, { recursive: true, force: true });
+});
+
+const read = (rel) => fs.readFileSync(path.join(dir, rel), "utf8");
+const editorTab = (page, p) => page.evaluate((x) => JSON.parse(JSON.stringify(window.__formica.editor.tabs.find((t) => t.path === x) ?? null)), p);
+
+/** Opens a diagram of the project panel in an editor tab; waits for its first check. */
+async function openDiagram(page, rel) {
+  await page.locator(`.file.diagram .file-name[data-path="${rel}"]`).click();
+  await waitFor(page, (x) => window.__formica.editor.tabs.some((t) => t.path === x && t.nodes > 0 && t.checked > 0), rel);
+  return page.locator(`[data-testid=editor][data-path="${rel}"]`);
+}
+
+/** Zooms the canvas in with the wheel, at block `id`, until it is drawn at least `px` wide. */
+async function zoomAt(page, ed, id, px = 150) {
+  for (let i = 0; i < 30; i++) {
+    const box = await ed.locator(`.react-flow__node[data-id="${id}"]`).boundingBox();
+    if (box.width >= px) return;
+    await page.mouse.move(box.x + box.width / 2, box.y + box.height / 2);
+    await page.mouse.wheel(0, -200);
+    await page.waitForTimeout(60);
+  }
+}
+
+const handle = (ed, id, port, kind) => ed.locator(`.react-flow__node[data-id="${id}"] .react-flow__handle-${kind === "out" ? "right" : "left"}[data-handleid="${port}"]`);
+
+/** Drags from an output handle to an input handle with the mouse; `during` runs over the target. */
+async function dragWire(page, ed, from, to, during) {
+  const a = await handle(ed, from[0], from[1], "out").boundingBox();
+  const b = await handle(ed, to[0], to[1], "in").boundingBox();
+  await page.mouse.move(a.x + a.width / 2, a.y + a.height / 2);
+  await page.mouse.down();
+  await page.waitForTimeout(300); // the server's answer on assignable types
+  const steps = 12;
+  for (let i = 1; i <= steps; i++) {
+    await page.mouse.move(a.x + ((b.x - a.x) * i) / steps + a.width / 2, a.y + ((b.y - a.y) * i) / steps + a.height / 2);
+    await page.waitForTimeout(20);
+  }
+  await page.waitForTimeout(150);
+  if (during) await during();
+  await page.mouse.up();
+  await page.waitForTimeout(100);
+}
+
+/** The lines of b that are not in a, and of a not in b (a multiset line diff), with the
+ *  trailing comma of a list's former last entry not counted as a change. */
+function lineDiff(a, b) {
+  const norm = (t) => t.split("\n").map((l) => l.replace(/,$/, ""));
+  const count = (lines) => lines.reduce((m, l) => m.set(l, (m.get(l) ?? 0) + 1), new Map());
+  const ma = count(norm(a));
+  const mb = count(norm(b));
+  const only = (x, y) => [...x].flatMap(([l, n]) => Array(Math.max(0, n - (y.get(l) ?? 0))).fill(l));
+  return { added: only(mb, ma), removed: only(ma, mb) };
+}
+
+describe("the editor", () => {
+  let page;
+  let errors;
+  before(async () => {
+    ({ page, errors } = await openStudioPage(browser, studio.url));
+    await page.locator(".file.diagram").first().waitFor();
+  });
+
+  test("follower opens with exactly the blocks and wires of the file", async () => {
+    const rel = "diagrams/follower.diagram.json";
+    const file = JSON.parse(read(rel));
+    const ed = await openDiagram(page, rel);
+    const t = await editorTab(page, rel);
+    const own = ["inputs", "outputs"].filter((k) => Object.keys(file[k] ?? {}).length).length;
+    assert.equal(t.nodes, file.blocks.length + own, `${t.nodes} nodes for ${file.blocks.length} blocks and ${own} port nodes`);
+    assert.equal(t.edges, file.wires.length);
+    const drawn = await ed.locator(".react-flow__node").evaluateAll((ns) => ns.map((n) => n.getAttribute("data-id")));
+    assert.deepEqual(drawn.filter((x) => x !== "inputs" && x !== "outputs").sort(), file.blocks.map((b) => b.id).sort());
+    assert.equal(await ed.locator(".react-flow__edge").count(), file.wires.length);
+    assert.equal(t.dirty, false);
+    console.log(`follower: ${file.blocks.length} blocks, ${file.wires.length} wires; checked in ${t.checkMs} ms on the server`);
+    await screenshot(page, "20-editor-follower");
+  });
+
+  test("add a math.add, wire it, save: formica check passes, the diff is the block, its wires and its view line", async () => {
+    const rel = "diagrams/follower.diagram.json";
+    const before = read(rel);
+    const ed = page.locator(`[data-testid=editor][data-path="${rel}"]`);
+    await zoomAt(page, ed, "table");
+    // Dragged in from the palette, below the formation table.
+    await ed.locator("[data-testid=palette-search]").fill("math.add");
+    const tbox = await ed.locator('.react-flow__node[data-id="table"]').boundingBox();
+    await ed.locator('.palette-item[data-type="math.add"]').dragTo(ed.locator(".react-flow__pane"), { targetPosition: { x: tbox.x - (await ed.locator(".react-flow__pane").boundingBox()).x + tbox.width * 1.6, y: tbox.y - (await ed.locator(".react-flow__pane").boundingBox()).y + tbox.height * 2.2 } });
+    await ed.locator('.react-flow__node[data-id="add"]').waitFor();
+    await waitFor(page, (x) => window.__formica.editor.tabs.find((t) => t.path === x).dirty, rel);
+    await page.waitForTimeout(400); // the new block checked: its ports typed
+    await dragWire(page, ed, ["table", "L"], ["add", "a"]);
+    await dragWire(page, ed, ["table", "theta"], ["add", "b"]);
+    await waitFor(page, (x) => window.__formica.editor.tabs.find((t) => t.path === x).edges === 66, rel, 5000);
+    await screenshot(page, "21-editor-added-block");
+    await page.keyboard.press("Control+s");
+    await waitFor(page, (x) => window.__formica.editor.tabs.find((t) => t.path === x).dirty === false, rel);
+    const after = read(rel);
+    const r = spawnSync(formica, ["check", path.join(dir, rel)], { encoding: "utf8" });
+    assert.equal(r.status, 0, `formica check on the saved file: ${r.stdout}${r.stderr}`);
+    const d = lineDiff(before, after);
+    assert.deepEqual(d.removed, [], `lines removed: ${d.removed.join("\n")}`);
+    assert.equal(d.added.length, 4, `lines added:\n${d.added.join("\n")}`);
+    assert.ok(d.added.some((l) => /^\s*\{"id": "add", "type": "math\.add"\}$/.test(l)), d.added.join("\n"));
+    assert.ok(d.added.includes('    {"from": "table.L", "to": "add.a"}'), d.added.join("\n"));
+    assert.ok(d.added.includes('    {"from": "table.theta", "to": "add.b"}'), d.added.join("\n"));
+    assert.ok(d.added.some((l) => /^ {4}"add": \[-?\d+, -?\d+\]$/.test(l)), d.added.join("\n"));
+    const fmt = spawnSync(formica, ["fmt", "--check", path.join(dir, rel)], { encoding: "utf8" });
+    assert.equal(fmt.status, 0, `the saved file is in canonical form: ${fmt.stdout}${fmt.stderr}`);
+  });
+
+  test("a record output into a number input is refused while dragging, with the checker's reason", async () => {
+    const rel = "diagrams/follower.diagram.json";
+    const ed = page.locator(`[data-testid=editor][data-path="${rel}"]`);
+    const edges = (await editorTab(page, rel)).edges;
+    let shown = "";
+    await dragWire(page, ed, ["relation", "out"], ["add", "a"], async () => {
+      await ed.locator("[data-testid=refusal]").waitFor({ timeout: 3000 });
+      shown = await ed.locator("[data-testid=refusal]").textContent();
+      await screenshot(page, "22-editor-wire-refused");
+    });
+    const t = await editorTab(page, rel);
+    assert.equal(t.edges, edges, "no wire was made");
+    // The reason is the server's, for this pair of types.
+    const from = t.assignable?.from;
+    assert.ok(from?.startsWith("{"), `relation.out is a record: ${from}`);
+    const res = await page.evaluate(async (f) => {
+      const r = await fetch("api/assignable", { method: "POST", headers: { "Content-Type": "application/json" }, body: JSON.stringify({ from: f, to: ["number"] }) });
+      return r.json();
+    }, from);
+    assert.equal(res.results[0].ok, false);
+    assert.ok(shown.includes(res.results[0].reason), `tooltip "${shown}" shows the reason "${res.results[0].reason}"`);
+    console.log(`refused: ${shown}`);
+  });
+
+  test("a broken expression shows the checker's code at its column", async () => {
+    const rel = "diagrams/follower.diagram.json";
+    const ed = page.locator(`[data-testid=editor][data-path="${rel}"]`);
+    await ed.locator('.react-flow__node[data-id="name"]').dispatchEvent("click");
+    await ed.locator("[data-testid=inspector]").waitFor();
+    const expr = 'value == 1 ? "line" : * 2';
+    await ed.locator("[data-testid=param-expression]").fill(expr);
+    await ed.locator("[data-testid=param-expression]").press("Enter");
+    await ed.locator("[data-testid=expr-diag]").first().waitFor({ timeout: 5000 });
+    const t = await editorTab(page, rel);
+    const dg = t.diagnostics.find((d) => d.block === "name" || /\/params\/expression/.test(d.pointer ?? ""));
+    assert.ok(dg, JSON.stringify(t.diagnostics));
+    assert.equal(dg.severity, "error");
+    assert.equal(dg.expr_column, expr.indexOf("*") + 1, `the error is at the '*': ${JSON.stringify(dg)}`);
+    const shown = ed.locator("[data-testid=expr-diag]").first();
+    assert.equal(Number(await shown.getAttribute("data-column")), dg.expr_column);
+    assert.match(await shown.textContent(), new RegExp(`${dg.code}.*column ${dg.expr_column}`));
+    const caret = (await shown.locator(".expr-caret").textContent()).split("\n");
+    assert.equal(caret[0], expr);
+    assert.equal(caret[1].indexOf("^"), expr.indexOf("*"));
+    // On the block too: a red badge with the code.
+    assert.match(await ed.locator('.react-flow__node[data-id="name"] [data-testid=diag-badge]').textContent(), new RegExp(dg.code));
+    await screenshot(page, "23-editor-expression-error");
+    await page.keyboard.press("Escape");
+  });
+
+  test("undo and redo restore the file exactly", async () => {
+    const rel = "diagrams/follower.diagram.json";
+    const ed = page.locator(`[data-testid=editor][data-path="${rel}"]`);
+    const saved = read(rel);
+    const t0 = await editorTab(page, rel);
+    const texts = [];
+    // Undo every edit since the save: the text as saved.
+    await ed.locator(".react-flow__pane").click({ position: { x: 5, y: 5 } });
+    for (let i = 0; i < 200 && (await editorTab(page, rel)).undo > 0; i++) {
+      texts.push((await editorTab(page, rel)).text);
+      await ed.locator("[data-testid=undo]").click();
+    }
+    const first = await editorTab(page, rel);
+    assert.ok(t0.undo >= 4, `${t0.undo} steps to undo`);
+    assert.equal(first.undo, 0);
+    // Saved now, the file is the one the test started from (before the math.add).
+    await ed.locator("[data-testid=save]").click();
+    await waitFor(page, (x) => window.__formica.editor.tabs.find((t) => t.path === x).dirty === false, rel);
+    const original = fs.readFileSync(path.join(repo, rel), "utf8");
+    assert.equal(read(rel), original, "all undone: the file as shipped");
+    for (let i = texts.length - 1; i >= 0; i--) {
+      await ed.locator("[data-testid=redo]").click();
+      assert.equal((await editorTab(page, rel)).text, texts[i], `redo step ${texts.length - i}`);
+    }
+    // Back to the broken expression: undo it, save: the file as it was saved after the add.
+    await page.keyboard.press("Control+z");
+    await ed.locator("[data-testid=save]").click();
+    await waitFor(page, (x) => window.__formica.editor.tabs.find((t) => t.path === x).status.startsWith("saved"), rel);
+    await waitFor(page, (x) => window.__formica.editor.tabs.find((t) => t.path === x).dirty === false, rel);
+    assert.equal(read(rel), saved);
+  });
+
+  test("every shipped diagram opened and saved is byte-identical", async () => {
+    const files = fs.readdirSync(path.join(dir, "diagrams"), { recursive: true }).filter((f) => f.endsWith(".diagram.json")).map((f) => `diagrams/${f}`);
+    assert.ok(files.length >= 10, files.join(" "));
+    for (const rel of files) {
+      if (rel === "diagrams/follower.diagram.json") continue; // saved by the tests above
+      const before = read(rel);
+      const ed = await openDiagram(page, rel);
+      await ed.locator("[data-testid=save]").click();
+      await waitFor(page, (x) => window.__formica.editor.tabs.find((t) => t.path === x).lastSave, rel);
+      const t = await editorTab(page, rel);
+      assert.equal(t.lastSave.changed, false, `${rel}: the server wrote it`);
+      assert.equal(read(rel), before, `${rel} changed`);
+      assert.equal(t.dirty, false);
+      if (rel.endsWith("counter.diagram.json")) await screenshot(page, "24-editor-counter");
+      await page.locator(`.tab[data-tab="${rel}"] .tab-close`).click();
+    }
+    console.log(`${files.length} diagrams opened and saved: no byte changed`);
+  });
+
+  test("a file changed on disk since it was opened: the save asks before overwriting", async () => {
+    const rel = "diagrams/examples/counter.diagram.json";
+    const ed = await openDiagram(page, rel);
+    await ed.locator('.react-flow__node[data-id="tick"]').dispatchEvent("click");
+    await ed.locator("[data-testid=block-doc]").fill("the heartbeat of the counter");
+    await ed.locator("[data-testid=block-doc]").press("Enter");
+    await waitFor(page, (x) => window.__formica.editor.tabs.find((t) => t.path === x).dirty, rel);
+    const theirs = read(rel).replace('"doc": "the heartbeat"', '"doc": "changed by someone else"');
+    fs.writeFileSync(path.join(dir, rel), theirs);
+    await ed.locator("[data-testid=save]").click();
+    await ed.locator("[data-testid=conflict]").waitFor();
+    await screenshot(page, "25-editor-conflict");
+    assert.equal(read(rel), theirs, "not written before the user says so");
+    await ed.locator("[data-testid=conflict-overwrite]").click();
+    await waitFor(page, (x) => window.__formica.editor.tabs.find((t) => t.path === x).dirty === false, rel);
+    assert.match(read(rel), /"doc": "the heartbeat of the counter"/);
+    assert.equal(spawnSync(formica, ["check", path.join(dir, rel)]).status, 0);
+  });
+
+  test("a sub-diagram block opens its file in a new tab; a new diagram from a template", async () => {
+    const ed = await openDiagram(page, "diagrams/leader.diagram.json");
+    await ed.locator('.react-flow__node[data-id="me"]').dblclick();
+    await waitFor(page, () => window.__formica.editor.tabs.some((t) => t.path === "diagrams/parts/own_pose.diagram.json" && t.nodes > 0));
+    await page.locator("[data-testid=new-diagram]").click();
+    await page.locator("[data-testid=new-dialog] [data-template=robot]").check();
+    await page.locator("[data-testid=new-name]").fill("my_robot");
+    await screenshot(page, "26-editor-new-diagram");
+    await page.locator("[data-testid=new-create]").click();
+    const rel = "diagrams/my_robot.diagram.json";
+    await waitFor(page, (x) => window.__formica.editor.tabs.some((t) => t.path === x && t.checked > 0), rel);
+    assert.equal(spawnSync(formica, ["check", path.join(dir, rel)]).status, 0, "the robot template checks");
+    const t = await editorTab(page, rel);
+    assert.ok(t.nodes >= 3, `${t.nodes} blocks: GPS, laser and drive at least`);
+    assert.deepEqual(t.diagnostics.filter((d) => d.severity === "error"), []);
+    await screenshot(page, "27-editor-robot-template");
+    assert.deepEqual(errors, []);
+  });
+});
+
+describe("tuning a running robot", () => {
+  test("the leader's speed limit lowered during the run: it slows; formica replay reproduces the run", async (t) => {
+    const { page, errors } = await openStudioPage(browser, studio.url);
+    await page.locator(".file.scenario").first().waitFor();
+    await runScenario(page, "paper");
+    const probe = await page.evaluate(async (id) => (await fetch(`api/runs/${id}/edit`, { method: "POST", headers: { "Content-Type": "application/json" }, body: "{}" })).status, (await state(page)).runId);
+    if (probe === 404) return t.skip("POST /api/runs/ID/edit is not in this server yet (branch wt-tune)");
+    await page.getByRole("button", { name: "×10" }).click();
+    await page.getByRole("button", { name: "▶ Play" }).click();
+    await waitFor(page, () => window.__formica.t > 8, undefined, 60000);
+    const speed = async () => {
+      const a = await state(page);
+      await page.waitForTimeout(1500);
+      const b = await state(page);
+      return Math.hypot(b.robots[0].x - a.robots[0].x, b.robots[0].z - a.robots[0].z) / (b.t - a.t);
+    };
+    const v0 = await speed();
+    await page.locator("[data-robot=leader]").click();
+    await page.locator(".react-flow__node", { hasText: "speed_limit" }).first().dispatchEvent("click");
+    await page.locator("[data-testid=tune-block][data-block=speed]").waitFor();
+    await page.locator("[data-testid=tune-vmax]").fill("0.3");
+    await page.locator("[data-testid=tune-set-vmax]").click();
+    await page.locator("[data-testid=tune-result]", { hasText: "takes effect" }).waitFor();
+    await page.waitForTimeout(1000);
+    const v1 = await speed();
+    console.log(`the leader's speed: ${v0.toFixed(2)} m/s, then ${v1.toFixed(2)} m/s with vmax 0.3`);
+    assert.ok(v1 < 0.4 && v1 < v0 - 0.2, `it slowed from ${v0} to ${v1}`);
+    await screenshot(page, "28-tune-running");
+    await page.getByRole("button", { name: "max" }).click();
+    await waitFor(page, () => window.__formica.state === "finished", undefined, 120000);
+    const folder = path.join(dir, "out", "studio", "paper");
+    const inputs = fs.readFileSync(path.join(folder, "inputs.jsonl"), "utf8");
+    assert.match(inputs, /"kind":\s*"param"/);
+    const r = spawnSync(formica, ["replay", folder], { encoding: "utf8" });
+    assert.equal(r.status, 0, `formica replay: ${r.stdout}${r.stderr}`);
+    assert.deepEqual(errors, []);
+  });
+});
