@@ -12,8 +12,16 @@ let dir;
 let studio;
 let browser;
 
+/** The counter without its `view`, as an importer might write it. */
+const kNoView = "diagrams/examples/counter_no_view.diagram.json";
+
 before(async () => {
   dir = projectCopy();
+  const counter = JSON.parse(fs.readFileSync(path.join(dir, "diagrams", "examples", "counter.diagram.json"), "utf8"));
+  delete counter.view;
+  counter.name = "counter_no_view";
+  fs.writeFileSync(path.join(dir, kNoView), JSON.stringify(counter, null, 2) + "\n");
+  spawnSync(formica, ["fmt", path.join(dir, kNoView)]);
   studio = await startStudio(dir);
   browser = await openBrowser();
 });
@@ -231,6 +239,22 @@ describe("the editor", () => {
       await page.locator(`.tab[data-tab="${rel}"] .tab-close`).click();
     }
     console.log(`${files.length} diagrams opened and saved: no byte changed`);
+  });
+
+  test("a diagram without view is laid out by elkjs, left to right along its wires", async () => {
+    const ed = await openDiagram(page, kNoView);
+    await page.waitForTimeout(500);
+    const x = Object.fromEntries(
+      await ed.locator(".react-flow__node").evaluateAll((ns) => ns.map((n) => [n.getAttribute("data-id"), n.getBoundingClientRect().x])),
+    );
+    const file = JSON.parse(read(kNoView));
+    for (const w of file.wires) {
+      const [a, b] = [w.from.split(".")[0], w.to.split(".")[0]];
+      if (b !== "outputs") assert.ok(x[a] < x[b], `${a} (x ${x[a]}) left of ${b} (x ${x[b]})`);
+    }
+    assert.equal(new Set(Object.values(x)).size > 2, true, "spread out");
+    await screenshot(page, "29-editor-auto-layout");
+    await page.locator(`.tab[data-tab="${kNoView}"] .tab-close`).click();
   });
 
   test("a file changed on disk since it was opened: the save asks before overwriting", async () => {

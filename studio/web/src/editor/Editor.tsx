@@ -20,7 +20,7 @@ import { dirname, joinPath, layout as elkLayout, type DiagramFile, type NodePort
 import { hook, type HookEditorTab } from "../testhook";
 import type { Diagnostic } from "../types";
 import * as D from "./doc";
-import { Inspector } from "./Inspector";
+import { DiagramInspector, Inspector } from "./Inspector";
 import { entries as catalogEntries, placeOf, portsOf, typeColour, typeFamily, type CheckView, type Entry } from "./model";
 import { kWidth, nodeHeight, nodeTypes, type EditNode } from "./Nodes";
 import { kDragType, Palette } from "./Palette";
@@ -199,7 +199,7 @@ function EditorInner({ path, active, live, onOpen, onDirty }: Props) {
       const mid = ys.length ? (Math.min(...ys) + Math.max(...ys)) / 2 : 80;
       const def: [number, number] = own === "inputs" ? [Math.min(0, ...xs) - 220, mid] : [Math.max(0, ...xs) + 260, mid];
       const [x, y] = dragPos[own] ?? v[own] ?? def;
-      out.push({ id: own, type: "own", position: { x, y }, measured: measured[own], selected: selected.includes(own), deletable: false, data: { id: own, type: own, params: [], ports: ports.get(own)!, sub: false, diagnostics: placed.byBlock.get(own) ?? [] } });
+      out.push({ id: own, type: "own", position: { x, y }, measured: measured[own], selected: selected.includes(own), deletable: false, draggable: false, data: { id: own, type: own, params: [], ports: ports.get(own)!, sub: false, diagnostics: placed.byBlock.get(own) ?? [] } });
     }
     return out;
   }, [doc, dragPos, autoPos, ports, selected, placed, measured]);
@@ -567,11 +567,14 @@ function EditorInner({ path, active, live, onOpen, onDirty }: Props) {
           {needLayout && <div className="layout-note hint">laid out automatically (the file has no view for some blocks): move one to write its position</div>}
         </div>
         <div className="editor-side">
-          <h4>{one ? `Block ${one}` : "Inspector"}</h4>
+          <h4>{one ? `Block ${one}` : "The diagram"}</h4>
           {oneBlock ? (
             <Inspector doc={doc} id={one!} entry={cat.get(oneBlock.type)} diagnostics={placed.byBlock.get(one!) ?? []} edit={edit} />
           ) : (
-            <div className="hint">Select a block to edit its parameters. Drag from an output (right) to an input (left) to wire them; Delete removes the selection.</div>
+            <>
+              <div className="hint">Select a block to edit its parameters. Drag from an output (right) to an input (left) to wire them; Delete removes the selection.</div>
+              <DiagramInspector doc={doc} edit={edit} />
+            </>
           )}
           <h4>
             Diagnostics <span className="hint">{diagnostics.length ? `${diagnostics.length}` : "none"}</span>

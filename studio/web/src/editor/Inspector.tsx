@@ -5,7 +5,7 @@
 import { useEffect, useRef, useState } from "react";
 import type { CatalogParam } from "../api";
 import type { Diagnostic } from "../types";
-import { block, declared, jsonText, renameBlock, setBlockDoc, setParam, valueOf, type Doc, type Json, type Obj } from "./doc";
+import { block, declared, isNum, jsonText, parseDoc, renameBlock, setBlockDoc, setParam, setTop as withKeyOf, valueOf, type Doc, type Json, type Obj } from "./doc";
 import type { Entry } from "./model";
 
 interface Props {
@@ -172,3 +172,77 @@ export function Inspector({ doc, id, entry, diagnostics, edit }: Props) {
     </div>
   );
 }
+
+/** A JSON text area that commits what parses (lossless-json) on leaving it; the error
+ *  under it otherwise. */
+function JsonArea({ value, onCommit, testid }: { value: string; onCommit(v: Json): void; testid: string }) {
+  const [text, setText] = useState(value);
+  const [error, setError] = useState<string | null>(null);
+  useEffect(() => setText(value), [value]);
+  const commit = () => {
+    if (text === value) return setError(null);
+    try {
+      const v = parseDoc(text.trim() ? text : "{}");
+      setError(null);
+      onCommit(v);
+    } catch (e) {
+      setError((e as Error).message);
+    }
+  };
+  return (
+    <>
+      <textarea className="mono decl" value={text} rows={Math.min(8, Math.max(2, text.split("\n").length))} onChange={(e) => setText(e.target.value)} onBlur={commit} data-testid={testid} spellCheck={false} />
+      {error && <div className="error">{error}</div>}
+    </>
+  );
+}
+
+/** A value on one line as the canonical form writes it: a space after each `:` and `,`. */
+function inline(v: Json): string {
+  if (Array.isArray(v)) return `[${v.map(inline).join(", ")}]`;
+  if (v && typeof v === "object" && !isNum(v)) return `{${Object.entries(v).map(([k, x]) => `${jsonText(k)}: ${inline(x)}`).join(", ")}}`;
+  return jsonText(v);
+}
+
+/** One declaration a line, as the canonical form writes them. */
+const declText = (v: Json | undefined) => {
+  if (!v || typeof v !== "object" || Array.isArray(v) || isNum(v) || !Object.keys(v).length) return "";
+  const lines = Object.entries(v).map(([k, x]) => `  ${jsonText(k)}: ${inline(x)}`);
+  return `{\n${lines.join(",\n")}\n}`;
+};
+
+/** With no block selected: the diagram's own name, doc and declarations. */
+export function DiagramInspector({ doc, edit }: { doc: Doc; edit(f: (d: Doc) => Doc): void }) {
+  const set = (key: string, v: Json | undefined) => edit((d) => withKeyOf(d, key, v));
+  return (
+    <div className="inspector" data-testid="diagram-inspector">
+      <div className="param">
+        <div className="param-head">
+          <b>name</b>
+        </div>
+        <Field value={typeof doc.name === "string" ? doc.name : ""} onCommit={(v) => set("name", v)} testid="diagram-name" />
+      </div>
+      <div className="param">
+        <div className="param-head">
+          <b>doc</b> <span className="hint">what the diagram does</span>
+        </div>
+        <Field value={typeof doc.doc === "string" ? doc.doc : ""} onCommit={(v) => set("doc", v || undefined)} testid="diagram-doc" />
+      </div>
+      {(["params", "inputs", "outputs", "variables"] as const).map((k) => (
+        <div className="param" key={k}>
+          <div className="param-head">
+            <b>{k}</b> <span className="hint">{kDeclHints[k]}</span>
+          </div>
+          <JsonArea value={declText(doc[k])} onCommit={(v) => set(k, v && typeof v === "object" && !Array.isArray(v) && Object.keys(v).length ? v : undefined)} testid={`decl-${k}`} />
+        </div>
+      ))}
+    </div>
+  );
+}
+
+const kDeclHints = {
+  params: '"gain": {"type": "number", "default": 0.8, "unit": "1/s"}',
+  inputs: '"pose": {"type": "pose"}: a sub-diagram\'s input',
+  outputs: '"target": {"type": "vec2"}',
+  variables: '"count": {"type": "int", "initial": 0}: state.count',
+};

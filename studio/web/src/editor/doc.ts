@@ -86,6 +86,9 @@ function withKey(o: Obj, key: string, value: Json | undefined): Obj {
   return out;
 }
 
+/** A member of the file set (name, doc, params, inputs, outputs, variables); undefined removes it. */
+export const setTop = (d: Doc, key: string, value: Json | undefined): Doc => withKey(d, key, value);
+
 const ids = (d: Doc) => new Set([...blocks(d).map((b) => b.id), "inputs", "outputs"]);
 
 /** An id not yet used in `taken`: the base itself, else base_2, base_3, ... */
