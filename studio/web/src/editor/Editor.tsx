@@ -25,6 +25,12 @@ import { entries as catalogEntries, placeOf, portsOf, typeColour, typeFamily, ty
 import { kWidth, nodeHeight, nodeTypes, type EditNode } from "./Nodes";
 import { kDragType, Palette } from "./Palette";
 
+/** The canvas draws the file's `view` this much wider and taller: the files' positions are
+ *  a compact grid (160-180 apart), the nodes show their parameters. A move writes back. */
+const kSX = 1.15;
+const kSY = 1.5;
+const toFile = (p: { x: number; y: number }): [number, number] => [p.x / kSX, p.y / kSY];
+
 /** Copy and paste work between tabs: one clipboard for the page. */
 let clipboard: D.Clip | null = null;
 
@@ -169,7 +175,8 @@ function EditorInner({ path, active, live, onOpen, onDirty }: Props) {
     if (!doc) return [];
     const v = D.view(doc);
     const out: EditNode[] = [];
-    const at = (id: string, i: number): [number, number] => dragPos[id] ?? v[id] ?? autoPos.get(id) ?? [40 + (i % 6) * 220, 40 + Math.floor(i / 6) * 160];
+    const scaled = (p: [number, number] | undefined): [number, number] | undefined => (p ? [p[0] * kSX, p[1] * kSY] : undefined);
+    const at = (id: string, i: number): [number, number] => dragPos[id] ?? scaled(v[id]) ?? autoPos.get(id) ?? [40 + (i % 6) * 220, 40 + Math.floor(i / 6) * 160];
     D.blocks(doc).forEach((b, i) => {
       const params = b.params && typeof b.params === "object" && !Array.isArray(b.params) ? (b.params as D.Obj) : {};
       const comment = b.type === "flow.comment";
@@ -198,7 +205,7 @@ function EditorInner({ path, active, live, onOpen, onDirty }: Props) {
       const ys = out.map((n) => n.position.y);
       const mid = ys.length ? (Math.min(...ys) + Math.max(...ys)) / 2 : 80;
       const def: [number, number] = own === "inputs" ? [Math.min(0, ...xs) - 220, mid] : [Math.max(0, ...xs) + 260, mid];
-      const [x, y] = dragPos[own] ?? v[own] ?? def;
+      const [x, y] = dragPos[own] ?? scaled(v[own]) ?? def;
       out.push({ id: own, type: "own", position: { x, y }, measured: measured[own], selected: selected.includes(own), deletable: false, draggable: false, data: { id: own, type: own, params: [], ports: ports.get(own)!, sub: false, diagnostics: placed.byBlock.get(own) ?? [] } });
     }
     return out;
@@ -237,7 +244,7 @@ function EditorInner({ path, active, live, onOpen, onDirty }: Props) {
     const r = wrapper.current?.getBoundingClientRect();
     if (!r) return [40, 40];
     const p = flow.screenToFlowPosition({ x: r.left + r.width / 2, y: r.top + r.height / 2 });
-    return [p.x - kWidth / 2, p.y - 30];
+    return toFile({ x: p.x - kWidth / 2, y: p.y - 30 });
   };
   const addBlock = (type: string, at?: [number, number]) => {
     if (!doc) return;
@@ -349,7 +356,7 @@ function EditorInner({ path, active, live, onOpen, onDirty }: Props) {
     if (Object.keys(moving).length || stopped) {
       const next = { ...dragPos, ...moving };
       if (stopped) {
-        edit((d) => D.moveBlocks(d, next));
+        edit((d) => D.moveBlocks(d, Object.fromEntries(Object.entries(next).map(([id, p]) => [id, toFile({ x: p[0], y: p[1] })]))));
         setDragPos({});
       } else setDragPos(next);
     }
@@ -519,7 +526,7 @@ function EditorInner({ path, active, live, onOpen, onDirty }: Props) {
             if (!t) return;
             e.preventDefault();
             const q = flow.screenToFlowPosition({ x: e.clientX, y: e.clientY });
-            addBlock(t, [q.x - kWidth / 2, q.y - 15]);
+            addBlock(t, toFile({ x: q.x - kWidth / 2, y: q.y - 15 }));
           }}
         >
           <ReactFlow
@@ -546,6 +553,7 @@ function EditorInner({ path, active, live, onOpen, onDirty }: Props) {
             fitView
             fitViewOptions={{ padding: 0.05, maxZoom: 1 }}
             minZoom={0.05}
+            onlyRenderVisibleElements={nodes.length > 300}
             proOptions={{ hideAttribution: true }}
           >
             <Background />

@@ -5,7 +5,7 @@ import { memo } from "react";
 import type { Diagnostic } from "../types";
 import { typeColour, worst, type NodePorts, type Port } from "./model";
 
-export const kWidth = 190;
+export const kWidth = 160;
 export const kRow = 17;
 
 export interface EditNodeData extends Record<string, unknown> {
@@ -44,8 +44,11 @@ function Badge({ list }: { list: Diagnostic[] }) {
   );
 }
 
+/** A block's ports as drawn: its fault output only when wired or while it is selected. */
+const shown = (p: NodePorts, selected: boolean): NodePorts => ({ inputs: p.inputs, outputs: p.outputs.filter((x) => !x.fault || x.wired || selected) });
+
 export const BlockNode = memo(function BlockNode({ data, selected }: NodeProps<EditNode>) {
-  const { ports } = data;
+  const ports = shown(data.ports, !!selected);
   const rows = Math.max(ports.inputs.length, ports.outputs.length, 1);
   const w = worst(data.diagnostics);
   return (
@@ -57,10 +60,10 @@ export const BlockNode = memo(function BlockNode({ data, selected }: NodeProps<E
       </div>
       {data.params.length > 0 && (
         <div className="block-params">
-          {data.params.slice(0, 4).map((p) => (
+          {data.params.slice(0, 3).map((p) => (
             <div key={p}>{p}</div>
           ))}
-          {data.params.length > 4 && <div>…</div>}
+          {data.params.length > 3 && <div>… {data.params.length - 3} more</div>}
         </div>
       )}
       <div className="block-ports" style={{ height: rows * kRow }}>

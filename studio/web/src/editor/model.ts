@@ -9,6 +9,8 @@ export interface Port {
   type: string;
   doc?: string;
   fault?: boolean;
+  /** A wire uses it. */
+  wired?: boolean;
 }
 export interface NodePorts {
   inputs: Port[];
@@ -44,9 +46,14 @@ export interface Entry {
   layoutOnly?: boolean;
 }
 
+/** A project diagram's declared parameters as catalog parameters (the default as text). */
 function diagramParams(d: CatalogDiagram): CatalogParam[] {
-  if (Array.isArray(d.params)) return d.params.map((p) => ({ type: "any", ...(p as Record<string, unknown>) }) as CatalogParam);
-  return Object.entries(d.params ?? {}).map(([name, p]) => ({ name, type: "any", ...(p as Record<string, unknown>) }) as CatalogParam);
+  const list = Array.isArray(d.params) ? d.params : Object.entries(d.params ?? {}).map(([name, p]) => ({ name, ...(p as Record<string, unknown>) }));
+  return list.map((p) => {
+    const q = { type: "any", ...(p as Record<string, unknown>) } as CatalogParam;
+    if (q.default_text === undefined && q.default !== undefined && q.default !== null) q.default_text = JSON.stringify(q.default);
+    return q;
+  });
 }
 
 export function entries(c: Catalog | null): Map<string, Entry> {
@@ -115,6 +122,8 @@ export function portsOf(d: Doc, cat: Map<string, Entry>, v: CheckView | null): M
     const t = endOf(w.to);
     const fp = m.get(f.block);
     if (fp && f.port) add(fp.outputs, { name: f.port, type: "?" });
+    const used = fp?.outputs.find((x) => x.name === f.port);
+    if (used) used.wired = true;
     const tp = m.get(t.block);
     if (tp && t.port) add(tp.inputs, { name: t.port, type: "?" });
   }
