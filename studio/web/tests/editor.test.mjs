@@ -222,6 +222,27 @@ describe("the editor", () => {
     assert.equal(read(rel), saved);
   });
 
+  test("moving a block changes its view line only", async () => {
+    const rel = "diagrams/examples/wander.diagram.json";
+    const before = read(rel);
+    const ed = await openDiagram(page, rel);
+    const id = JSON.parse(before).blocks[0].id;
+    const box = await ed.locator(`.react-flow__node[data-id="${id}"]`).boundingBox();
+    await page.mouse.move(box.x + box.width / 2, box.y + 8);
+    await page.mouse.down();
+    for (let i = 1; i <= 10; i++) await page.mouse.move(box.x + box.width / 2 + 6 * i, box.y + 8 + 4 * i);
+    await page.mouse.up();
+    await waitFor(page, (x) => window.__formica.editor.tabs.find((t) => t.path === x).dirty, rel);
+    await ed.locator("[data-testid=save]").click();
+    await waitFor(page, (x) => window.__formica.editor.tabs.find((t) => t.path === x).dirty === false, rel);
+    const d = lineDiff(before, read(rel));
+    assert.equal(d.added.length, 1, d.added.join("\n"));
+    assert.equal(d.removed.length, 1, d.removed.join("\n"));
+    assert.match(d.added[0], new RegExp(`^ {4}"${id}": \\[-?\\d+, -?\\d+\\]$`));
+    assert.match(d.removed[0], new RegExp(`^ {4}"${id}": `));
+    await page.locator(`.tab[data-tab="${rel}"] .tab-close`).click();
+  });
+
   test("every shipped diagram opened and saved is byte-identical", async () => {
     const files = fs.readdirSync(path.join(dir, "diagrams"), { recursive: true }).filter((f) => f.endsWith(".diagram.json")).map((f) => `diagrams/${f}`);
     assert.ok(files.length >= 10, files.join(" "));

@@ -14,7 +14,7 @@ import {
   type OnConnectStartParams,
 } from "@xyflow/react";
 import "@xyflow/react/dist/style.css";
-import { useCallback, useEffect, useMemo, useRef, useState } from "react";
+import { memo, useCallback, useEffect, useMemo, useRef, useState } from "react";
 import * as api from "../api";
 import { dirname, joinPath, layout as elkLayout, type DiagramFile, type NodePorts as LoadPorts } from "../diagram/load";
 import { hook, type HookEditorTab } from "../testhook";
@@ -94,12 +94,37 @@ const typing = (e: KeyboardEvent) => {
   return !!t && (t.tagName === "INPUT" || t.tagName === "TEXTAREA" || t.tagName === "SELECT" || t.isContentEditable);
 };
 
-export function Editor(p: Props) {
-  return (
-    <ReactFlowProvider>
-      <EditorInner {...p} />
-    </ReactFlowProvider>
-  );
+/** Re-rendered only when its own props change (the page redraws ten times a second). */
+export const Editor = memo(
+  function Editor(p: Props) {
+    return (
+      <ReactFlowProvider>
+        <EditorInner {...p} />
+      </ReactFlowProvider>
+    );
+  },
+  (a, b) => a.path === b.path && a.active === b.active && a.onOpen === b.onOpen && a.onDirty === b.onDirty && a.live?.runId === b.live?.runId && a.live?.uses === b.live?.uses,
+);
+
+const kNoDiagnostics: Diagnostic[] = [];
+
+/** The same object for a node whose drawing did not change, so that React Flow redraws only
+ *  the nodes that did (a 1,000-block diagram pans and zooms smoothly). */
+function useStable<T extends { id: string }>(list: T[], key: (x: T) => string): T[] {
+  const cache = useRef(new Map<string, { sig: string; v: T }>());
+  return useMemo(() => {
+    const next = new Map<string, { sig: string; v: T }>();
+    const out = list.map((x) => {
+      const sig = key(x);
+      const had = cache.current.get(x.id);
+      const v = had && had.sig === sig ? had.v : x;
+      next.set(x.id, { sig, v });
+      return v;
+    });
+    cache.current = next;
+    return out;
+    // eslint-disable-next-line react-hooks/exhaustive-deps
+  }, [list]);
 }
 
 function EditorInner({ path, active, live, onOpen, onDirty }: Props) {
@@ -159,7 +184,7 @@ function EditorInner({ path, active, live, onOpen, onDirty }: Props) {
   }, [needLayout, doc === null]);
 
   // Diagnostics, on the block or wire they name.
-  const diagnostics = checked?.reply.diagnostics ?? [];
+  const diagnostics = checked?.reply.diagnostics ?? kNoDiagnostics;
   const placed = useMemo(() => {
     const byBlock = new Map<string, Diagnostic[]>();
     const byWire = new Map<number, Diagnostic[]>();
@@ -171,7 +196,7 @@ function EditorInner({ path, active, live, onOpen, onDirty }: Props) {
     return { byBlock, byWire };
   }, [diagnostics, checked]);
 
-  const nodes = useMemo<EditNode[]>(() => {
+  const derivedNodes = useMemo<EditNode[]>(() => {
     if (!doc) return [];
     const v = D.view(doc);
     const out: EditNode[] = [];
@@ -210,8 +235,9 @@ function EditorInner({ path, active, live, onOpen, onDirty }: Props) {
     }
     return out;
   }, [doc, dragPos, autoPos, ports, selected, placed, measured]);
+  const nodes = useStable(derivedNodes, (n) => JSON.stringify([n.position, n.selected, n.measured, n.type, n.data]));
 
-  const edges = useMemo<Edge[]>(() => {
+  const derivedEdges = useMemo<Edge[]>(() => {
     if (!doc) return [];
     const ids = new Set(nodes.map((n) => n.id));
     const out: Edge[] = [];
@@ -238,6 +264,7 @@ function EditorInner({ path, active, live, onOpen, onDirty }: Props) {
     });
     return out;
   }, [doc, nodes, ports, placed, selectedWires]);
+  const edges = useStable(derivedEdges, (e) => JSON.stringify([e.source, e.sourceHandle, e.target, e.targetHandle, e.selected, e.label, e.className, e.style]));
 
   // ---- edits ----
   const centre = (): [number, number] => {
