@@ -318,7 +318,7 @@ describe("the editor", () => {
 });
 
 describe("tuning a running robot", () => {
-  test("the leader's speed limit lowered during the run: it slows; formica replay reproduces the run", async (t) => {
+  test("the leader's speed parameter lowered during the run: it slows; formica replay reproduces the run", async (t) => {
     const { page, errors } = await openStudioPage(browser, studio.url);
     await page.locator(".file.scenario").first().waitFor();
     await runScenario(page, "paper");
@@ -335,19 +335,25 @@ describe("tuning a running robot", () => {
     };
     const v0 = await speed();
     await page.locator("[data-robot=leader]").click();
-    await page.locator(".react-flow__node", { hasText: "speed_limit" }).first().dispatchEvent("click");
-    await page.locator("[data-testid=tune-block][data-block=speed]").waitFor();
-    await page.locator("[data-testid=tune-vmax]").fill("0.3");
-    await page.locator("[data-testid=tune-set-vmax]").click();
+    // The leader's root parameter `speed` (its drive.speed_limit's vmax is "$speed").
+    await page.locator("[data-testid=tune-speed]").waitFor();
+    await page.locator("[data-testid=tune-speed]").fill("0.3");
+    await page.locator("[data-testid=tune-set-speed]").click();
     await page.locator("[data-testid=tune-result]", { hasText: "takes effect" }).waitFor();
     await page.waitForTimeout(1000);
     const v1 = await speed();
-    console.log(`the leader's speed: ${v0.toFixed(2)} m/s, then ${v1.toFixed(2)} m/s with vmax 0.3`);
+    console.log(`the leader's speed: ${v0.toFixed(2)} m/s, then ${v1.toFixed(2)} m/s with speed 0.3`);
     assert.ok(v1 < 0.4 && v1 < v0 - 0.2, `it slowed from ${v0} to ${v1}`);
     await screenshot(page, "28-tune-running");
     await page.getByRole("button", { name: "max" }).click();
     await waitFor(page, () => window.__formica.state === "finished", undefined, 120000);
-    const folder = path.join(dir, "out", "studio", "paper");
+    // This run's folder: the newest of the paper's under out/studio/.
+    const runs = path.join(dir, "out", "studio");
+    const folder = fs
+      .readdirSync(runs)
+      .filter((f) => f.startsWith("paper"))
+      .map((f) => path.join(runs, f))
+      .sort((a, b) => fs.statSync(b).mtimeMs - fs.statSync(a).mtimeMs)[0];
     const inputs = fs.readFileSync(path.join(folder, "inputs.jsonl"), "utf8");
     assert.match(inputs, /"kind":\s*"param"/);
     const r = spawnSync(formica, ["replay", folder], { encoding: "utf8" });
