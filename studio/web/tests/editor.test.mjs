@@ -130,6 +130,7 @@ describe("the editor", () => {
     await dragWire(page, ed, ["table", "L"], ["add", "a"]);
     await dragWire(page, ed, ["table", "theta"], ["add", "b"]);
     await waitFor(page, (x) => window.__formica.editor.tabs.find((t) => t.path === x).edges === 66, rel, 5000);
+    await page.waitForTimeout(500); // checked again, wired
     await screenshot(page, "21-editor-added-block");
     await page.keyboard.press("Control+s");
     await waitFor(page, (x) => window.__formica.editor.tabs.find((t) => t.path === x).dirty === false, rel);
@@ -335,6 +336,7 @@ describe("tuning a running robot", () => {
     await page.getByRole("button", { name: "×10" }).click();
     await page.getByRole("button", { name: "▶ Play" }).click();
     await waitFor(page, () => window.__formica.t > 8, undefined, 60000);
+    await page.getByRole("button", { name: "×1", exact: true }).click();
     const speed = async () => {
       const a = await state(page);
       await page.waitForTimeout(1500);
@@ -348,11 +350,18 @@ describe("tuning a running robot", () => {
     await page.locator("[data-testid=tune-speed]").fill("0.3");
     await page.locator("[data-testid=tune-set-speed]").click();
     await page.locator("[data-testid=tune-result]", { hasText: "takes effect" }).waitFor();
+    await screenshot(page, "28-tune-running");
     await page.waitForTimeout(1000);
     const v1 = await speed();
     console.log(`the leader's speed: ${v0.toFixed(2)} m/s, then ${v1.toFixed(2)} m/s with speed 0.3`);
     assert.ok(v1 < 0.7 * v0, `it slowed from ${v0} to ${v1}`);
-    await screenshot(page, "28-tune-running");
+    // An editor tab of the leader's file sends its text to the run ("Apply to run").
+    await page.locator('.file.diagram .file-name[data-path="diagrams/leader.diagram.json"]').click();
+    const ed = page.locator('[data-testid=editor][data-path="diagrams/leader.diagram.json"]');
+    await ed.locator("[data-testid=apply-run]").click();
+    await ed.locator("[data-testid=apply-result]", { hasText: "applied to run" }).waitFor();
+    await screenshot(page, "30-editor-apply-to-run");
+    await page.locator('.tab[data-tab=""]').click();
     await page.getByRole("button", { name: "max" }).click();
     await waitFor(page, () => window.__formica.state === "finished", undefined, 120000);
     // This run's folder: the newest of the paper's under out/studio/.
