@@ -165,6 +165,7 @@ export function Inspector({ doc, id, entry, diagnostics, edit }: Props) {
         </div>
         <Field value={typeof b.doc === "string" ? b.doc : ""} onCommit={(v) => edit((d) => setBlockDoc(d, id, v))} testid="block-doc" />
       </div>
+      {known.length + extra.length === 0 && <div className="hint">{entry ? "This block has no parameters." : ""}</div>}
       {[...known, ...extra].map((p) => (
         <ParamRow key={p.name} p={p} value={params[p.name]} refs={refs} diags={diagnostics.filter((d) => paramOf(d) === p.name)} onSet={(v) => edit((d) => setParam(d, id, p.name, v))} />
       ))}

@@ -57,6 +57,7 @@ export function Palette({ entries, error, onAdd }: { entries: Map<string, Entry>
       <input className="palette-search" placeholder="search blocks…" value={search} onChange={(e) => setSearch(e.target.value)} data-testid="palette-search" />
       <div className="hint">click to add, or drag onto the canvas</div>
       {error && <div className="error">{error}</div>}
+      {!error && entries.size === 0 && <div className="hint">loading the catalog…</div>}
       <div className="palette-list">
         {groups.map(([family, list]) => (
           <details key={family} open={!!search || family === "math" || family === "flow"}>

@@ -70,7 +70,7 @@ export function TunePanel({ runId, robot, diagram, block }: { runId: number; rob
       <h4>
         Tune {robot} <span className="hint">while it runs: at the next wave, recorded for replay; the file is not changed</span>
       </h4>
-      {decls.length > 0 && <div className="hint">its diagram's parameters</div>}
+      {decls.length > 0 && <div className="hint">its diagram's parameters (the file's defaults until you set one)</div>}
       {decls.map((d) => (
         <Row key={d.name} d={d} onSet={(v) => void send({ robot, kind: "param", name: d.name, value: v }, `${robot} ${d.name} = ${JSON.stringify(v)}`)} />
       ))}
