@@ -305,6 +305,40 @@ describe("the editor", () => {
     assert.equal(spawnSync(formica, ["check", path.join(dir, rel)]).status, 0);
   });
 
+  test("copy and paste: within a diagram (ids renamed) and into another tab (wires among them kept)", async () => {
+    const from = "diagrams/examples/counter.diagram.json";
+    const to = "diagrams/examples/waypoint.diagram.json";
+    await page.locator(`.tab[data-tab="${from}"]`).click();
+    const ed = page.locator(`[data-testid=editor][data-path="${from}"]`);
+    await ed.locator('.react-flow__node[data-id="tick"]').click();
+    await ed.locator('.react-flow__node[data-id="next"]').click({ modifiers: ["Shift"] });
+    await waitFor(page, (x) => window.__formica.editor.tabs.find((t) => t.path === x).selected.length === 2, from);
+    await page.keyboard.press("Control+c");
+    const a = await editorTab(page, from);
+    await page.keyboard.press("Control+v");
+    await waitFor(page, (x) => window.__formica.editor.tabs.find((t) => t.path === x).nodes > 0 && window.__formica.editor.tabs.find((t) => t.path === x).selected.includes("tick_2"), from);
+    const b = await editorTab(page, from);
+    assert.equal(b.nodes, a.nodes + 2);
+    assert.equal(b.edges, a.edges + 1, "the wire tick -> next comes along");
+    assert.deepEqual([...b.selected].sort(), ["next_2", "tick_2"]);
+    assert.ok(JSON.parse(b.text).wires.some((w) => w.from === "tick_2.tick" && w.to === "next_2.in"));
+    const other = await openDiagram(page, to);
+    const c = await editorTab(page, to);
+    await other.locator(".react-flow__pane").click({ position: { x: 5, y: 5 } });
+    await page.keyboard.press("Control+v");
+    await waitFor(page, (x) => window.__formica.editor.tabs.find((t) => t.path === x).nodes > 0 && window.__formica.editor.tabs.find((t) => t.path === x).dirty, to);
+    const d = await editorTab(page, to);
+    assert.equal(d.nodes, c.nodes + 2);
+    assert.equal(d.edges, c.edges + 1);
+    assert.ok(JSON.parse(d.text).blocks.some((x) => x.id === "tick" && x.type === "flow.clock"), "free ids are kept");
+    await page.keyboard.press("Control+z");
+    await waitFor(page, (x) => !window.__formica.editor.tabs.find((t) => t.path === x).dirty, to);
+    await page.locator(`.tab[data-tab="${from}"]`).click();
+    await page.keyboard.press("Control+z");
+    await waitFor(page, (x) => window.__formica.editor.tabs.find((t) => t.path === x).nodes === 0 || !window.__formica.editor.tabs.find((t) => t.path === x).dirty, from);
+    await page.locator(`.tab[data-tab="${to}"] .tab-close`).click();
+  });
+
   test("a sub-diagram block opens its file in a new tab; a new diagram from a template", async () => {
     const ed = await openDiagram(page, "diagrams/leader.diagram.json");
     await ed.locator('.react-flow__node[data-id="me"]').dblclick();
