@@ -2,13 +2,16 @@
 // run's controls and its events, the selected robot on the right.
 import { useCallback, useEffect, useRef, useState } from "react";
 import * as api from "./api";
-import { fromView, loadRobotDiagram, registerDiagram, type DiagramFile } from "./diagram/load";
+import { dirname, fromView, joinPath, loadRobotDiagram, registerDiagram, type DiagramFile } from "./diagram/load";
+import { Editor } from "./editor/Editor";
+import { NewDiagram, TabBar } from "./editor/Tabs";
 import { LiveRun, ReplayRun, type WireSeries } from "./model";
 import { LiveControls, ReplayControls, ViewButtons } from "./panels/Controls";
 import { EventsLog } from "./panels/EventsLog";
 import { OperatorPanel } from "./panels/OperatorPanel";
 import { DiagnosticList, ProjectPanel } from "./panels/ProjectPanel";
 import { BreakpointForm, DiagramPanel, PausedBanner, RobotList } from "./panels/RobotPanel";
+import { TunePanel, type TunedBlock } from "./panels/TunePanel";
 import { parseRun, type RunTexts } from "./replay";
 import { hook } from "./testhook";
 import type { BreakCondition, Breakpoint, Diagnostic, Project, ProjectFile } from "./types";
@@ -87,6 +90,17 @@ export function App({ inlined }: { inlined?: RunTexts }) {
   const [breakpoints, setBreakpoints] = useState<Breakpoint[]>([]);
   const closeStream = useRef<(() => void) | null>(null);
   const [, redraw] = useState(0);
+  // The editor's tabs (diagram files); "" is the world.
+  const [tabs, setTabs] = useState<string[]>([]);
+  const [tab, setTab] = useState("");
+  const [dirty, setDirty] = useState<Record<string, boolean>>({});
+  const [creating, setCreating] = useState(false);
+  const [tuned, setTuned] = useState<TunedBlock | null>(null);
+  const openTab = useCallback((path: string) => {
+    setTabs((t) => (t.includes(path) ? t : [...t, path]));
+    setTab(path);
+  }, []);
+  const onDirty = useCallback((path: string, d: boolean) => setDirty((x) => (x[path] === d ? x : { ...x, [path]: d })), []);
   useTick(100);
 
   const stream = useCallback((run: LiveRun, robot: string | null) => {
@@ -152,11 +166,19 @@ export function App({ inlined }: { inlined?: RunTexts }) {
     // eslint-disable-next-line react-hooks/exhaustive-deps
   }, [inlined]);
 
+  /** A robot's diagram file as a project path: the header names it absolute, or as the
+   *  scenario does (relative to the scenario's folder). */
+  const fileOfRobot = (diagram: string) => (diagram.startsWith("/") ? inProject(diagram, project?.dir) : joinPath(dirname(scenarioPath), diagram));
   const live = source instanceof LiveRun ? source : null;
   const replay = source instanceof ReplayRun ? source : null;
+  /** The diagram files of the live run's robots, as project paths. */
+  const runFiles = new Set(
+    (live?.header?.robots ?? []).map((r) => fileOfRobot(r.diagram)),
+  );
 
   const select = (name: string | null) => {
     setSelected(name);
+    setTuned(null);
     setPlotted([]);
     setSelectedWire(null);
     if (source instanceof LiveRun) stream(source, name);
@@ -178,6 +200,12 @@ export function App({ inlined }: { inlined?: RunTexts }) {
       .catch((e) => setDiagram({ path: null, error: `Cannot open ${info.diagram}: ${e.message ?? e}`, probes: [] }));
   };
 
+  /** The selected robot's diagram file as a project path (the header names it as the
+   *  scenario does, relative to the scenario's folder). */
+  const robotFile = (name: string) => {
+    const info = source?.header?.robots.find((r) => r.name === name);
+    return info ? fileOfRobot(info.diagram) : null;
+  };
   const frame = source?.latest() ?? null;
   const header = source?.header ?? null;
 
@@ -219,7 +247,7 @@ export function App({ inlined }: { inlined?: RunTexts }) {
   const hitWire = live?.paused?.reason === "breakpoint" && live.paused.robot === selected ? (live.paused.wire ?? null) : null;
 
   return (
-    <div className={`app${inlined ? " report" : ""}`}>
+    <div className={`app${inlined ? " report" : ""}${tab ? " editing" : ""}`}>
       <header className="top">
         <span className="logo">Formica Studio</span>
         <span className="what">{header ? `${replay ? "replay of " + replay.rec.name : "run " + (live?.id ?? "") + " of " + header.scenario}` : inlined ? "" : "pick a scenario on the left to run it, or a recorded run to replay it"}</span>
@@ -233,16 +261,28 @@ export function App({ inlined }: { inlined?: RunTexts }) {
             runFolders={runFolders}
             active={active}
             onScenario={startRun}
-            onDiagram={(f) => {
-              reset(null, f.path);
-              setDiagram({ path: f.path, error: null, probes: [] });
-            }}
+            onDiagram={(f) => openTab(f.path)}
             onRunFolder={(d) => void openReplay(d)}
             onRefresh={refresh}
           />
         </aside>
       )}
       <main className="centre">
+        {!inlined && <TabBar tabs={tabs} active={tab} dirty={dirty} onActive={setTab} onNew={() => setCreating(true)} onClose={(t) => {
+          setTabs((x) => x.filter((y) => y !== t));
+          setTab((a) => (a === t ? "" : a));
+        }} />}
+        {tabs.map((t) => (
+          <div key={t} className="editor-tab" style={{ display: tab === t ? "flex" : "none" }}>
+            <Editor path={t} active={tab === t} onOpen={openTab} onDirty={onDirty} live={live && live.finished === null ? { runId: live.id, uses: runFiles.has(t) || [...runFiles].some((f) => dirname(f) && t.startsWith(dirname(f) + "/")) } : null} />
+          </div>
+        ))}
+        {creating && <NewDiagram onCancel={() => setCreating(false)} onDone={(p) => {
+          setCreating(false);
+          refresh();
+          openTab(p);
+        }} />}
+        <div className="world-tab" style={{ display: tab ? "none" : "flex" }}>
         <div className="toolbar">
           {live && <LiveControls run={live} onControl={control} />}
           {replay && <ReplayControls run={replay} onChange={() => redraw((n) => n + 1)} />}
@@ -262,6 +302,7 @@ export function App({ inlined }: { inlined?: RunTexts }) {
           )}
         </div>
         <EventsLog events={source?.events() ?? []} />
+        </div>
       </main>
       <aside className="right">
         {header && <RobotList header={header} frame={frame} selected={selected} onSelect={select} />}
@@ -281,7 +322,11 @@ export function App({ inlined }: { inlined?: RunTexts }) {
           selectedWire={selectedWire}
           hitWire={hitWire}
           setSelectedWire={setSelectedWire}
+          onBlock={(path, b) => setTuned({ path, ...b })}
         />
+        {live && selected && !live.finished && (
+          <TunePanel runId={live.id} robot={selected} diagram={robotFile(selected)} block={tuned} />
+        )}
         {live && diagram.path && <BreakpointForm wire={selectedWire} probes={diagram.probes} list={breakpoints} onAdd={addBreakpoint} onRemove={removeBreakpoint} enabled={!!selected} />}
         {replay?.rec.summary && <Summary s={replay.rec.summary} />}
         {live?.finished?.summary && <Summary s={live.finished.summary} />}
