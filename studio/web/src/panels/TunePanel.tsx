@@ -46,21 +46,33 @@ function Row({ d, onSet }: { d: Decl; onSet(v: unknown): void }) {
 export function TunePanel({ runId, robot, diagram, block }: { runId: number; robot: string; diagram: string | null; block: TunedBlock | null }) {
   const [decls, setDecls] = useState<Decl[]>([]);
   const [result, setResult] = useState<{ ok: boolean; text: string } | null>(null);
+  // The declarations (type, unit, doc) from the file; the values this run uses (the
+  // scenario's per-robot params, and edits made so far) from the run's diagram view.
+  const [edits, setEdits] = useState(0);
   useEffect(() => {
     setDecls([]);
     if (!diagram) return;
-    api
-      .getFile(diagram)
-      .then((t) => {
+    Promise.all([api.getFile(diagram), api.getRunDiagram(runId, robot).catch(() => null)])
+      .then(([t, view]) => {
         const params = (JSON.parse(t).params ?? {}) as Record<string, { type?: string; default?: unknown; unit?: string; doc?: string }>;
-        setDecls(Object.entries(params).map(([name, p]) => ({ name, type: p.type ?? "", value: JSON.stringify(p.default ?? ""), unit: p.unit, doc: p.doc })));
+        const running = (view?.params ?? {}) as Record<string, unknown>;
+        setDecls(
+          Object.entries(params).map(([name, p]) => ({
+            name,
+            type: p.type ?? "",
+            value: JSON.stringify(name in running ? running[name] : (p.default ?? "")),
+            unit: p.unit,
+            doc: p.doc,
+          })),
+        );
       })
       .catch(() => setDecls([]));
-  }, [diagram]);
+  }, [diagram, runId, robot, edits]);
   const send = async (edit: api.RunEdit, what: string) => {
     try {
       const r = await api.editRun(runId, edit);
       setResult({ ok: true, text: `${what}: takes effect at t = ${(r.t_ns / 1e9).toFixed(3)} s` });
+      setEdits((n) => n + 1);
     } catch (e) {
       setResult({ ok: false, text: `${what} refused: ${(e as Error).message ?? e}` });
     }
@@ -70,7 +82,7 @@ export function TunePanel({ runId, robot, diagram, block }: { runId: number; rob
       <h4>
         Tune {robot} <span className="hint">while it runs: at the next wave, recorded for replay; the file is not changed</span>
       </h4>
-      {decls.length > 0 && <div className="hint">its diagram's parameters (the file's defaults until you set one)</div>}
+      {decls.length > 0 && <div className="hint">its diagram's parameters, as this run has them</div>}
       {decls.map((d) => (
         <Row key={d.name} d={d} onSet={(v) => void send({ robot, kind: "param", name: d.name, value: v }, `${robot} ${d.name} = ${JSON.stringify(v)}`)} />
       ))}
