@@ -27,9 +27,11 @@ export function projectCopy() {
   return dir;
 }
 
-/** Starts the studio; resolves with {url, stop} once it printed its URL. */
+/** Starts the studio on the bundle `dist` (FORMICA_STUDIO_WEB: a binary built elsewhere would
+ *  serve its own build's bundle); resolves with {url, stop} once it printed its URL. */
 export function startStudio(dir, extra = []) {
-  const child = spawn(formica, ["studio", dir, "--port", "0", "--no-open", ...extra], { stdio: ["ignore", "pipe", "pipe"] });
+  const env = { ...process.env, FORMICA_STUDIO_WEB: dist };
+  const child = spawn(formica, ["studio", dir, "--port", "0", "--no-open", ...extra], { stdio: ["ignore", "pipe", "pipe"], env });
   let out = "";
   return new Promise((resolve, reject) => {
     const timer = setTimeout(() => reject(new Error(`formica studio printed no URL in 20 s:\n${out}`)), 20000);

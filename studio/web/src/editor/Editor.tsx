@@ -21,7 +21,7 @@ import { hook, type HookEditorTab } from "../testhook";
 import type { Diagnostic } from "../types";
 import * as D from "./doc";
 import { DiagramInspector, Inspector } from "./Inspector";
-import { entries as catalogEntries, placeOf, portsOf, typeColour, typeFamily, type CheckView, type Entry } from "./model";
+import { entries as catalogEntries, placeOf, portsOf, typeColour, typeFamily, withTypedPorts, type CheckView, type Entry } from "./model";
 import { kWidth, nodeHeight, nodeTypes, type EditNode } from "./Nodes";
 import { kDragType, Palette } from "./Palette";
 
@@ -150,7 +150,10 @@ function EditorInner({ path, active, live, onOpen, onDirty }: Props) {
 
   const doc = hist ? D.current(hist) : null;
   const { checked, error: checkError } = useCheck(path, doc);
-  const checkView = (checked?.reply.view ?? null) as CheckView | null;
+  const lastView = (checked?.reply.view ?? null) as CheckView | null;
+  const typed = useRef<CheckView | null>(null);
+  if (checked?.reply.ok && lastView) typed.current = lastView;
+  const checkView = useMemo(() => withTypedPorts(lastView, typed.current), [lastView]);
 
   const load = useCallback(async () => {
     try {

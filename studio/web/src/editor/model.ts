@@ -24,6 +24,7 @@ interface ViewPort {
 }
 interface ViewBlock {
   id: string;
+  type?: string;
   inputs?: ViewPort[];
   outputs?: ViewPort[];
 }
@@ -32,6 +33,20 @@ export interface CheckView {
   inputs?: ViewPort[];
   outputs?: ViewPort[];
   blocks?: ViewBlock[];
+}
+
+/** `v` with each block's ports completed from `typed`, the last view that compiled, where
+ *  the block is there with the same type: while the text has an error (an output declared
+ *  and not yet wired), the ports only a compile resolves (flow.if's then and else) stay. */
+export function withTypedPorts(v: CheckView | null, typed: CheckView | null): CheckView | null {
+  if (!v || !typed || v === typed) return v;
+  const had = new Map((typed.blocks ?? []).map((b) => [b.id, b]));
+  const more = (a: ViewPort[] = [], b: ViewPort[] = []) => [...a, ...b.filter((p) => !a.some((q) => q.name === p.name))];
+  const blocks = (v.blocks ?? []).map((b) => {
+    const t = had.get(b.id);
+    return t && t.type === b.type ? { ...b, inputs: more(b.inputs, t.inputs), outputs: more(b.outputs, t.outputs) } : b;
+  });
+  return { ...v, blocks };
 }
 
 /** A catalog entry for a block type: a library block or a project diagram. */
