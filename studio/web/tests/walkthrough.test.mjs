@@ -141,7 +141,7 @@ describe("the walk-through: the counter, from an empty canvas", () => {
     // The first block of an empty canvas is brought to its middle: dragged to the left.
     await page.waitForTimeout(500);
     const canvas = await ed.locator(".editor-canvas").boundingBox();
-    await moveBlock(page, ed, "clock", canvas.x + canvas.width * 0.04, canvas.y + canvas.height * 0.35);
+    await moveBlock(page, ed, "clock", canvas.x + canvas.width * 0.03, canvas.y + canvas.height * 0.3);
     await typeInto(ed, "param-period", "0.5");
     await waitFor(page, (x) => JSON.parse(window.__formica.editor.tabs.find((t) => t.path === x).text).blocks[0]?.params?.period === 0.5, rel);
     await screenshot(page, "41-walk-clock");
@@ -149,7 +149,7 @@ describe("the walk-through: the counter, from an empty canvas", () => {
 
   test("4. flow.calculate, state.count + 1; unwired it is flagged; a typo shows its code and column", async () => {
     await ed.locator("[data-testid=palette-search]").fill("calculate");
-    await dragFromPalette(page, ed, "flow.calculate", 0.33, 0.35);
+    await dragFromPalette(page, ed, "flow.calculate", 0.4, 0.35);
     await ed.locator('.react-flow__node[data-id="calculate"]').waitFor();
     const typo = "state.count + * 1";
     let n = await checks(page, rel);
@@ -171,7 +171,7 @@ describe("the walk-through: the counter, from an empty canvas", () => {
 
   test("5. flow.variable count; clock.tick -> calculate.in -> variable.set", async () => {
     await ed.locator("[data-testid=palette-search]").fill("variable");
-    await dragFromPalette(page, ed, "flow.variable", 0.55, 0.2);
+    await dragFromPalette(page, ed, "flow.variable", 0.63, 0.2);
     await ed.locator('.react-flow__node[data-id="variable"]').waitFor();
     await typeInto(ed, "param-name", "count");
     await page.waitForTimeout(500);
@@ -184,7 +184,7 @@ describe("the walk-through: the counter, from an empty canvas", () => {
   test("6. flow.if value % 3 == 0; the outputs count; if.then -> outputs.count; Ctrl+S; formica check passes", async () => {
     await ed.locator("[data-testid=palette-search]").fill("if");
     await screenshot(page, "44-walk-search-if");
-    await dragFromPalette(page, ed, "flow.if", 0.55, 0.55);
+    await dragFromPalette(page, ed, "flow.if", 0.63, 0.55);
     await ed.locator('.react-flow__node[data-id="if"]').waitFor();
     let n = await checks(page, rel);
     await typeInto(ed, "param-condition", "value % 3 == 0");
@@ -215,6 +215,7 @@ describe("the walk-through: the counter, from an empty canvas", () => {
     }
     await dragWire(page, ed, ["if", "then"], ["outputs", "count"]);
     await waitFor(page, (x) => window.__formica.editor.tabs.find((t) => t.path === x).edges === 4, rel);
+    await ed.locator("[data-testid=check-state]", { hasText: "✓ checks" }).waitFor();
     await page.keyboard.press("Control+s");
     await waitFor(page, (x) => window.__formica.editor.tabs.find((t) => t.path === x).dirty === false, rel);
     await page.waitForTimeout(500);
