@@ -36,8 +36,8 @@ const borderOf = (d: Pick<EditNodeData, "sub" | "diagnostics">) => (d.sub || wor
 
 export const nodeHeight = (p: NodePorts, params: number) => 2 + kTitle + paramsHeight(params) + kRow * rowsOf(p);
 
-/** Below this zoom a block is drawn as its box, id and badge only (no ports, no handles:
- *  React Flow has their places from `geometry`), and wires have no labels. */
+/** Below this zoom a block is drawn as its box, id and badge only (its handles kept, bare,
+ *  where `geometry` puts them, for React Flow's own measurement), and wires have no labels. */
 export const kFarZoom = 0.4;
 const farSelector = (s: ReactFlowState) => s.transform[2] < kFarZoom;
 export const useFar = () => useStore(farSelector);
@@ -93,6 +93,14 @@ export const BlockNode = memo(function BlockNode({ data, selected }: NodeProps<E
       <div className={cls + " far"} title={data.doc} data-block={data.id}>
         <b>{data.id}</b>
         <Badge list={data.diagnostics} />
+        <div className="far-ports" style={{ top: kTitle + paramsHeight(data.params.length) }}>
+          {ports.inputs.map((p, i) => (
+            <Handle key={`i${p.name}`} type="target" position={Position.Left} id={p.name} style={{ top: i * kRow + kRow / 2 }} />
+          ))}
+          {ports.outputs.map((p, i) => (
+            <Handle key={`o${p.name}`} type="source" position={Position.Right} id={p.name} style={{ top: i * kRow + kRow / 2 }} />
+          ))}
+        </div>
       </div>
     );
   return (
