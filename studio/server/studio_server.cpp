@@ -114,6 +114,12 @@ struct StudioServer::Impl {
 httplib::Server::HandlerResponse StudioServer::Impl::guard(const httplib::Request& req,
                                                            httplib::Response& res) {
   using R = httplib::Server::HandlerResponse;
+  // Debian's cpp-httplib is built with brotli, and compresses every response of a
+  // compressible type (the 1.9 MB bundle, the catalog's JSON) at brotli's best quality, on
+  // every request: 9 s for the bundle on a loaded machine, to save nothing on loopback. So
+  // the server answers uncompressed. The request is the server's own object, not a const
+  // one, so taking the header out here is well defined.
+  const_cast<httplib::Request&>(req).headers.erase("Accept-Encoding");
   if (!access->host_ok(req.get_header_value("Host"))) {
     fail(res, 403, "this server answers only to its own address (Host)");
     return R::Handled;

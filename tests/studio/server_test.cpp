@@ -34,6 +34,22 @@ TEST(StudioServer, EveryRequestWithoutTheTokenIsRefused) {
   EXPECT_EQ(studio.client()->Get("/api/project")->status, 200);
 }
 
+// Debian's cpp-httplib compresses with brotli at its best quality on every request (seconds
+// for the bundle); on loopback the server answers uncompressed whatever the browser accepts.
+TEST(StudioServer, AnswersUncompressedWhateverTheClientAccepts) {
+  LiveStudio studio(studio_project("encoding"));
+  ASSERT_TRUE(studio.ok());
+  auto c = studio.client();
+  c->set_decompress(false);
+  for (const char* encodings : {"gzip, deflate, br", "br", "gzip"}) {
+    auto r = c->Get("/api/catalog", {{"Accept-Encoding", encodings}});
+    ASSERT_TRUE(r) << encodings;
+    EXPECT_EQ(r->status, 200) << encodings;
+    EXPECT_FALSE(r->has_header("Content-Encoding")) << encodings;
+    EXPECT_TRUE(nlohmann::json::accept(r->body)) << encodings;
+  }
+}
+
 TEST(StudioServer, TheTokenInTheUrlSetsACookieThatLaterRequestsUse) {
   LiveStudio studio(studio_project("cookie"));
   auto c = studio.client(false);
