@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <fstream>
+#include <functional>
 #include <nlohmann/json.hpp>
 
 #include "blocks/library.h"
@@ -21,21 +22,31 @@ std::string crate_file() {
   return (testing::data_dir() / "replay" / "live-crate.scenario.json").string();
 }
 
-// The crate scenario into `dir`, with two inputs given live as a studio would, to `until`.
-void record_live_run(const fs::path& dir, Time until) {
+// The crate scenario recorded into `dir`: `script` drives the runner as a studio would (runs,
+// live inputs, edits); the run is finished after it.
+void record_crate_run(
+    const fs::path& dir,
+    const std::function<void(sim::ScenarioRunner&, const sim::ScenarioSpec&)>& script) {
   Diagnostics diags;
   auto spec = sim::load_scenario_file(crate_file(), diags);
   ASSERT_TRUE(spec && !diags.has_errors()) << format_diagnostics(diags);
   sim::ScenarioRunner runner(*spec, standard_library(), diags);
   sim::RunFileSink files(dir.string());
   runner.add_sink(files);
-  runner.run(2 * kSecond);
-  runner.operator_input({{{"turn", 0.5}}, {}});
-  runner.run(3 * kSecond);
-  runner.operator_input({{{"turn", -0.3}, {"forward", 0.3}}, {{"line", true}}});
-  runner.run(until);
+  script(runner, *spec);
   runner.finish();
   ASSERT_EQ(files.error(), "");
+}
+
+// The crate scenario into `dir`, with two inputs given live as a studio would, to `until`.
+void record_live_run(const fs::path& dir, Time until) {
+  record_crate_run(dir, [until](sim::ScenarioRunner& runner, const sim::ScenarioSpec&) {
+    runner.run(2 * kSecond);
+    runner.operator_input({{{"turn", 0.5}}, {}});
+    runner.run(3 * kSecond);
+    runner.operator_input({{{"turn", -0.3}, {"forward", 0.3}}, {{"line", true}}});
+    runner.run(until);
+  });
 }
 
 std::vector<std::string> lines_of(const std::string& text) {
@@ -111,27 +122,21 @@ TEST(CliReplay, ChangingOneInputsValueMakesTheReplayDifferAndSaysWhen) {
 // The crate scenario into `dir` with a live edit of each kind, as the studio makes them: the
 // leader's top speed at 2 s, then its diagram with a block halving the stick at 4 s.
 void record_edited_run(const fs::path& dir) {
-  Diagnostics diags;
-  auto spec = sim::load_scenario_file(crate_file(), diags);
-  ASSERT_TRUE(spec && !diags.has_errors()) << format_diagnostics(diags);
-  sim::ScenarioRunner runner(*spec, standard_library(), diags);
-  sim::RunFileSink files(dir.string());
-  runner.add_sink(files);
-  runner.run(2 * kSecond);
-  runner.edit_param(0, "speed", Value(0.25));
-  runner.run(4 * kSecond);
-  const std::string file = spec->robots[0].diagram;
-  json d = json::parse(testing::read_text(file));
-  d["blocks"].push_back(
-      {{"id", "slow"}, {"type", "flow.calculate"}, {"params", {{"expression", "value * 0.5"}}}});
-  for (auto& w : d["wires"]) {
-    if (w["from"] == "stick.forward" && w["to"] == "speed.speed") w["to"] = "slow.in";
-  }
-  d["wires"].push_back({{"from", "slow.out"}, {"to", "speed.speed"}});
-  runner.edit_diagram(0, file, d.dump(2));
-  runner.run(6 * kSecond);
-  runner.finish();
-  ASSERT_EQ(files.error(), "");
+  record_crate_run(dir, [](sim::ScenarioRunner& runner, const sim::ScenarioSpec& spec) {
+    runner.run(2 * kSecond);
+    runner.edit_param(0, "speed", Value(0.25));
+    runner.run(4 * kSecond);
+    const std::string file = spec.robots[0].diagram;
+    json d = json::parse(testing::read_text(file));
+    d["blocks"].push_back(
+        {{"id", "slow"}, {"type", "flow.calculate"}, {"params", {{"expression", "value * 0.5"}}}});
+    for (auto& w : d["wires"]) {
+      if (w["from"] == "stick.forward" && w["to"] == "speed.speed") w["to"] = "slow.in";
+    }
+    d["wires"].push_back({{"from", "slow.out"}, {"to", "speed.speed"}});
+    runner.edit_diagram(0, file, d.dump(2));
+    runner.run(6 * kSecond);
+  });
 }
 
 TEST(CliReplay, ARunWithAParamEditAndADiagramEditReplaysIdentical) {
