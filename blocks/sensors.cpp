@@ -122,7 +122,16 @@ struct Laser {
   static constexpr In<Value> read{0};
   static constexpr Out<Value> scan{0};
   static constexpr Out<Value> ranges{1};
+  static constexpr Out<Value> ranges_mm{2};
   static constexpr Param<bool> notify{0};
+
+  // VPL's SickLRF DistanceMeasurements: whole millimetres (vpl/ imports read this).
+  static Value millimetres(const std::vector<double>& ranges) {
+    ValueList mm;
+    mm.reserve(ranges.size());
+    for (double r : ranges) mm.emplace_back(static_cast<int64_t>(std::lround(r * 1000.0)));
+    return Value::list(std::move(mm));
+  }
 
   static void emit_scan(FireContext& c) {
     auto* laser = need(c, &RobotServices::laser, "laser rangefinder");
@@ -137,6 +146,7 @@ struct Laser {
     c.emit(scan, Value::record(scan_type(),
                                {list, latest.first_angle, latest.angle_step, latest.max_range}));
     c.emit(ranges, list);
+    if (c.output_used(ranges_mm)) c.emit(ranges_mm, millimetres(latest.ranges));
   }
 
   static BlockInfo info() {
@@ -145,6 +155,8 @@ struct Laser {
         .optional_input(read, "read", Type::any(), "reads the latest scan now")
         .output(scan, "scan", scan_type(), "{ranges, first_angle, angle_step, max_range}; rad, m")
         .output(ranges, "ranges", Type::list(Type::number()), "ranges, m, from first_angle on")
+        .output(ranges_mm, "ranges_mm", Type::list(Type::integer()),
+                "ranges in whole mm (VPL's DistanceMeasurements), from first_angle on")
         .param(notify, "notify", Type::boolean(), Value(true), "", "fire on every scan")
         .on_start([](FireContext& c) {
           if (c[notify]) c.subscribe(kChannelLaser);

@@ -233,6 +233,28 @@ Command fmt_command(CLI::App& formica, Io io) {
   return {c, [o, io] { return fmt(*o, std::cin, io.out, io.err); }};
 }
 
+Command import_vpl_command(CLI::App& formica, Io io) {
+  auto o = std::make_shared<ImportVplOptions>();
+  CLI::App* c = formica.add_subcommand(
+      "import-vpl", "Import Microsoft Robotics Developer Studio VPL projects as diagram files");
+  c->add_option("SRC", o->sources,
+                "a .mvpl project, a Diagrams.xml.compressed / Dataflow.xml.compressed file, or a "
+                "folder holding them")
+      ->required()
+      ->type_name("");
+  c->add_option("--out,-o", o->out_dir,
+                "the folder to write to (one SRC: its files; several: a folder per project)")
+      ->required()
+      ->type_name("DIR");
+  c->add_flag("--json", o->json, "print import-report.json instead of the summary");
+  c->footer(examples({
+      "formica import-vpl ../shared/vpl-corpus/Lab4-DrawSquare --out imported/square",
+      "formica run imported/square/DrawSquare.scenario.json --out out/square",
+      "formica import-vpl ../shared/vpl-corpus/* --out imported",
+  }));
+  return {c, [o, io] { return import_vpl(*o, io.out, io.err); }};
+}
+
 Command blocks_command(CLI::App& formica, Io io) {
   auto markdown = std::make_shared<bool>(false);
   auto json = std::make_shared<bool>(false);
@@ -399,7 +421,7 @@ int run_command_line(const std::vector<std::string>& args, std::ostream& out, st
       check_command(app, io),  run_command(app, io),    test_command(app, io),
       replay_command(app, io), blocks_command(app, io), diagnostics_command(app, io),
       dot_command(app, io),    graph_command(app, io),  schema_command(app, io),
-      fmt_command(app, io),    studio_command(app, io),
+      fmt_command(app, io),    studio_command(app, io), import_vpl_command(app, io),
   };
   std::vector<std::string> names;
   for (auto& c : commands) {

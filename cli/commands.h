@@ -139,6 +139,18 @@ struct FmtOptions {
 /// when a file would change ("would reformat FILE").
 int fmt(const FmtOptions& options, std::istream& in, std::ostream& out, std::ostream& err);
 
+// `formica import-vpl` ---------------------------------------------------------------------
+
+struct ImportVplOptions {
+  std::vector<std::string> sources;  // .mvpl files, *.xml.compressed files or their folders
+  std::string out_dir;               // one source: the files go here; several: OUT/NAME/
+  bool json = false;                 // print import-report.json instead of the summary
+};
+/// `formica import-vpl SRC... --out DIR`: each MRDS VPL project as Formica files in their
+/// canonical form (docs/vpl-import.md), with import-report.json. Returns kExitFailed when a
+/// source could not be imported (diagnostics on err).
+int import_vpl(const ImportVplOptions& options, std::ostream& out, std::ostream& err);
+
 // `formica blocks`, `formica diagnostics` --------------------------------------------------
 
 enum class CatalogFormat { Text, Markdown, Json };

@@ -1,0 +1,65 @@
+// What each VPL service operation becomes in Formica (docs/vpl-import.md, "Services"): a
+// block of the library, the request's fields on its input ports, its output as the
+// response, and an expression that gives the response or notification VPL's own shape, so
+// that the program's expressions (`Pressed`, `DistanceMeasurements.Length`) read as written.
+#pragma once
+
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace formica::vpl {
+
+/// A request field and the input port it goes to; `fallback` is the literal sent when the
+/// program leaves the field unset ("null"), "" when the port may stay unwired.
+struct FieldPort {
+  std::string_view field;
+  std::string_view port;
+  std::string_view fallback = "";
+  std::string_view scale = "";  // an expression of `x` turning VPL's unit into Formica's
+};
+
+/// How a notification is fed when it has no block of its own: from every block of this
+/// type in the same diagram (the completion of DriveDistance, a timer's firing).
+struct FedBy {
+  std::string_view type;
+  std::string_view port;
+  std::string_view type2 = "";  // a second type with the same port, or ""
+};
+
+struct ServiceOperation {
+  std::string_view contract;   // full contract URI
+  std::string_view operation;  // request or notification name
+  bool notification = false;
+  std::string_view block;          // the Formica block type
+  std::string_view params = "{}";  // its params (JSON), with ${field} taken from a literal field
+  std::vector<FieldPort> fields = {};
+  std::string_view trigger = "";  // an input taking the whole message
+  std::string_view output = "";   // the output that answers (or notifies)
+  std::string_view shape = "";    // an expression of `value` giving VPL's message
+  FedBy fed_by = {};
+  std::string_view doc = "";
+};
+
+/// A service contract Formica knows, for the report and the scenario.
+struct ServiceContract {
+  std::string_view contract;
+  std::string_view name;  // "Generic Differential Drive"
+  bool robot = false;     // a part of a robot: the project needs a world
+  std::string_view note = "";
+};
+
+/// The operation of a contract, or nullptr.
+const ServiceOperation* find_operation(std::string_view contract, std::string_view operation,
+                                       bool notification);
+/// Every operation known (for docs/vpl-import.md's table and its drift test).
+const std::vector<ServiceOperation>& service_operations();
+/// A contract known, or nullptr.
+const ServiceContract* find_contract(std::string_view contract);
+const std::vector<ServiceContract>& service_contracts();
+
+/// VPL's enumeration constants used in expressions (`DriveStage.Completed`) and the string
+/// Formica carries for each.
+const std::vector<std::pair<std::string_view, std::string_view>>& enum_constants();
+
+}  // namespace formica::vpl

@@ -1,0 +1,1044 @@
+#include "vpl/translate.h"
+
+#include <algorithm>
+#include <cctype>
+#include <cmath>
+#include <functional>
+#include <map>
+#include <optional>
+#include <set>
+
+#include "vpl/adapters.h"
+#include "vpl/services.h"
+
+namespace formica::vpl {
+namespace {
+
+using json = nlohmann::ordered_json;
+
+std::string last_part(std::string_view path) {
+  size_t dot = path.rfind('.');
+  return std::string(dot == std::string_view::npos ? path : path.substr(dot + 1));
+}
+
+std::string parent(std::string_view path) {
+  size_t dot = path.rfind('.');
+  return std::string(dot == std::string_view::npos ? std::string_view{} : path.substr(0, dot));
+}
+
+// "SetDrivePower" -> "set_drive_power", "TurningRadiusToWheelPowers" -> "turning_radius_...".
+std::string snake(std::string_view name) {
+  std::string s;
+  for (size_t i = 0; i < name.size(); ++i) {
+    unsigned char ch = static_cast<unsigned char>(name[i]);
+    if (std::isupper(ch) && i > 0 &&
+        (std::islower(static_cast<unsigned char>(name[i - 1])) ||
+         (i + 1 < name.size() && std::islower(static_cast<unsigned char>(name[i + 1]))))) {
+      if (!s.empty() && s.back() != '_') s += '_';
+    }
+    s += std::isalnum(ch) ? static_cast<char>(std::tolower(ch)) : '_';
+  }
+  if (s.empty() || std::isdigit(static_cast<unsigned char>(s[0]))) s = "b_" + s;
+  return s;
+}
+
+bool is_ident_start(char c) {
+  return std::isalpha(static_cast<unsigned char>(c)) || c == '_';
+}
+bool is_ident(char c) {
+  return std::isalnum(static_cast<unsigned char>(c)) || c == '_';
+}
+
+// The literal a Data block's expression holds, as a JSON value of its type; nullopt when the
+// expression is not a plain literal.
+std::optional<json> data_literal(std::string_view expr, std::string_view type) {
+  std::string e(expr);
+  std::string t = formica_type(type);
+  if (t == "string" || (!e.empty() && (e[0] == '"' || e[0] == '@'))) {
+    bool verbatim = !e.empty() && e[0] == '@';
+    std::string body = verbatim ? e.substr(1) : e;
+    if (body.size() < 2 || body.front() != '"' || body.back() != '"') return std::nullopt;
+    body = body.substr(1, body.size() - 2);
+    std::string out;
+    for (size_t i = 0; i < body.size(); ++i) {
+      if (verbatim && body[i] == '"' && i + 1 < body.size() && body[i + 1] == '"') {
+        out += '"';
+        ++i;
+      } else if (!verbatim && body[i] == '\\' && i + 1 < body.size()) {
+        char n = body[++i];
+        out += n == 'n' ? '\n' : n == 't' ? '\t' : n;
+      } else if (body[i] == '"') {
+        return std::nullopt;
+      } else {
+        out += body[i];
+      }
+    }
+    return json(out);
+  }
+  if (e == "true" || e == "false") return json(e == "true");
+  if (!e.empty() && (e.back() == 'f' || e.back() == 'd' || e.back() == 'm')) e.pop_back();
+  char* end = nullptr;
+  double d = std::strtod(e.c_str(), &end);
+  if (e.empty() || end != e.c_str() + e.size() || !std::isfinite(d)) return std::nullopt;
+  bool integral = e.find_first_of(".eE") == std::string::npos;
+  if (t == "int" || (t.empty() && integral)) return json(static_cast<int64_t>(d));
+  return json(d);
+}
+
+// The Formica value of a field left unset ("null" in VPL): the zero of its type.
+std::string zero_of(const std::string& type) {
+  if (type == "number") return "0.0";
+  if (type == "int") return "0";
+  if (type == "bool") return "false";
+  if (type == "string") return "\"\"";
+  return "0.0";
+}
+
+std::string record_type(const std::vector<Field>& fields) {
+  std::string t = "{";
+  for (const auto& f : fields) {
+    std::string ft = formica_type(f.clr_type);
+    t += (t.size() > 1 ? ", " : "") + f.name + ": " + (ft.empty() ? "number" : ft);
+  }
+  return t + "}";
+}
+
+// ---------------------------------------------------------------------------------------
+// One diagram being built.
+struct Builder {
+  std::string diagram;
+  json blocks = json::array();
+  json view = json::object();
+  std::set<std::string> ids;
+  std::map<std::string, int> counters;
+  // VPL pins -> Formica ends.
+  std::map<std::string, std::vector<std::string>> sources;  // VPL source pin -> "blk.port"
+  std::map<std::string, std::vector<std::string>> sinks;    // VPL sink pin -> "blk.port"
+  std::map<std::string, std::vector<std::string>> feeds;    // Formica input -> its sources
+  std::vector<std::string> feed_order;
+  std::vector<std::pair<std::string, std::string>> direct;  // wires made as they are
+  std::map<std::string, std::string> type_of;               // block id -> type
+
+  std::string new_id(const std::string& prefix) {
+    std::string base = prefix.empty() ? "block" : prefix;
+    for (;;) {
+      std::string id = base + "_" + std::to_string(++counters[base]);
+      if (ids.insert(id).second) return id;
+    }
+  }
+  std::string add(const std::string& prefix, const std::string& type, json params,
+                  const std::string& doc, std::optional<std::pair<double, double>> at) {
+    std::string id = new_id(prefix);
+    json b = {{"id", id}, {"type", type}};
+    if (!doc.empty()) b["doc"] = doc;
+    if (!params.empty()) b["params"] = std::move(params);
+    blocks.push_back(std::move(b));
+    type_of[id] = type;
+    if (at) view[id] = json::array({std::lround(at->first), std::lround(at->second)});
+    return id;
+  }
+  void feed(const std::string& input, const std::string& source) {
+    auto& f = feeds[input];
+    if (f.empty()) feed_order.push_back(input);
+    if (std::find(f.begin(), f.end(), source) == f.end()) f.push_back(source);
+  }
+};
+
+struct Position {
+  double x = 0, y = 0;
+};
+
+class DiagramTranslator {
+ public:
+  DiagramTranslator(const Program& program, const Activity& activity, const XmlFile& xml,
+                    Translation& out, Diagnostics& diags,
+                    const std::map<std::string, std::string>& activity_files)
+      : program_(program),
+        activity_(activity),
+        xml_(xml),
+        out_(out),
+        diags_(diags),
+        activity_files_(activity_files) {
+    for (const auto& f : activity.state) state_names_.push_back(f.name);
+  }
+
+  TranslatedDiagram run(const std::string& name, const std::string& file) {
+    b_.diagram = name;
+    json d = {{"format", "formica-diagram/1"}, {"name", name}};
+    d["doc"] = activity_.is_root ? "Imported from the VPL program '" + name + "'."
+                                 : "Imported from the VPL custom activity '" + name +
+                                       "' (activity " + activity_.name + ").";
+    declare_interface(d);
+    for (const auto& action : activity_.actions) translate_action(action);
+    for (const auto& c : program_.comments) {
+      if (c.action.rfind(program_prefix() + "." + activity_.name + ".", 0) == 0) {
+        b_.add("comment", "flow.comment", {{"text", c.box.text}}, "", at(c.box));
+      }
+    }
+    finish_subscriptions();
+    for (const auto& action : activity_.actions) {
+      action_ = &action;
+      connect(action.body);
+    }
+    json wires = make_wires();
+    d["blocks"] = b_.blocks;
+    d["wires"] = wires;
+    if (!b_.view.empty()) d["view"] = b_.view;
+    return {file, d, b_.blocks.size(), wires.size()};
+  }
+
+ private:
+  const Program& program_;
+  const Activity& activity_;
+  const XmlFile& xml_;
+  Translation& out_;
+  Diagnostics& diags_;
+  const std::map<std::string, std::string>& activity_files_;
+  std::vector<std::string> state_names_;
+  Builder b_;
+  const Action* action_ = nullptr;
+  std::set<std::string> consumed_;  // node paths folded into another node
+  // Subscriptions fed by every block of a type (drive completion, timers), made at the end.
+  struct PendingFeed {
+    std::string input;
+    FedBy fed_by;
+  };
+  std::vector<PendingFeed> pending_;
+  // Custom activity blocks, by the box they sit in and the instance.
+  std::map<std::string, std::string> activity_blocks_;
+  std::map<std::string, std::vector<std::string>> instance_blocks_;
+  std::map<std::string, std::string> request_merge_;  // this activity's action -> its entry
+
+  std::string program_prefix() const {
+    size_t dot = action_path_prefix().find('.');
+    return dot == std::string::npos ? "program" : action_path_prefix().substr(0, dot);
+  }
+  std::string action_path_prefix() const {
+    return activity_.actions.empty() ? std::string("program") : activity_.actions.front().path;
+  }
+
+  void note(const std::string& kind, const std::string& block, const std::string& message) {
+    out_.notes.push_back({kind, b_.diagram, block, message});
+  }
+
+  std::optional<std::pair<double, double>> at(const Box& box) const {
+    return std::make_pair(box.left, box.top);
+  }
+  // The box a model path lies in: its own, or the nearest enclosing one.
+  const Box* box_of(std::string path) const {
+    while (!path.empty()) {
+      if (auto it = program_.boxes.find(path); it != program_.boxes.end()) return &it->second;
+      path = parent(path);
+    }
+    return nullptr;
+  }
+  std::optional<std::pair<double, double>> at_path(const std::string& path, double dx = 0,
+                                                   double dy = 0) const {
+    const Box* box = box_of(path);
+    if (!box) return std::nullopt;
+    return std::make_pair(box->left + dx, box->top + dy);
+  }
+
+  std::string rewrite(std::string_view e) const { return rewrite_expression(e, state_names_); }
+
+  // Inputs, outputs and variables -----------------------------------------------------
+  void declare_interface(json& d) {
+    json inputs = json::object(), outputs = json::object(), variables = json::object();
+    for (const auto& a : activity_.actions) {
+      if (a.is_start) continue;
+      if (activity_.is_root && !has_content(a)) continue;
+      inputs[a.name] = {{"type", a.request.empty() ? "any" : record_type(a.request)},
+                        {"doc", "VPL action " + a.name}};
+      for (const auto& r : a.responses) {
+        outputs[a.name] = {{"type", r.fields.empty() ? "any" : record_type(r.fields)},
+                           {"doc", "the response of " + a.name}};
+      }
+    }
+    for (const auto& n : activity_.notifications) {
+      outputs[n.name] = {{"type", n.fields.empty() ? "any" : record_type(n.fields)},
+                         {"doc", "VPL notification " + n.name}};
+    }
+    for (const auto& f : activity_.state) {
+      std::string t = formica_type(f.clr_type);
+      if (t.empty()) t = "number";
+      variables[f.name] = {{"type", t}, {"initial", json::parse(zero_of(t))}};
+    }
+    if (!inputs.empty()) d["inputs"] = inputs;
+    if (!outputs.empty()) d["outputs"] = outputs;
+    if (!variables.empty()) d["variables"] = variables;
+  }
+
+  static bool has_content(const Action& a) {
+    for (const auto& n : a.body.nodes) {
+      if (n.kind != "Reply") return true;
+    }
+    return !a.body.subscriptions.empty();
+  }
+
+  // One action -------------------------------------------------------------------------
+  void translate_action(const Action& action) {
+    action_ = &action;
+    std::string request = action.path + ".request";
+    if (action.is_start) {
+      if (connected_from(request)) {
+        std::string id =
+            b_.add("start", "flow.start", json::object(), "VPL: the start of the program", {});
+        b_.sources[request].push_back(id + ".out");
+      }
+    } else if (activity_.is_root && !has_content(action)) {
+      return;
+    } else {
+      b_.sources[request].push_back("inputs." + action.name);
+    }
+    fold_transformations(action.body);
+    for (const auto& n : action.body.nodes) {
+      if (!consumed_.count(n.path)) translate_node(n);
+    }
+    for (const auto& s : action.body.subscriptions) translate_subscription(s);
+  }
+
+  bool connected_to(const std::string& pin) const {
+    for (const auto& c : action_->body.connections) {
+      if (c.to == pin) return true;
+    }
+    return false;
+  }
+
+  bool connected_from(const std::string& pin) const {
+    for (const auto& c : action_->body.connections) {
+      if (c.from == pin) return true;
+    }
+    return false;
+  }
+
+  const Node* node_at(const Body& body, const std::string& path) const {
+    for (const auto& n : body.nodes) {
+      if (n.path == path) return &n;
+    }
+    return nullptr;
+  }
+  const Connection* connection_to(const Body& body, const std::string& to) const {
+    for (const auto& c : body.connections) {
+      if (c.to == to) return &c;
+    }
+    return nullptr;
+  }
+
+  // A request's transformation: a NoOp feeding one Calculate per field into a Join whose
+  // record goes to an Invoke, Reply or Notify. Folded into the target: its entry (the
+  // NoOp's sink) and the field expressions.
+  struct Request {
+    std::string entry;
+    std::vector<std::pair<std::string, std::string>> fields;
+    bool folded = false;
+  };
+  std::map<std::string, Request> requests_;  // by target node path
+
+  void fold_transformations(const Body& body) {
+    for (const auto& t : body.nodes) {
+      if (t.kind != "Invoke" && t.kind != "Reply" && t.kind != "Notify") continue;
+      std::string in = t.path + (t.kind == "Invoke" ? ".in" : ".sink");
+      Request r{in, {}, false};
+      const Connection* c = connection_to(body, in);
+      const Node* join = c ? node_at(body, parent(c->from)) : nullptr;
+      if (join && join->kind == "Join" && join->skip) try_fold(body, *join, r);
+      requests_[t.path] = r;
+    }
+  }
+
+  void try_fold(const Body& body, const Node& join, Request& r) {
+    std::string noop;
+    std::vector<std::pair<std::string, std::string>> fields;
+    std::vector<std::string> parts{join.path};
+    for (const auto& field : join.inputs) {
+      const Connection* c = connection_to(body, join.path + "." + field + ".sink");
+      const Node* calc = c ? node_at(body, parent(c->from)) : nullptr;
+      if (!calc || calc->kind != "Calculate") return;
+      const Connection* in = connection_to(body, calc->path + ".sink");
+      const Node* n = in ? node_at(body, parent(in->from)) : nullptr;
+      if (!n || n->kind != "NoOp" || (!noop.empty() && n->path != noop)) return;
+      noop = n->path;
+      fields.emplace_back(field, calc->expression);
+      parts.push_back(calc->path);
+    }
+    if (noop.empty()) return;
+    parts.push_back(noop);
+    for (const auto& p : parts) consumed_.insert(p);
+    r = {noop + ".sink", std::move(fields), true};
+  }
+
+  // Nodes ------------------------------------------------------------------------------
+  void translate_node(const Node& n) {
+    const Box* box = box_of(n.path);
+    auto pos = box ? at(*box) : std::nullopt;
+    std::string origin = "VPL " + n.kind + " '" + n.name + "'";
+    if (n.kind == "Calculate") {
+      bool data = box && box->view_kind == "Create" && program_.boxes.count(n.path);
+      auto literal = data ? data_literal(n.expression, box->create_type) : std::nullopt;
+      if (literal) {
+        std::string id = b_.add("data", "flow.data", {{"value", *literal}},
+                                "VPL Data '" + n.expression + "'", pos);
+        b_.sinks[n.path + ".sink"].push_back(id + ".trigger");
+        b_.sources[n.path + ".source"].push_back(id + ".out");
+        return;
+      }
+      std::string id =
+          b_.add("calculate", "flow.calculate", {{"expression", rewrite(n.expression)}},
+                 "VPL Calculate '" + n.expression + "'", pos);
+      pins(n, id, "in", "out");
+    } else if (n.kind == "NoOp") {
+      std::string id = b_.add("noop", "flow.noop", json::object(), origin, pos);
+      pins(n, id, "in", "out");
+    } else if (n.kind == "Choice") {
+      translate_choice(n, pos);
+    } else if (n.kind == "Join") {
+      json inputs = json::array();
+      for (const auto& i : n.inputs) inputs.push_back(i);
+      std::string id = b_.add("join", "flow.join", {{"inputs", inputs}}, origin, pos);
+      for (const auto& i : n.inputs) b_.sinks[n.path + "." + i + ".sink"].push_back(id + "." + i);
+      b_.sources[n.path + ".source"].push_back(id + ".out");
+    } else if (n.kind == "Merge") {
+      translate_merge(n, pos);
+    } else if (n.kind == "Set" || n.kind == "Get") {
+      translate_variable(n, pos);
+    } else if (n.kind == "Reply" || n.kind == "Notify") {
+      translate_answer(n, pos);
+    } else if (n.kind == "Invoke") {
+      translate_invoke(n);
+    } else {
+      diags_.add("W310", SourceRef::fixed(xml_loc(xml_, n.xml)),
+                 "VPL node '" + n.name + "' of kind " + n.kind + " is not imported");
+      note("dropped", n.name, "node of kind " + n.kind + " not imported");
+    }
+  }
+
+  void pins(const Node& n, const std::string& id, const std::string& in, const std::string& out) {
+    b_.sinks[n.path + ".sink"].push_back(id + "." + in);
+    b_.sources[n.path + ".source"].push_back(id + "." + out);
+  }
+
+  void translate_choice(const Node& n, std::optional<std::pair<double, double>> pos) {
+    std::vector<const Node::Condition*> tests;
+    const Node::Condition* otherwise = nullptr;
+    for (const auto& c : n.conditions) {
+      if (c.is_else) {
+        otherwise = &c;
+      } else {
+        tests.push_back(&c);
+      }
+    }
+    json condition;
+    if (tests.size() == 1) {
+      condition = rewrite(tests[0]->test);
+    } else {
+      condition = json::array();
+      for (const auto* t : tests) condition.push_back(rewrite(t->test));
+    }
+    std::string id =
+        b_.add("if", "flow.if", {{"condition", condition}}, "VPL If '" + n.name + "'", pos);
+    b_.sinks[n.path + ".sink"].push_back(id + ".in");
+    for (size_t i = 0; i < tests.size(); ++i) {
+      std::string port = tests.size() == 1 ? "then" : "case" + std::to_string(i + 1);
+      b_.sources[n.path + "." + tests[i]->name + ".source"].push_back(id + "." + port);
+    }
+    if (otherwise) b_.sources[n.path + "." + otherwise->name + ".source"].push_back(id + ".else");
+  }
+
+  void translate_merge(const Node& n, std::optional<std::pair<double, double>> pos) {
+    int count = std::max<int>(2, static_cast<int>(n.inputs.size()));
+    std::string id = b_.add("merge", "flow.merge", {{"inputs", count}}, "VPL Merge", pos);
+    for (size_t i = 0; i < n.inputs.size(); ++i) {
+      b_.sinks[n.path + "." + n.inputs[i]].push_back(id + ".in" + std::to_string(i + 1));
+    }
+    b_.sources[n.path + ".source"].push_back(id + ".out");
+  }
+
+  // Set stores and passes its value on; what follows it reads the new value (VPL runs it
+  // after the store), so the value goes on in the next microstep, once the store landed.
+  void translate_variable(const Node& n, std::optional<std::pair<double, double>> pos) {
+    std::string var = last_part(n.field);
+    std::string prefix = (n.kind == "Set" ? "set_" : "get_") + snake(var);
+    std::string id =
+        b_.add(prefix, "flow.variable", {{"name", var}}, "VPL Variable " + n.kind + " " + var, pos);
+    if (n.kind == "Get") return pins(n, id, "get", "value");
+    b_.sinks[n.path + ".sink"].push_back(id + ".set");
+    if (!connected_from(n.path + ".source")) return;
+    auto then_pos =
+        pos ? std::make_optional(std::make_pair(pos->first + 40, pos->second + 50)) : std::nullopt;
+    std::string then = b_.add(prefix + "_then", "flow.wait", {{"duration", 0.0}},
+                              "what follows the Set of " + var + " sees its new value", then_pos);
+    b_.sinks[n.path + ".sink"].push_back(then + ".in");
+    b_.sources[n.path + ".source"].push_back(then + ".out");
+  }
+
+  // Reply and Notify: the response or notification record, built from its fields.
+  void translate_answer(const Node& n, std::optional<std::pair<double, double>> pos) {
+    std::string name = last_part(n.target);
+    bool reply = n.kind == "Reply";
+    // The start handler's Reply answers nobody; an answer nothing reaches never runs.
+    if ((reply && action_->is_start) || !connected_to(requests_[n.path].entry)) return;
+    if (reply) name = action_->name;
+    std::string id =
+        b_.add(reply ? "reply" : "notify", reply ? "flow.reply" : "flow.notify", {{"output", name}},
+               reply ? "VPL Reply of " + name : "VPL Notify " + name, pos);
+    const Request& r = requests_[n.path];
+    if (!r.folded || r.fields.empty()) return b_.sinks[r.entry].push_back(id + ".in");
+    std::string calc = request_calculate(r, id, pos);
+    b_.sinks[r.entry].push_back(calc + ".in");
+    b_.direct.emplace_back(calc + ".out", id + ".in");
+  }
+
+  // A Calculate building a record of the request's fields; returns its id.
+  std::string request_calculate(const Request& r, const std::string& for_id,
+                                std::optional<std::pair<double, double>> pos) {
+    std::string e = "{";
+    for (const auto& [f, x] : r.fields) {
+      e += (e.size() > 1 ? ", " : "") + f + ": " + (x == "null" ? "0.0" : rewrite(x));
+    }
+    e += "}";
+    auto p = pos ? std::make_optional(std::make_pair(pos->first - 120, pos->second)) : pos;
+    return b_.add(for_id + "_request", "flow.calculate", {{"expression", e}},
+                  "the request of " + for_id + " (VPL's data connection)", p);
+  }
+
+  // Invoke: a service operation or a custom activity's action.
+  void translate_invoke(const Node& n) {
+    if (!n.action.empty()) return translate_activity_call(n);
+    std::string service = first_part_after_program(n.peer);
+    const Service* s = program_.service(service);
+    std::string contract = s ? s->contract : n.contract;
+    if (std::find(out_.contracts.begin(), out_.contracts.end(), contract) == out_.contracts.end())
+      out_.contracts.push_back(contract);
+    if (auto* c = find_contract(contract); c && c->robot) out_.drives_robot = true;
+    const ServiceOperation* op = find_operation(contract, n.operation, false);
+    std::string use = parent(parent(n.path));
+    auto pos = at_path(n.path, 0, offset_in_box(use, n.path));
+    std::string friendly = s && !s->friendly_name.empty() ? s->friendly_name : service;
+    if (!op) return unsupported(n, friendly, contract, pos);
+    std::string origin = "VPL " + friendly + " (" + last_part(n.peer) + "): " + n.operation +
+                         (op->doc.empty() ? "" : "; " + std::string(op->doc));
+    const Request& r = requests_[n.path];
+    std::string id =
+        b_.add(snake(n.operation), std::string(op->block), operation_params(*op, r), origin, pos);
+    wire_request(*op, r, id, pos);
+    answer(n, *op, id, pos);
+    if (op->block.rfind("vpl/", 0) == 0) use_adapter(op->block);
+  }
+
+  std::map<std::string, int> box_slots_;
+  double offset_in_box(const std::string& use, const std::string& path) {
+    auto [it, fresh] = box_slots_.try_emplace(use + "|" + path, 0);
+    if (fresh) it->second = static_cast<int>(box_slots_.size());
+    int n = 0;
+    for (const auto& [k, v] : box_slots_) n += k.rfind(use + "|", 0) == 0 && v < it->second;
+    return 70.0 * n;
+  }
+
+  std::string first_part_after_program(const std::string& peer) const {
+    size_t a = peer.find('.');
+    if (a == std::string::npos) return peer;
+    size_t b = peer.find('.', a + 1);
+    return peer.substr(a + 1, b == std::string::npos ? std::string::npos : b - a - 1);
+  }
+
+  json operation_params(const ServiceOperation& op, const Request& r) {
+    std::string text(op.params);
+    for (size_t p = text.find("${"); p != std::string::npos; p = text.find("${")) {
+      size_t end = text.find('}', p);
+      std::string spec = text.substr(p + 2, end - p - 2);
+      std::string field = spec.substr(0, spec.find('/'));
+      double scale = spec.find('/') == std::string::npos
+                         ? 1.0
+                         : std::strtod(spec.substr(spec.find('/') + 1).c_str(), nullptr);
+      std::string value = "1.0";
+      for (const auto& [f, x] : r.fields) {
+        if (f != field) continue;
+        if (auto lit = data_literal(x, "System.Double"); lit && lit->is_number()) {
+          value = json(lit->get<double>() / scale).dump();
+        } else {
+          note("semantics", std::string(op.operation),
+               field + " '" + x + "' is computed at run time; Formica's " + std::string(op.block) +
+                   " takes a fixed value (1 s)");
+        }
+      }
+      text.replace(p, end - p + 1, value);
+    }
+    return json::parse(text);
+  }
+
+  void wire_request(const ServiceOperation& op, const Request& r, const std::string& id,
+                    std::optional<std::pair<double, double>> pos) {
+    if (!op.trigger.empty()) return b_.sinks[r.entry].push_back(id + "." + std::string(op.trigger));
+    std::vector<std::pair<std::string, std::string>> ports;  // port, expression
+    for (const auto& fp : op.fields) {
+      std::string x = r.folded ? "" : "value." + std::string(fp.field);
+      for (const auto& [f, e] : r.fields) {
+        if (f == fp.field) x = e;
+      }
+      if (x.empty() || x == "null") x = std::string(fp.fallback);
+      if (x.empty()) continue;
+      x = rewrite(x);
+      if (!fp.scale.empty())
+        x = std::string(fp.scale).replace(fp.scale.find('x'), 1, "(" + x + ")");
+      ports.emplace_back(std::string(fp.port), x);
+    }
+    if (ports.size() == 1 && ports[0].second == "value") {
+      return b_.sinks[r.entry].push_back(id + "." + ports[0].first);
+    }
+    std::string e;
+    if (ports.size() == 1) {
+      e = ports[0].second;
+    } else {
+      for (const auto& [p, x] : ports) e += (e.empty() ? "{" : ", ") + p + ": " + x;
+      e += "}";
+    }
+    auto p = pos ? std::make_optional(std::make_pair(pos->first - 130, pos->second)) : pos;
+    std::string calc = b_.add(id + "_request", "flow.calculate", {{"expression", e}},
+                              "the request of " + id + " (VPL's data connection)", p);
+    b_.sinks[r.entry].push_back(calc + ".in");
+    for (const auto& [port, x] : ports) {
+      b_.direct.emplace_back(calc + ".out" + (ports.size() == 1 ? "" : "." + port),
+                             id + "." + port);
+    }
+  }
+
+  // The response pins of an Invoke: its block's output, in VPL's shape when it has one.
+  void answer(const Node& n, const ServiceOperation& op, const std::string& id,
+              std::optional<std::pair<double, double>> pos) {
+    std::string from = id + "." + std::string(op.output);
+    for (const auto& resp : n.responses) {
+      std::string pin = n.path + "." + n.response_choice + "." + resp;
+      if (!connected_from(pin)) continue;
+      if (!op.shape.empty()) {
+        auto p = pos ? std::make_optional(std::make_pair(pos->first + 130, pos->second)) : pos;
+        std::string shape =
+            b_.add(id + "_response", "flow.calculate", {{"expression", std::string(op.shape)}},
+                   "the response of " + id + " as VPL saw it", p);
+        b_.direct.emplace_back(from, shape + ".in");
+        from = shape + ".out";
+      }
+      b_.sources[pin].push_back(from);
+    }
+  }
+
+  void unsupported(const Node& n, const std::string& service, const std::string& contract,
+                   std::optional<std::pair<double, double>> pos) {
+    json params = {{"service", service}, {"contract", contract}, {"operation", n.operation}};
+    std::string id =
+        b_.add(snake(n.operation.empty() ? "unsupported" : n.operation), "vpl.unsupported", params,
+               "VPL " + service + ": " + n.operation + " (no Formica equivalent)", pos);
+    b_.sinks[requests_[n.path].entry].push_back(id + ".in");
+    for (const auto& resp : n.responses) {
+      b_.sources[n.path + "." + n.response_choice + "." + resp].push_back(id + ".out");
+    }
+    note("unsupported", id, service + " (" + contract + "): " + n.operation);
+  }
+
+  void use_adapter(std::string_view name) {
+    std::string file(name);
+    for (const auto& d : out_.diagrams) {
+      if (d.file == file) return;
+    }
+    if (const auto* a = find_adapter(name)) {
+      TranslatedDiagram t{file, json::parse(a->text)};
+      t.blocks = t.json["blocks"].size();
+      t.wires = t.json["wires"].size();
+      out_.diagrams.push_back(std::move(t));
+    }
+  }
+
+  // A custom activity's action: a sub-diagram block, one per box and instance.
+  void translate_activity_call(const Node& n) {
+    std::string activity = first_part_after_program(n.action);
+    std::string action = last_part(n.action);
+    const Activity* callee = program_.activity(activity);
+    if (!callee) {
+      diags_.add(
+          "E308", SourceRef::fixed(xml_loc(xml_, n.xml)),
+          "'" + n.name + "' calls action '" + n.action + "' of an activity that does not exist",
+          "the program's activities are its <Activity> elements");
+      return;
+    }
+    const Request& r = requests_[n.path];
+    if (callee == &activity_) return self_call(n, action, r);
+    std::string use = parent(parent(n.path));
+    std::string key = use + "|" + n.peer;
+    std::string& id = activity_blocks_[key];
+    if (id.empty()) {
+      id = b_.add(snake(last_part(n.peer)), activity_files_.at(activity), json::object(),
+                  "VPL custom activity " + last_part(n.peer) + " (" + activity + ")", at_path(use));
+      instance_blocks_[n.peer].push_back(id);
+      if (!callee->state.empty() && instance_blocks_[n.peer].size() == 2) {
+        note("semantics", id,
+             "the activity " + activity +
+                 " keeps state and is used from several boxes: in "
+                 "VPL they share one instance, in Formica each box has its own");
+      }
+    }
+    const Action* a = nullptr;
+    for (const auto& x : callee->actions) {
+      if (x.name == action) a = &x;
+    }
+    wire_activity_request(r, a, id + "." + action, at_path(use));
+    for (const auto& resp : n.responses) {
+      b_.sources[n.path + "." + n.response_choice + "." + resp].push_back(id + "." + action);
+    }
+  }
+
+  void wire_activity_request(const Request& r, const Action* a, const std::string& port,
+                             std::optional<std::pair<double, double>> pos) {
+    if (!r.folded || !a || a->request.empty()) return b_.sinks[r.entry].push_back(port);
+    Request full = r;
+    full.fields.clear();
+    for (const auto& f : a->request) {
+      std::string x = zero_of(formica_type(f.clr_type));
+      for (const auto& [name, e] : r.fields) {
+        if (name == f.name && e != "null") x = e;
+      }
+      full.fields.emplace_back(f.name, x);
+    }
+    std::string calc = request_calculate(full, port.substr(0, port.find('.')), pos);
+    b_.sinks[r.entry].push_back(calc + ".in");
+    b_.direct.emplace_back(calc + ".out", port);
+  }
+
+  // An activity calling its own action (VPL's recursion): the request goes round again, in
+  // the next microstep, into the action's own entry.
+  void self_call(const Node& n, const std::string& action, const Request& r) {
+    std::string use = parent(parent(n.path));
+    std::string id =
+        b_.add("again", "flow.wait", {{"duration", 0.0}},
+               "VPL recursion: " + action + " calls itself (next microstep)", at_path(use));
+    const Action* a = nullptr;
+    for (const auto& x : activity_.actions) {
+      if (x.name == action) a = &x;
+    }
+    wire_activity_request(r, a, id + ".in", at_path(use));
+    b_.sources[action_path(action) + ".request"].push_back(id + ".out");
+    for (const auto& resp : n.responses) {
+      if (connected_from(n.path + "." + n.response_choice + "." + resp)) {
+        note("semantics", id,
+             "the response of the recursive call of " + action +
+                 " is used: Formica delivers it to the caller of the outermost call only");
+        diags_.add("W311", SourceRef::fixed(xml_loc(xml_, n.xml)),
+                   "the recursive call '" + n.name + "' of " + action +
+                       " uses its response, which Formica does not deliver inside the activity",
+                   "VPL's tail recursion (reply, then notify) imports as a loop");
+      }
+    }
+  }
+
+  std::string action_path(const std::string& action) const {
+    for (const auto& a : activity_.actions) {
+      if (a.name == action) return a.path;
+    }
+    return action;
+  }
+
+  // Subscriptions --------------------------------------------------------------------
+  void translate_subscription(const Subscription& s) {
+    std::string instance = first_part_after_program(s.peer);
+    if (const Activity* a = program_.activity(instance)) {
+      return subscribe_activity(s, *a);
+    }
+    const Service* svc = program_.service(instance);
+    std::string contract = svc ? svc->contract : s.contract;
+    if (std::find(out_.contracts.begin(), out_.contracts.end(), contract) == out_.contracts.end())
+      out_.contracts.push_back(contract);
+    if (auto* c = find_contract(contract); c && c->robot) out_.drives_robot = true;
+    const ServiceOperation* op = find_operation(contract, s.notification, true);
+    auto pos = at_path(s.path);
+    std::string friendly = svc && !svc->friendly_name.empty() ? svc->friendly_name : instance;
+    if (!op) {
+      Node n;
+      n.name = last_part(s.path);
+      n.operation = s.notification;
+      n.xml = s.xml;
+      std::string id = b_.add(
+          snake(s.notification.empty() ? "notification" : s.notification), "vpl.unsupported",
+          {{"service", friendly}, {"contract", contract}, {"operation", s.notification}},
+          "VPL " + friendly + ": notification " + s.notification + " (no Formica equivalent)", pos);
+      b_.sources[s.path].push_back(id + ".out");
+      note("unsupported", id, friendly + " (" + contract + "): notification " + s.notification);
+      return;
+    }
+    std::string origin =
+        "VPL " + friendly + " (" + last_part(s.peer) + "): notification " + s.notification;
+    std::string id =
+        b_.add(snake(s.notification), std::string(op->block), json::parse(op->params), origin, pos);
+    std::string from = id + "." + std::string(op->output);
+    if (!op->fed_by.type.empty()) pending_.push_back({id, op->fed_by});
+    if (!op->shape.empty()) {
+      auto p = pos ? std::make_optional(std::make_pair(pos->first + 130, pos->second)) : pos;
+      std::string shape =
+          b_.add(id + "_message", "flow.calculate", {{"expression", std::string(op->shape)}},
+                 "the notification as VPL saw it", p);
+      b_.direct.emplace_back(from, shape + ".in");
+      from = shape + ".out";
+    }
+    b_.sources[s.path].push_back(from);
+    if (op->block.rfind("vpl/", 0) == 0) use_adapter(op->block);
+  }
+
+  void subscribe_activity(const Subscription& s, const Activity& a) {
+    if (a.notifications.empty()) return;
+    std::string name = a.notifications.front().name;
+    if (a.notifications.size() > 1) {
+      note("semantics", last_part(s.path),
+           "a subscription to " + last_part(s.peer) + " takes its first notification, " + name);
+    }
+    pending_activity_.push_back({s.path, s.peer, name});
+  }
+  struct PendingActivity {
+    std::string pin, peer, notification;
+  };
+  std::vector<PendingActivity> pending_activity_;
+
+  void finish_subscriptions() {
+    for (const auto& p : pending_activity_) {
+      for (const auto& id : instance_blocks_[p.peer]) {
+        b_.sources[p.pin].push_back(id + "." + p.notification);
+      }
+    }
+    for (const auto& p : pending_) {
+      // p.input is the merge standing for the notification: every block of the type feeds it.
+      std::vector<std::string> feeders;
+      for (const auto& [id, type] : b_.type_of) {
+        if (type == p.fed_by.type || (!p.fed_by.type2.empty() && type == p.fed_by.type2))
+          feeders.push_back(id + "." + std::string(p.fed_by.port));
+      }
+      std::sort(feeders.begin(), feeders.end());
+      int k = 0;
+      for (auto& blk : b_.blocks) {
+        if (blk["id"] != p.input) continue;
+        blk["params"] = {{"inputs", std::max<size_t>(2, feeders.size())}};
+        blk["doc"] = std::string(blk["doc"]) + "; fed by every " + std::string(p.fed_by.type);
+      }
+      for (const auto& f : feeders)
+        b_.direct.emplace_back(f, p.input + ".in" + std::to_string(++k));
+      if (feeders.empty())
+        note("semantics", p.input, "nothing in the diagram sends this notification");
+    }
+  }
+
+  // Connections ------------------------------------------------------------------------
+  void connect(const Body& body) {
+    for (const auto& c : body.connections) {
+      auto from = b_.sources.find(c.from);
+      auto to = b_.sinks.find(c.to);
+      if (from == b_.sources.end() || to == b_.sinks.end()) {
+        if (folded_inside(c)) continue;
+        diags_.add("W310", SourceRef::fixed(xml_loc(xml_, c.xml)),
+                   "connection from '" + c.from + "' to '" + c.to +
+                       "' names a pin the importer "
+                       "does not know; it is left out");
+        note("dropped", last_part(parent(c.to)), "connection " + c.from + " -> " + c.to);
+        continue;
+      }
+      for (const auto& dst : to->second) {
+        for (const auto& src : from->second) b_.feed(dst, src);
+      }
+    }
+  }
+
+  bool folded_inside(const Connection& c) const {
+    return consumed_.count(parent(c.from)) || consumed_.count(parent(c.to)) ||
+           c.to.ends_with(".iftype.sink");
+  }
+
+  // Every input with one source is a wire; with several (VPL let any number of connections
+  // end at a pin, each message running on), a Merge gathers them first.
+  json make_wires() {
+    json wires = json::array();
+    for (const auto& [from, to] : b_.direct) wires.push_back({{"from", from}, {"to", to}});
+    for (const auto& input : b_.feed_order) {
+      const auto& srcs = b_.feeds[input];
+      if (srcs.size() == 1) {
+        wires.push_back({{"from", srcs[0]}, {"to", input}});
+        continue;
+      }
+      std::string blk = input.substr(0, input.find('.'));
+      std::optional<std::pair<double, double>> pos;
+      if (b_.view.contains(blk)) {
+        pos =
+            std::make_pair(b_.view[blk][0].get<double>() - 60, b_.view[blk][1].get<double>() + 40);
+      }
+      std::string merge =
+          b_.add("merge", "flow.merge", {{"inputs", std::min<size_t>(64, srcs.size())}},
+                 "VPL: several connections end at " + input, pos);
+      for (size_t i = 0; i < srcs.size() && i < 64; ++i) {
+        wires.push_back({{"from", srcs[i]}, {"to", merge + ".in" + std::to_string(i + 1)}});
+      }
+      wires.push_back({{"from", merge + ".out"}, {"to", input}});
+    }
+    return wires;
+  }
+};
+
+// The call graph of custom activities: E309 for a cycle through two or more of them.
+bool check_cycles(const Program& program, const XmlFile& xml, Diagnostics& diags) {
+  std::map<std::string, std::set<std::string>> calls;
+  std::map<std::string, pugi::xml_node> where;
+  for (const auto& a : program.activities) {
+    for (const auto& action : a.actions) {
+      for (const auto& n : action.body.nodes) {
+        if (n.kind != "Invoke" || n.action.empty()) continue;
+        size_t p = n.action.find('.');
+        std::string callee = n.action.substr(p + 1, n.action.find('.', p + 1) - p - 1);
+        if (callee != a.name) calls[a.name].insert(callee);
+        where[a.name] = n.xml;
+      }
+    }
+  }
+  enum { White, Grey, Black };
+  std::map<std::string, int> colour;
+  std::vector<std::string> path;
+  bool ok = true;
+  std::function<void(const std::string&)> visit = [&](const std::string& a) {
+    colour[a] = Grey;
+    path.push_back(a);
+    for (const auto& c : calls[a]) {
+      if (colour[c] == Grey) {
+        std::string cycle;
+        for (auto it = std::find(path.begin(), path.end(), c); it != path.end(); ++it)
+          cycle += *it + " -> ";
+        diags.add("E309", SourceRef::fixed(xml_loc(xml, where[a])),
+                  "custom activities call each other in a cycle: " + cycle + c,
+                  "an activity may call itself (recursion); a cycle through others cannot be "
+                  "flattened into sub-diagrams");
+        ok = false;
+      } else if (colour[c] == White) {
+        visit(c);
+      }
+    }
+    path.pop_back();
+    colour[a] = Black;
+  };
+  for (const auto& a : program.activities) {
+    if (colour[a.name] == White) visit(a.name);
+  }
+  return ok;
+}
+
+std::string file_stem(const Activity& a) {
+  std::string base = a.instances.size() == 1 && !a.instances[0].empty() ? a.instances[0] : a.name;
+  std::string s;
+  for (char c : base) s += is_ident(c) ? c : '_';
+  return s;
+}
+
+}  // namespace
+
+Translation translate(const Program& program, const XmlFile& xml, const std::string& name,
+                      Diagnostics& diags) {
+  Translation out;
+  if (!check_cycles(program, xml, diags)) return out;
+  std::map<std::string, std::string> files;  // activity -> sub-diagram type
+  std::set<std::string> used{name};
+  for (const auto& a : program.activities) {
+    if (a.is_root) continue;
+    std::string stem = file_stem(a);
+    while (!used.insert(stem).second) stem += "_";
+    files[a.name] = stem;
+  }
+  const Activity* root = nullptr;
+  for (const auto& a : program.activities) {
+    if (a.is_root && !root) root = &a;
+  }
+  if (!root) root = &program.activities.front();
+  out.diagrams.push_back(
+      DiagramTranslator(program, *root, xml, out, diags, files).run(name, name + ".diagram.json"));
+  for (const auto& a : program.activities) {
+    if (&a == root) continue;
+    std::string stem = files.count(a.name) ? files[a.name] : a.name;
+    out.diagrams.push_back(
+        DiagramTranslator(program, a, xml, out, diags, files).run(stem, stem + ".diagram.json"));
+  }
+  return out;
+}
+
+std::string rewrite_expression(std::string_view e, const std::vector<std::string>& state_names) {
+  std::string out;
+  for (size_t i = 0; i < e.size();) {
+    char c = e[i];
+    if (c == '"' || (c == '@' && i + 1 < e.size() && e[i + 1] == '"')) {
+      size_t j = i + (c == '@' ? 2 : 1);
+      bool verbatim = c == '@';
+      while (j < e.size()) {
+        if (!verbatim && e[j] == '\\') {
+          j += 2;
+        } else if (e[j] == '"') {
+          if (verbatim && j + 1 < e.size() && e[j + 1] == '"') {
+            j += 2;
+          } else {
+            ++j;
+            break;
+          }
+        } else {
+          ++j;
+        }
+      }
+      out += e.substr(i, j - i);
+      i = j;
+      continue;
+    }
+    if (!is_ident_start(c)) {
+      out += c;
+      ++i;
+      continue;
+    }
+    size_t j = i;
+    while (j < e.size() &&
+           (is_ident(e[j]) || (e[j] == '.' && j + 1 < e.size() && is_ident_start(e[j + 1]))))
+      ++j;
+    std::string word(e.substr(i, j - i));
+    bool member = !out.empty() && out.back() == '.';
+    std::string head = word.substr(0, word.find('.'));
+    bool replaced = false;
+    for (const auto& [k, v] : enum_constants()) {
+      if (word == k) {
+        out += v;
+        replaced = true;
+      }
+    }
+    if (!replaced) {
+      bool is_state =
+          !member && std::find(state_names.begin(), state_names.end(), head) != state_names.end();
+      size_t k = j;
+      while (k < e.size() && e[k] == ' ') ++k;
+      bool call = k < e.size() && e[k] == '(';
+      out += (is_state && !call ? "state." : "") + word;
+    }
+    i = j;
+  }
+  return out;
+}
+
+std::string formica_type(std::string_view clr) {
+  std::string t(clr);
+  if (t.ends_with("[]")) {
+    std::string inner = formica_type(t.substr(0, t.size() - 2));
+    return inner.empty() ? "" : "list<" + inner + ">";
+  }
+  if (t.rfind("System.Collections.Generic.List`1[[", 0) == 0) {
+    std::string inner = t.substr(35, t.find(',') - 35);
+    std::string f = formica_type(inner);
+    return f.empty() ? "" : "list<" + f + ">";
+  }
+  static const std::map<std::string, std::string> names = {
+      {"bool", "bool"},        {"System.Boolean", "bool"},
+      {"int", "int"},          {"System.Int32", "int"},
+      {"System.Int64", "int"}, {"long", "int"},
+      {"System.Int16", "int"}, {"short", "int"},
+      {"byte", "int"},         {"System.Byte", "int"},
+      {"uint", "int"},         {"System.UInt32", "int"},
+      {"double", "number"},    {"System.Double", "number"},
+      {"float", "number"},     {"System.Single", "number"},
+      {"decimal", "number"},   {"System.Decimal", "number"},
+      {"string", "string"},    {"System.String", "string"},
+  };
+  auto it = names.find(t);
+  return it == names.end() ? "" : it->second;
+}
+
+}  // namespace formica::vpl
