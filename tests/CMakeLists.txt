@@ -29,6 +29,7 @@ formica_tests(blocks formica_blocks)
 formica_tests(sim formica_sim)
 formica_tests(cli formica_cli)
 formica_tests(studio formica_cli)
+formica_tests(vpl formica_cli)
 # The command-line tests also run the program itself (FORMICA_BINARY_DIR/cli/formica).
 add_dependencies(formica_cli_tests formica)
 # The docs and comments against the tree (reads files only, links no library).

@@ -120,22 +120,299 @@ const std::vector<Adapter>& adapters() {
       {"vpl/xinput_buttons.diagram.json", R"({
   "format": "formica-diagram/1",
   "name": "xinput_buttons",
-  "doc": "VPL's XInput gamepad ButtonsChanged notification, from the scenario's operator buttons A, B, X, Y, Back and Start.",
+  "doc": "VPL's XInput gamepad ButtonsChanged notification, from the scenario's operator buttons of the same names (A, B, X, Y, Back, Start, LeftShoulder, RightShoulder, LeftStick, RightStick, DPadUp, DPadDown, DPadLeft, DPadRight).",
   "outputs": {
-    "Buttons": {"type": "{A: bool, B: bool, X: bool, Y: bool, Back: bool, Start: bool}", "doc": "the buttons held"}
+    "Buttons": {
+      "type": "{A: bool, B: bool, X: bool, Y: bool, Back: bool, Start: bool, LeftShoulder: bool, RightShoulder: bool, LeftStick: bool, RightStick: bool, DPadUp: bool, DPadDown: bool, DPadLeft: bool, DPadRight: bool}",
+      "doc": "the buttons held"
+    }
   },
   "blocks": [
-    {"id": "pad", "type": "sensor.operator", "params": {"axes": [], "buttons": ["A", "B", "X", "Y", "Back", "Start"]}},
-    {"id": "buttons", "type": "flow.join", "params": {"inputs": ["A", "B", "X", "Y", "Back", "Start"]}}
+    {
+      "id": "pad",
+      "type": "sensor.operator",
+      "params": {
+        "axes": [],
+        "buttons": [
+          "A",
+          "B",
+          "X",
+          "Y",
+          "Back",
+          "Start",
+          "LeftShoulder",
+          "RightShoulder",
+          "LeftStick",
+          "RightStick",
+          "DPadUp",
+          "DPadDown",
+          "DPadLeft",
+          "DPadRight"
+        ]
+      }
+    },
+    {
+      "id": "buttons",
+      "type": "flow.join",
+      "params": {
+        "inputs": [
+          "A",
+          "B",
+          "X",
+          "Y",
+          "Back",
+          "Start",
+          "LeftShoulder",
+          "RightShoulder",
+          "LeftStick",
+          "RightStick",
+          "DPadUp",
+          "DPadDown",
+          "DPadLeft",
+          "DPadRight"
+        ]
+      }
+    }
   ],
   "wires": [
-    {"from": "pad.A", "to": "buttons.A"},
-    {"from": "pad.B", "to": "buttons.B"},
-    {"from": "pad.X", "to": "buttons.X"},
-    {"from": "pad.Y", "to": "buttons.Y"},
-    {"from": "pad.Back", "to": "buttons.Back"},
-    {"from": "pad.Start", "to": "buttons.Start"},
-    {"from": "buttons.out", "to": "outputs.Buttons"}
+    {
+      "from": "pad.A",
+      "to": "buttons.A"
+    },
+    {
+      "from": "pad.B",
+      "to": "buttons.B"
+    },
+    {
+      "from": "pad.X",
+      "to": "buttons.X"
+    },
+    {
+      "from": "pad.Y",
+      "to": "buttons.Y"
+    },
+    {
+      "from": "pad.Back",
+      "to": "buttons.Back"
+    },
+    {
+      "from": "pad.Start",
+      "to": "buttons.Start"
+    },
+    {
+      "from": "pad.LeftShoulder",
+      "to": "buttons.LeftShoulder"
+    },
+    {
+      "from": "pad.RightShoulder",
+      "to": "buttons.RightShoulder"
+    },
+    {
+      "from": "pad.LeftStick",
+      "to": "buttons.LeftStick"
+    },
+    {
+      "from": "pad.RightStick",
+      "to": "buttons.RightStick"
+    },
+    {
+      "from": "pad.DPadUp",
+      "to": "buttons.DPadUp"
+    },
+    {
+      "from": "pad.DPadDown",
+      "to": "buttons.DPadDown"
+    },
+    {
+      "from": "pad.DPadLeft",
+      "to": "buttons.DPadLeft"
+    },
+    {
+      "from": "pad.DPadRight",
+      "to": "buttons.DPadRight"
+    },
+    {
+      "from": "buttons.out",
+      "to": "outputs.Buttons"
+    }
+  ]
+})"},
+      {"vpl/xinput_state.diagram.json", R"({
+  "format": "formica-diagram/1",
+  "name": "xinput_state",
+  "doc": "VPL's XInput gamepad Get: the whole state of the pad when asked, from the scenario's operator (axes LeftX, LeftY, RightX, RightY, LeftTrigger, RightTrigger; buttons A, B, X, Y, Back, Start, LeftShoulder, RightShoulder, LeftStick, RightStick, DPadUp, DPadDown, DPadLeft, DPadRight).",
+  "inputs": {
+    "read": {
+      "type": "any",
+      "doc": "reads the pad now"
+    }
+  },
+  "outputs": {
+    "State": {
+      "type": "{Buttons: {A: bool, B: bool, X: bool, Y: bool, Back: bool, Start: bool, LeftShoulder: bool, RightShoulder: bool, LeftStick: bool, RightStick: bool, DPadUp: bool, DPadDown: bool, DPadLeft: bool, DPadRight: bool}, Thumbsticks: {LeftX: number, LeftY: number, RightX: number, RightY: number}, Triggers: {Left: number, Right: number}}",
+      "doc": "the pad's state"
+    }
+  },
+  "blocks": [
+    {
+      "id": "pad",
+      "type": "sensor.operator",
+      "params": {
+        "axes": [
+          "LeftX",
+          "LeftY",
+          "RightX",
+          "RightY",
+          "LeftTrigger",
+          "RightTrigger"
+        ],
+        "buttons": [
+          "A",
+          "B",
+          "X",
+          "Y",
+          "Back",
+          "Start",
+          "LeftShoulder",
+          "RightShoulder",
+          "LeftStick",
+          "RightStick",
+          "DPadUp",
+          "DPadDown",
+          "DPadLeft",
+          "DPadRight"
+        ]
+      }
+    },
+    {
+      "id": "all",
+      "type": "flow.join",
+      "params": {
+        "inputs": [
+          "LeftX",
+          "LeftY",
+          "RightX",
+          "RightY",
+          "LeftTrigger",
+          "RightTrigger",
+          "A",
+          "B",
+          "X",
+          "Y",
+          "Back",
+          "Start",
+          "LeftShoulder",
+          "RightShoulder",
+          "LeftStick",
+          "RightStick",
+          "DPadUp",
+          "DPadDown",
+          "DPadLeft",
+          "DPadRight"
+        ]
+      }
+    },
+    {
+      "id": "state",
+      "type": "flow.calculate",
+      "params": {
+        "expression": "{Buttons: {A: A, B: B, X: X, Y: Y, Back: Back, Start: Start, LeftShoulder: LeftShoulder, RightShoulder: RightShoulder, LeftStick: LeftStick, RightStick: RightStick, DPadUp: DPadUp, DPadDown: DPadDown, DPadLeft: DPadLeft, DPadRight: DPadRight}, Thumbsticks: {LeftX: LeftX, LeftY: LeftY, RightX: RightX, RightY: RightY}, Triggers: {Left: LeftTrigger, Right: RightTrigger}}"
+      }
+    }
+  ],
+  "wires": [
+    {
+      "from": "inputs.read",
+      "to": "pad.read"
+    },
+    {
+      "from": "pad.LeftX",
+      "to": "all.LeftX"
+    },
+    {
+      "from": "pad.LeftY",
+      "to": "all.LeftY"
+    },
+    {
+      "from": "pad.RightX",
+      "to": "all.RightX"
+    },
+    {
+      "from": "pad.RightY",
+      "to": "all.RightY"
+    },
+    {
+      "from": "pad.LeftTrigger",
+      "to": "all.LeftTrigger"
+    },
+    {
+      "from": "pad.RightTrigger",
+      "to": "all.RightTrigger"
+    },
+    {
+      "from": "pad.A",
+      "to": "all.A"
+    },
+    {
+      "from": "pad.B",
+      "to": "all.B"
+    },
+    {
+      "from": "pad.X",
+      "to": "all.X"
+    },
+    {
+      "from": "pad.Y",
+      "to": "all.Y"
+    },
+    {
+      "from": "pad.Back",
+      "to": "all.Back"
+    },
+    {
+      "from": "pad.Start",
+      "to": "all.Start"
+    },
+    {
+      "from": "pad.LeftShoulder",
+      "to": "all.LeftShoulder"
+    },
+    {
+      "from": "pad.RightShoulder",
+      "to": "all.RightShoulder"
+    },
+    {
+      "from": "pad.LeftStick",
+      "to": "all.LeftStick"
+    },
+    {
+      "from": "pad.RightStick",
+      "to": "all.RightStick"
+    },
+    {
+      "from": "pad.DPadUp",
+      "to": "all.DPadUp"
+    },
+    {
+      "from": "pad.DPadDown",
+      "to": "all.DPadDown"
+    },
+    {
+      "from": "pad.DPadLeft",
+      "to": "all.DPadLeft"
+    },
+    {
+      "from": "pad.DPadRight",
+      "to": "all.DPadRight"
+    },
+    {
+      "from": "all.out",
+      "to": "state.in"
+    },
+    {
+      "from": "state.out",
+      "to": "outputs.State"
+    }
   ]
 })"},
       {"vpl/nxt_sonar.diagram.json", R"({

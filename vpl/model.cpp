@@ -50,8 +50,11 @@ void read_invoke(const pugi::xml_node& x, Node& n) {
   n.contract = child_text(dss, "Contract");
   n.action = child_text(x, "Action");
   auto choice = child(x, "ResponseTypeChoice");
-  each(child(choice, "Sources"), "",
-       [&](const pugi::xml_node& s) { n.responses.push_back(child_text(s, "Name")); });
+  each(child(choice, "Sources"), "", [&](const pugi::xml_node& s) {
+    n.responses.push_back(child_text(s, "Name"));
+    std::string type = child_text(child(child(s, "Hint"), "DssType"), "Name");
+    n.response_types.push_back(type.substr(type.rfind('.') + 1));
+  });
   n.response_choice = child_text(choice, "Name");
 }
 

@@ -41,9 +41,10 @@ struct Node {
   std::string peer;       // "program.Motor.GenericMotor", "program.activity0.Worker"
   std::string operation;  // the DssType's last part: "SetDrivePower"
   std::string contract;
-  std::string action;                  // a custom activity's action: "program.activity0.Drive"
-  std::vector<std::string> responses;  // the response pins: "out", "fault", ...
-  std::string response_choice;         // the pins' parent: "iftype" (call.iftype.out)
+  std::string action;                       // a custom activity's action: "program.activity0.Drive"
+  std::vector<std::string> responses;       // the response pins: "out", "fault", ...
+  std::string response_choice;              // the pins' parent: "iftype" (call.iftype.out)
+  std::vector<std::string> response_types;  // each pin's message: "Fault", "PromptResponse"
   pugi::xml_node xml;
 };
 

@@ -341,7 +341,9 @@ class DiagramTranslator {
       Request r{in, {}, false};
       const Connection* c = connection_to(body, in);
       const Node* join = c ? node_at(body, parent(c->from)) : nullptr;
-      if (join && join->kind == "Join" && join->skip) try_fold(body, *join, r);
+      // The request's own snippet holds its transformation (Markers/Skip marks most of them).
+      bool own = join && join->path.rfind(parent(parent(t.path)) + ".", 0) == 0;
+      if (join && join->kind == "Join" && (join->skip || own)) try_fold(body, *join, r);
       requests_[t.path] = r;
     }
   }
@@ -458,16 +460,27 @@ class DiagramTranslator {
   void translate_variable(const Node& n, std::optional<std::pair<double, double>> pos) {
     std::string var = last_part(n.field);
     std::string prefix = (n.kind == "Set" ? "set_" : "get_") + snake(var);
+    if (n.kind == "Get") {
+      // VPL's Get answers with a record holding the variable: `center.Center`.
+      std::string id =
+          b_.add(prefix, "flow.calculate", {{"expression", "{" + var + ": state." + var + "}"}},
+                 "VPL Variable Get " + var, pos);
+      return pins(n, id, "in", "out");
+    }
     std::string id =
         b_.add(prefix, "flow.variable", {{"name", var}}, "VPL Variable " + n.kind + " " + var, pos);
-    if (n.kind == "Get") return pins(n, id, "get", "value");
     b_.sinks[n.path + ".sink"].push_back(id + ".set");
     if (!connected_from(n.path + ".source")) return;
     auto then_pos =
         pos ? std::make_optional(std::make_pair(pos->first + 40, pos->second + 50)) : std::nullopt;
+    // VPL's Set answers, like Get, with a record holding the variable (`center.Center`).
+    std::string record =
+        b_.add(prefix + "_value", "flow.calculate", {{"expression", "{" + var + ": value}"}},
+               "VPL's Set passes on {" + var + ": the value}", then_pos);
     std::string then = b_.add(prefix + "_then", "flow.wait", {{"duration", 0.0}},
                               "what follows the Set of " + var + " sees its new value", then_pos);
-    b_.sinks[n.path + ".sink"].push_back(then + ".in");
+    b_.sinks[n.path + ".sink"].push_back(record + ".in");
+    b_.direct.emplace_back(record + ".out", then + ".in");
     b_.sources[n.path + ".source"].push_back(then + ".out");
   }
 
@@ -605,15 +618,19 @@ class DiagramTranslator {
   // The response pins of an Invoke: its block's output, in VPL's shape when it has one.
   void answer(const Node& n, const ServiceOperation& op, const std::string& id,
               std::optional<std::pair<double, double>> pos) {
-    std::string from = id + "." + std::string(op.output);
-    for (const auto& resp : n.responses) {
-      std::string pin = n.path + "." + n.response_choice + "." + resp;
+    for (size_t i = 0; i < n.responses.size(); ++i) {
+      std::string pin = n.path + "." + n.response_choice + "." + n.responses[i];
       if (!connected_from(pin)) continue;
-      if (!op.shape.empty()) {
-        auto p = pos ? std::make_optional(std::make_pair(pos->first + 130, pos->second)) : pos;
-        std::string shape =
-            b_.add(id + "_response", "flow.calculate", {{"expression", std::string(op.shape)}},
-                   "the response of " + id + " as VPL saw it", p);
+      // A Fault pin is the block's error output: {block, code, message} as VPL's Detail.
+      bool fault = i < n.response_types.size() && n.response_types[i] == "Fault";
+      std::string from = id + "." + (fault ? std::string("error") : std::string(op.output));
+      std::string shape_text = fault ? "{Detail: message, Code: code}" : std::string(op.shape);
+      if (!shape_text.empty()) {
+        auto p = pos ? std::make_optional(std::make_pair(pos->first + 130, pos->second + 60.0 * i))
+                     : pos;
+        std::string shape = b_.add(
+            id + (fault ? "_fault" : "_response"), "flow.calculate", {{"expression", shape_text}},
+            (fault ? "the fault of " : "the response of ") + id + " as VPL saw it", p);
         b_.direct.emplace_back(from, shape + ".in");
         from = shape + ".out";
       }

@@ -280,6 +280,7 @@ class Compiler {
                const WireSpec* wire, std::string implicit_wire = {});
 
   bool sort(std::vector<int>& order);
+  std::vector<int> typing_order(const std::vector<int>& order) const;
   void report_cycle(const std::vector<int>& remaining);
   void setup_all(const std::vector<int>& order);
   void report_mismatch(const CompileNode& n, size_t k, const Type& arriving, bool suggest_cast);
@@ -1117,6 +1118,48 @@ bool Compiler::sort(std::vector<int>& order) {
   return false;
 }
 
+// The order blocks are typed in: the firing order, except that a block whose input is
+// deferred (read at the end of the wave: flow.wait, flow.timer, flow.variable's set) comes
+// after that input's producer too, unless they are in a cycle through state. Then a
+// flow.wait passes on its producer's type instead of `any`. Typing never changes firing.
+std::vector<int> Compiler::typing_order(const std::vector<int>& order) const {
+  std::vector<int> position(nodes_.size());
+  for (size_t i = 0; i < order.size(); ++i) position[order[i]] = static_cast<int>(i);
+  std::vector<int> pending(nodes_.size(), 0);
+  std::vector<std::vector<int>> consumers(nodes_.size());
+  for (size_t i = 0; i < nodes_.size(); ++i) {
+    for (const auto& src : nodes_[i].in_from) {
+      if (src.node < 0 || src.node == static_cast<int>(i)) continue;
+      ++pending[i];
+      consumers[src.node].push_back(static_cast<int>(i));
+    }
+  }
+  std::set<int> ready;  // by position in the firing order
+  for (size_t i = 0; i < nodes_.size(); ++i) {
+    if (pending[i] == 0) ready.insert(position[i]);
+  }
+  std::vector<int> typed;
+  std::vector<bool> done(nodes_.size(), false);
+  size_t next_stuck = 0;  // a cycle through state: take the earliest untyped block
+  while (typed.size() < nodes_.size()) {
+    int n;
+    if (!ready.empty()) {
+      n = order[*ready.begin()];
+      ready.erase(ready.begin());
+    } else {
+      while (done[order[next_stuck]]) ++next_stuck;
+      n = order[next_stuck];
+    }
+    if (done[n]) continue;
+    done[n] = true;
+    typed.push_back(n);
+    for (int c : consumers[n]) {
+      if (--pending[c] == 0 && !done[c]) ready.insert(position[c]);
+    }
+  }
+  return typed;
+}
+
 void Compiler::report_cycle(const std::vector<int>& remaining) {
   // Walk backwards along unsorted producers until a block repeats: that is a cycle.
   std::set<int> left(remaining.begin(), remaining.end());
@@ -1624,7 +1667,7 @@ std::shared_ptr<const Schedule> Compiler::run(const DiagramSpec& root,
   report_unknown_edited_blocks();
   std::vector<int> order;
   if (!sort(order)) return nullptr;
-  setup_all(order);
+  setup_all(typing_order(order));
   if (diags_.has_errors()) return nullptr;
   eliminate_aliases(order);
   auto schedule = build(order, root.name);

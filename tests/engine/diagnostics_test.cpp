@@ -257,6 +257,11 @@ TEST(DiagnosticCodes, EveryCodeHasATest) {
   for (const auto& entry : fs::directory_iterator(kSourceDir / "tests/data/bad-scenarios", ec)) {
     if (entry.path().string().ends_with(".scenario.json")) tested.insert(code_of(entry.path()));
   }
+  // VPL import codes: each file there is checked by VplBadInput.EachFileGivesItsCode (tests/vpl).
+  for (const auto& entry : fs::directory_iterator(kSourceDir / "tests/data/bad-vpl", ec)) {
+    std::string name = entry.path().filename().string();
+    if (name != "README.md") tested.insert(name.substr(0, name.find('-')));
+  }
   for (const auto& c : diagnostic_codes()) {
     EXPECT_TRUE(tested.count(std::string(c.code)))
         << c.code << " (" << c.title

@@ -1,0 +1,254 @@
+// formica import-vpl (vpl/import.h, docs/vpl-import.md): bad inputs give their codes, the
+// real VPL projects of the corpus import and check, and an import is byte-stable. The
+// corpus is third-party and read from ../shared/vpl-corpus at test time only: nothing of it
+// is copied into the project, and these tests skip when it is absent.
+#include "vpl/import.h"
+
+#include <gtest/gtest.h>
+#include <unistd.h>
+#include <zlib.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <set>
+#include <sstream>
+
+#include "sim/file_check.h"
+#include "vpl/translate.h"
+
+namespace formica::vpl {
+namespace {
+
+namespace fs = std::filesystem;
+
+const fs::path kSourceDir = FORMICA_SOURCE_DIR;
+const fs::path kBinaryDir = FORMICA_BINARY_DIR;
+
+fs::path corpus_dir() {
+  if (const char* env = std::getenv("FORMICA_VPL_CORPUS"); env && *env) return env;
+  return FORMICA_VPL_CORPUS;
+}
+
+std::vector<fs::path> corpus_projects() {
+  std::vector<fs::path> out;
+  std::error_code ec;
+  for (const auto& e : fs::directory_iterator(corpus_dir(), ec)) {
+    if (e.is_directory()) out.push_back(e.path());
+  }
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
+fs::path fresh_dir(const std::string& name) {
+  fs::path dir =
+      fs::temp_directory_path() / ("formica-vpl-" + name + "-" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  return dir;
+}
+
+void write_files(const ImportedProject& p, const fs::path& dir) {
+  for (const auto& [path, text] : p.files) {
+    fs::create_directories((dir / path).parent_path());
+    std::ofstream(dir / path, std::ios::binary) << text;
+  }
+}
+
+// ------------------------------------------------------------------------------------------
+// Bad inputs: each file of tests/data/bad-vpl gives the code its name starts with, with the
+// file and, for XML that was read, the element's path.
+
+TEST(VplBadInput, EachFileGivesItsCode) {
+  int checked = 0;
+  for (const auto& e : fs::directory_iterator(kSourceDir / "tests/data/bad-vpl")) {
+    std::string name = e.path().filename().string();
+    if (name == "README.md") continue;
+    std::string code = name.substr(0, name.find('-'));
+    Diagnostics diags;
+    auto project = import_project(e.path().string(), diags);
+    ASSERT_TRUE(diags.contains(code)) << name << ":\n" << format_diagnostics(diags);
+    if (code[0] == 'E') {
+      EXPECT_FALSE(project.has_value()) << name;
+    }
+    for (const auto& d : diags.items()) {
+      if (d.code != code) continue;
+      EXPECT_FALSE(d.loc.file.empty()) << name;
+      bool xml_read = code == "E305" || code == "E307" || code == "E308" || code == "E309" ||
+                      code == "W310" || code == "W311" || code == "E312";
+      if (xml_read) {
+        EXPECT_EQ(d.loc.pointer.rfind("/", 0), 0u) << name << ": " << d.loc.pointer;
+      }
+    }
+    ++checked;
+  }
+  EXPECT_GE(checked, 14);
+}
+
+TEST(VplBadInput, AMissingSourceIsE300) {
+  Diagnostics diags;
+  EXPECT_FALSE(import_project((kSourceDir / "tests/data/bad-vpl/no-such-project").string(), diags));
+  EXPECT_TRUE(diags.contains("E300")) << format_diagnostics(diags);
+}
+
+// A 50 MB file is refused before it is read; a small gzip stream that expands without end
+// (a decompression bomb) stops at the limit.
+TEST(VplBadInput, LargeFilesAndDecompressionBombsAreE303) {
+  fs::path dir = fresh_dir("large");
+  {
+    std::ofstream big(dir / "Diagrams.xml.compressed", std::ios::binary);
+    std::string mb(1 << 20, '\0');
+    for (int i = 0; i < 51; ++i) big << mb;
+  }
+  Diagnostics big;
+  EXPECT_FALSE(import_project((dir / "Diagrams.xml.compressed").string(), big));
+  EXPECT_TRUE(big.contains("E303")) << format_diagnostics(big);
+
+  std::string zeros(80u << 20, ' ');
+  uLongf packed_size = compressBound(static_cast<uLong>(zeros.size())) + 32;
+  std::string packed(packed_size, '\0');
+  z_stream z{};
+  ASSERT_EQ(deflateInit2(&z, 9, Z_DEFLATED, 16 + MAX_WBITS, 9, Z_DEFAULT_STRATEGY), Z_OK);
+  z.next_in = reinterpret_cast<Bytef*>(zeros.data());
+  z.avail_in = static_cast<uInt>(zeros.size());
+  z.next_out = reinterpret_cast<Bytef*>(packed.data());
+  z.avail_out = static_cast<uInt>(packed.size());
+  ASSERT_EQ(deflate(&z, Z_FINISH), Z_STREAM_END);
+  packed.resize(z.total_out);
+  deflateEnd(&z);
+  ASSERT_LT(packed.size(), 1u << 20);
+  std::ofstream(dir / "bomb.xml.compressed", std::ios::binary) << packed;
+  Diagnostics bomb;
+  EXPECT_FALSE(import_project((dir / "bomb.xml.compressed").string(), bomb));
+  EXPECT_TRUE(bomb.contains("E303")) << format_diagnostics(bomb);
+  fs::remove_all(dir);
+}
+
+// ------------------------------------------------------------------------------------------
+// Expressions
+
+TEST(VplExpression, BareStateNamesBecomeStateAndEnumsTheirStrings) {
+  std::vector<std::string> state = {"MotorOn", "Count"};
+  EXPECT_EQ(rewrite_expression("MotorOn", state), "state.MotorOn");
+  EXPECT_EQ(rewrite_expression("Count + 1 > value.Count", state), "state.Count + 1 > value.Count");
+  EXPECT_EQ(rewrite_expression("state.Count", state), "state.Count");
+  EXPECT_EQ(rewrite_expression("value.DriveDistanceStage = DriveStage.Completed", state),
+            "value.DriveDistanceStage = \"Completed\"");
+  EXPECT_EQ(rewrite_expression("\"Count: \" + Count", state), "\"Count: \" + state.Count");
+  EXPECT_EQ(rewrite_expression("@\"MotorOn \"\"quoted\"\"\" + MotorOn", state),
+            "@\"MotorOn \"\"quoted\"\"\" + state.MotorOn");
+}
+
+TEST(VplExpression, ClrTypesBecomeFormicaTypes) {
+  EXPECT_EQ(formica_type("System.Double"), "number");
+  EXPECT_EQ(formica_type("bool"), "bool");
+  EXPECT_EQ(formica_type("System.Int32[]"), "list<int>");
+  EXPECT_EQ(formica_type("System.Collections.Generic.List`1[[System.Int32, mscorlib, "
+                         "Version=2.0.0.0, Culture=neutral, PublicKeyToken=b77a5c561934e089]]"),
+            "list<int>");
+  EXPECT_EQ(formica_type("Microsoft.Robotics.Unknown"), "");
+}
+
+// ------------------------------------------------------------------------------------------
+// The corpus
+
+struct ProjectRow {
+  std::string project;
+  size_t diagrams = 0, blocks = 0, wires = 0, unsupported = 0;
+  size_t check_errors = 0;
+  std::string first_error;
+};
+
+ProjectRow import_and_check(const fs::path& src) {
+  ProjectRow row{src.filename().string()};
+  Diagnostics diags;
+  auto p = import_project(src.string(), diags);
+  EXPECT_TRUE(p.has_value()) << row.project << ":\n" << format_diagnostics(diags);
+  EXPECT_FALSE(diags.has_errors()) << row.project << ":\n" << format_diagnostics(diags);
+  if (!p) return row;
+  fs::path dir = fresh_dir(row.project);
+  write_files(*p, dir);
+  const auto& r = p->report;
+  row.diagrams = r["diagrams"].size();
+  row.blocks = r["blocks"].get<size_t>();
+  row.wires = r["wires"].get<size_t>();
+  row.unsupported = r["unsupported"].size();
+  for (const auto& [path, text] : p->files) {
+    if (!path.ends_with(".json") || path == "import-report.json" ||
+        path.find('/') != std::string::npos)
+      continue;
+    Diagnostics check = sim::check_file((dir / path).string());
+    row.check_errors += check.error_count();
+    for (const auto& d : check.items()) {
+      if (d.severity == Severity::Error && row.first_error.empty())
+        row.first_error = d.code + " " + d.message;
+    }
+  }
+  fs::remove_all(dir);
+  return row;
+}
+
+TEST(VplCorpus, EveryProjectImportsAndMostCheckWithoutAnError) {
+  auto projects = corpus_projects();
+  if (projects.empty()) GTEST_SKIP() << "no VPL corpus at " << corpus_dir();
+  std::ostringstream table;
+  table << "| project | diagrams | blocks | wires | unsupported | formica check |\n"
+        << "| --- | --- | --- | --- | --- | --- |\n";
+  int clean = 0;
+  for (const auto& src : projects) {
+    ProjectRow row = import_and_check(src);
+    bool ok = row.unsupported == 0 && row.check_errors == 0;
+    clean += ok;
+    table << "| " << row.project << " | " << row.diagrams << " | " << row.blocks << " | "
+          << row.wires << " | " << row.unsupported << " | "
+          << (row.check_errors == 0 ? std::string("no error")
+                                    : std::to_string(row.check_errors) + " errors (" +
+                                          row.first_error.substr(0, 60) + ")")
+          << " |\n";
+  }
+  std::ofstream(kBinaryDir / "vpl-corpus-table.md") << table.str();
+  std::cout << table.str();
+  EXPECT_EQ(projects.size(), 21u);
+  EXPECT_GE(clean, 15) << table.str();
+}
+
+TEST(VplCorpus, ImportingTwiceGivesIdenticalBytes) {
+  auto projects = corpus_projects();
+  if (projects.empty()) GTEST_SKIP() << "no VPL corpus at " << corpus_dir();
+  for (const auto& src : projects) {
+    Diagnostics a, b;
+    auto first = import_project(src.string(), a);
+    auto second = import_project(src.string(), b);
+    ASSERT_TRUE(first && second) << src;
+    EXPECT_EQ(first->files, second->files) << src;
+  }
+}
+
+// The imported diagram keeps its author's layout: every block that stands for a box of the
+// ProgramView sits where the box was, and no two boxes land on one spot.
+TEST(VplCorpus, ImportedDiagramsKeepTheAuthorsLayout) {
+  auto projects = corpus_projects();
+  if (projects.empty()) GTEST_SKIP() << "no VPL corpus at " << corpus_dir();
+  for (const auto& src : projects) {
+    Diagnostics diags;
+    auto p = import_project(src.string(), diags);
+    ASSERT_TRUE(p) << src;
+    auto root = nlohmann::json::parse(p->files.front().second);
+    ASSERT_TRUE(root.contains("view")) << src;
+    size_t placed = 0, blocks = root["blocks"].size();
+    std::set<std::pair<int, int>> spots;
+    for (const auto& b : root["blocks"]) {
+      std::string id = b["id"];
+      if (!root["view"].contains(id)) continue;
+      ++placed;
+      spots.insert({root["view"][id][0].get<int>(), root["view"][id][1].get<int>()});
+    }
+    EXPECT_GE(placed * 10, blocks * 8) << src << ": " << placed << " of " << blocks << " placed";
+    EXPECT_GE(spots.size() * 10, placed * 6) << src << ": blocks pile up on the same spots";
+  }
+}
+
+}  // namespace
+}  // namespace formica::vpl
