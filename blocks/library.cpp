@@ -13,6 +13,8 @@ const BlockRegistry& standard_library() {
     register_control_blocks(r);
     register_sensor_blocks(r);
     register_comms_blocks(r);
+    register_ui_blocks(r);
+    register_vpl_blocks(r);
     return r;
   }();
   return registry;

@@ -13,6 +13,8 @@ void register_formation_blocks(BlockRegistry& r);  // blocks/formation.cpp
 void register_control_blocks(BlockRegistry& r);    // blocks/control.cpp
 void register_sensor_blocks(BlockRegistry& r);     // blocks/sensors.cpp
 void register_comms_blocks(BlockRegistry& r);      // blocks/comms.cpp
+void register_ui_blocks(BlockRegistry& r);         // blocks/ui.cpp
+void register_vpl_blocks(BlockRegistry& r);        // blocks/vpl.cpp
 
 /// Every family, registered once (thread-safe on first use).
 const BlockRegistry& standard_library();

@@ -502,9 +502,69 @@ struct PosePosition {
   }
 };
 
+// Random (MRDS Math Functions): uniform numbers from a generator of the block's own, seeded
+// from the instance's seed and the block's path, so that a run repeats with its seed and two
+// robots (or two blocks) draw different sequences.
+struct RandomState {
+  uint64_t state = 0;
+};
+
+// SplitMix64 (Steele, Lea and Flood 2014): one addition and a mix per draw, every seed good.
+uint64_t splitmix64(uint64_t& state) {
+  uint64_t z = (state += 0x9e3779b97f4a7c15ull);
+  z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ull;
+  z = (z ^ (z >> 27)) * 0x94d049bb133111ebull;
+  return z ^ (z >> 31);
+}
+
+uint64_t fnv1a(std::string_view text) {
+  uint64_t h = 1469598103934665603ull;
+  for (unsigned char ch : text) {
+    h ^= ch;
+    h *= 1099511628211ull;
+  }
+  return h;
+}
+
+struct Random {
+  static constexpr In<Value> trigger{0};
+  static constexpr Out<double> out{0};
+  static constexpr Param<double> min{0};
+  static constexpr Param<double> max{1};
+
+  static BlockInfo info() {
+    return BlockInfo("math.random",
+                     "Random: a number drawn uniformly from [min, max) each time `trigger` "
+                     "arrives; the same seed gives the same numbers")
+        .category("math")
+        .input(trigger, "trigger", Type::any(), "draws a number")
+        .output(out, "out", Type::number(), "uniform in [min, max)")
+        .param(min, "min", Type::number(), Value(0.0), "", "smallest value")
+        .param(max, "max", Type::number(), Value(1.0), "", "bound above; never drawn")
+        .state<RandomState>()
+        .on_setup([](SetupContext& s) {
+          if (s[max] > s[min]) return true;
+          return blocks::param_error(s, max, "E032", "parameter 'max' is not above 'min'",
+                                     "numbers are drawn from [min, max)");
+        })
+        .on_start([](FireContext& c) {
+          uint64_t seed = c.seed() ^ fnv1a(c.path());
+          c.state<RandomState>().state = splitmix64(seed);
+        })
+        .on_fire([](FireContext& c) {
+          const double u =
+              static_cast<double>(splitmix64(c.state<RandomState>().state) >> 11) * 0x1.0p-53;
+          const double lo = c[min];
+          // lo + (hi - lo) * u can round up to hi itself when u is just below 1.
+          c.emit(out, std::min(lo + (c[max] - lo) * u, std::nextafter(c[max], lo)));
+        });
+  }
+};
+
 }  // namespace
 
 void register_math_blocks(BlockRegistry& r) {
+  r.add(Random::info());
   r.add(add_info());
   r.add(sub_info());
   r.add(mul_info());

@@ -1,7 +1,9 @@
 // sensor and actuator: the robot's services (blocks/services.h) as blocks. Sensors fire on
 // their service's notifications (a wave per reading) or when `read` arrives; actuators
 // command the drive and report refused commands as fault events, as MRDS did.
+#include <algorithm>
 #include <cmath>
+#include <vector>
 
 #include "blocks/library.h"
 #include "blocks/services.h"
@@ -407,6 +409,104 @@ struct Enable {
   }
 };
 
+// DriveDistance and RotateDegrees: the drive carries the motion out on its own and reports
+// its end on kChannelDriveMotion, which starts a new wave here. Every motion this block
+// started and that has not ended yet is remembered by its id, so that a block started again
+// before its motion ended still reports the old one as cancelled.
+struct MotionState {
+  std::vector<int64_t> pending;
+};
+
+struct Motion {
+  static constexpr In<double> amount{0};
+  static constexpr In<double> power{1};
+  static constexpr Out<double> done{0};
+  static constexpr Out<double> cancelled{1};
+  static constexpr Param<double> power_param{0};
+
+  using StartFn = MotionStart (*)(DriveService&, double amount, double power);
+
+  static void start(FireContext& c, const char* what, StartFn start_motion) {
+    auto* drive = need(c, &RobotServices::drive, "drive");
+    if (!drive) return;
+    const double a = c[amount];
+    const double p = c.has(power) ? c[power] : c[power_param];
+    if (!(p > 0 && p <= 1)) {
+      c.fault("drive.out_of_range",
+              std::string(what) + " power " + Value(p).str() + " is outside (0, 1]");
+      return;
+    }
+    MotionStart m = start_motion(*drive, a, p);
+    if (m.result != DriveResult::Ok) {
+      c.fault(drive_fault_code(m.result),
+              std::string(what) + "(" + Value(a).str() + ", " + Value(p).str() + ") refused");
+      return;
+    }
+    c.state<MotionState>().pending.push_back(static_cast<int64_t>(m.id));
+  }
+
+  static void ended(FireContext& c, const Value& payload, uint64_t) {
+    auto e = DriveMotionEvent::from(payload);
+    if (!e) return;
+    auto& pending = c.state<MotionState>().pending;
+    auto it = std::find(pending.begin(), pending.end(), e->id);
+    if (it == pending.end()) return;  // another block's motion
+    pending.erase(it);
+    c.emit(e->completed ? done : cancelled, e->amount);
+  }
+
+  // `measure` says what `done` and `cancelled` carry ("metres driven").
+  static BlockInfo info(std::string type, std::string doc, std::string amount_name,
+                        std::string amount_doc, const std::string& measure) {
+    return BlockInfo(std::move(type), std::move(doc))
+        .input(amount, amount_name, Type::number(), std::move(amount_doc))
+        .optional_input(power, "power", Type::number(),
+                        "power in (0, 1], read when present; else the parameter `power`")
+        .output(done, "done", Type::number(), measure + " (odometry), when completed")
+        .output(cancelled, "cancelled", Type::number(),
+                measure + " so far, when another drive command replaced the motion")
+        .param(power_param, "power", Type::number(), Value(0.5), "",
+               "power when the `power` input is absent")
+        .range(0, 1, true, false)
+        .fires_on_any()
+        .state<MotionState>()
+        .on_start([](FireContext& c) { c.subscribe(kChannelDriveMotion); })
+        .on_event(ended);
+  }
+};
+
+struct DriveDistance {
+  static BlockInfo info() {
+    return Motion::info("actuator.drive_distance",
+                        "DriveDistance: drives straight at `power` until the wheel odometry has "
+                        "covered `distance`, then stops (power 0, the drive stays enabled); "
+                        "fires on `distance`; `done` comes in a new wave when it has got there",
+                        "distance", "how far, m; negative drives backwards", "metres driven")
+        .on_fire([](FireContext& c) {
+          if (!c.has(Motion::amount)) return;  // fires on `distance` alone
+          Motion::start(c, "DriveDistance",
+                        [](DriveService& d, double a, double p) { return d.drive_distance(a, p); });
+        });
+  }
+};
+
+struct RotateDegrees {
+  static BlockInfo info() {
+    return Motion::info("actuator.rotate_degrees",
+                        "RotateDegrees: turns in place at `power` until the wheel odometry has "
+                        "turned `degrees`, then stops (power 0, the drive stays enabled); "
+                        "fires on `degrees`; `done` comes in a new wave when it has got there",
+                        "degrees",
+                        "how far, deg; positive turns left (counter-clockwise seen from above)",
+                        "degrees turned")
+        .on_fire([](FireContext& c) {
+          if (!c.has(Motion::amount)) return;  // fires on `degrees` alone
+          Motion::start(c, "RotateDegrees",
+                        [](DriveService& d, double a, double p) { return d.rotate_degrees(a, p); });
+        });
+  }
+};
+
 }  // namespace
 
 void register_sensor_blocks(BlockRegistry& r) {
@@ -420,6 +520,8 @@ void register_sensor_blocks(BlockRegistry& r) {
   r.add(SetPower::info());
   r.add(Stop::info());
   r.add(Enable::info());
+  r.add(DriveDistance::info());
+  r.add(RotateDegrees::info());
 }
 
 }  // namespace formica

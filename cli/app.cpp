@@ -106,6 +106,11 @@ Command run_command(CLI::App& formica, Io io) {
   c->add_option("--input,-i", o->inputs,
                 "diagrams: send a message to an input, name=value[@seconds]; repeatable")
       ->type_name("NAME=VALUE[@S]");
+  c->add_option("--inputs", o->inputs_file,
+                "diagrams: a JSON-lines file of messages to inputs ({\"t\": 1, \"kind\": "
+                "\"input\", \"name\": \"x\", \"value\": 2}) and answers to prompts "
+                "({\"t\": 0, \"kind\": \"answer\", \"text\": \"3\"})")
+      ->type_name("FILE");
   c->add_option("--trace", o->trace_path,
                 "write a record per firing output to this file (wave, time, instance, "
                 "block.port, value)")

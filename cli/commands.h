@@ -67,6 +67,7 @@ struct RunOptions {
   std::optional<double> duration;         // s; a diagram runs 10 s, a scenario its duration
   std::vector<std::string> params;        // "name=value"; for scenarios "robot.name=value"
   std::vector<std::string> inputs;        // diagrams: "name=value[@seconds]"
+  std::string inputs_file;                // diagrams: JSON lines of inputs and prompt answers
   std::string trace_path;                 // a record per firing output
   std::vector<std::string> trace_robots;  // scenarios: whose waves to trace (none: all)
   std::string out_dir;                    // scenarios: trajectory.csv, summary.json, ...

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <charconv>
 #include <filesystem>
+#include <fstream>
 #include <iomanip>
 #include <iostream>
 #include <ostream>
@@ -13,6 +14,7 @@
 #include <stdexcept>
 
 #include "blocks/library.h"
+#include "blocks/services.h"
 #include "cli/commands.h"
 #include "cli/report.h"
 #include "cli/run_console.h"
@@ -110,6 +112,7 @@ struct InputArg {
   std::string name;
   Value value;
   double at = 0;
+  std::string source;  // "--input x=2@1", "--inputs FILE:3": what an error names
 };
 
 std::optional<InputArg> parse_input(const std::string& spec, std::string& why) {
@@ -137,7 +140,131 @@ std::optional<InputArg> parse_input(const std::string& spec, std::string& why) {
     return std::nullopt;
   }
   in.value = *v;
+  in.source = "--input " + spec;
   return in;
+}
+
+// What an --inputs file holds: messages to inputs (as --input gives them) and answers to
+// prompts, each line one JSON object with its time "t" in seconds.
+struct InputsFile {
+  std::vector<InputArg> inputs;
+  std::vector<PromptAnswers::Given> answers;  // by time
+};
+
+// The fields of one line, after its "t" and "kind"; false with the reason in `why`.
+bool read_inputs_line(const nlohmann::ordered_json& j, double t, const std::string& where,
+                      InputsFile& file, std::string& why) {
+  const std::string kind = j["kind"].get<std::string>();
+  auto only = [&](std::initializer_list<const char*> keys) {
+    for (const auto& [key, v] : j.items()) {
+      if (key == "t" || key == "kind" ||
+          std::count_if(keys.begin(), keys.end(), [&](auto k) { return key == k; })) {
+        continue;
+      }
+      why = "a line of kind '" + kind + "' has no key '" + key + "'";
+      return false;
+    }
+    return true;
+  };
+  if (kind == "answer") {
+    if (!j.contains("text") || !j["text"].is_string()) {
+      why = "an answer needs \"text\": a string";
+      return false;
+    }
+    file.answers.push_back({from_seconds(t), j["text"].get<std::string>()});
+    return only({"text"});
+  }
+  if (kind == "input") {
+    auto v = j.contains("value") ? value_from_json(j["value"]) : std::nullopt;
+    if (!j.contains("name") || !j["name"].is_string() || !v) {
+      why = "an input needs \"name\" (a string) and \"value\"";
+      return false;
+    }
+    file.inputs.push_back({j["name"].get<std::string>(), *v, t, "--inputs " + where});
+    return only({"name", "value"});
+  }
+  why = "unknown kind '" + kind + "' (an --inputs line is of kind answer or input)";
+  return false;
+}
+
+// Reads an --inputs file; an error names file:line.
+std::optional<InputsFile> read_inputs_file(const std::string& path, std::string& why) {
+  std::ifstream in(path);
+  if (!in) {
+    why = "--inputs " + path + ": cannot read the file";
+    return std::nullopt;
+  }
+  InputsFile file;
+  std::string text;
+  for (int line = 1; std::getline(in, text); ++line) {
+    if (text.find_first_not_of(" \t\r") == std::string::npos) continue;
+    const auto j = nlohmann::ordered_json::parse(text, nullptr, false);
+    std::string problem;
+    if (j.is_discarded() || !j.is_object()) {
+      problem = "not a JSON object";
+    } else if (!j.contains("t") || !j["t"].is_number() || !(j["t"].get<double>() >= 0)) {
+      problem = "\"t\" must be a time in seconds, >= 0";
+    } else if (!j.contains("kind") || !j["kind"].is_string()) {
+      problem = "\"kind\" must be answer or input";
+    } else {
+      read_inputs_line(j, j["t"].get<double>(), path + ":" + std::to_string(line), file, problem);
+    }
+    if (!problem.empty()) {
+      why = path + ":" + std::to_string(line) + ": " + problem;
+      return std::nullopt;
+    }
+  }
+  std::stable_sort(file.answers.begin(), file.answers.end(),
+                   [](const auto& a, const auto& b) { return a.at < b.at; });
+  return file;
+}
+
+// The dialogs of a diagram run on its own: printed as outputs are, answered from --inputs.
+class PrintedDialog final : public DialogService {
+ public:
+  PrintedDialog(std::ostream& out, bool quiet, Runtime& runtime,
+                std::vector<PromptAnswers::Given> answers)
+      : out_(out), quiet_(quiet), runtime_(runtime), answers_(std::move(answers)) {}
+  void set_instance(InstanceId id) { instance_ = id; }
+  void message(DialogKind kind, const std::string& text) override {
+    static constexpr const char* kNames[] = {"dialog.alert", "speech", "dialog.prompt",
+                                             "dialog.answer"};
+    if (quiet_) return;
+    out_ << "t=" << fixed(to_seconds(runtime_.now().t), 3) << "  " << kNames[static_cast<int>(kind)]
+         << " = " << Value(text).str() << "\n";
+  }
+  int64_t prompt(const std::string& text) override {
+    message(DialogKind::Prompt, text);
+    const int64_t ticket = answers_.next_ticket();
+    if (auto a = answers_.take(runtime_.now().t)) {
+      runtime_.notify(instance_, runtime_.channel(kChannelPromptAnswer), a->at,
+                      PromptAnswer{ticket, a->text}.to_value());
+    }
+    return ticket;
+  }
+
+ private:
+  std::ostream& out_;
+  bool quiet_;
+  Runtime& runtime_;
+  PromptAnswers answers_;
+  InstanceId instance_ = 0;
+};
+
+// --input and --inputs together, in that order; nothing with the reason in `why`.
+std::optional<InputsFile> diagram_inputs(const RunOptions& options, std::string& why) {
+  InputsFile given;
+  for (const auto& text : options.inputs) {
+    auto in = parse_input(text, why);
+    if (!in) return std::nullopt;
+    given.inputs.push_back(*in);
+  }
+  if (options.inputs_file.empty()) return given;
+  auto file = read_inputs_file(options.inputs_file, why);
+  if (!file) return std::nullopt;
+  given.inputs.insert(given.inputs.end(), file->inputs.begin(), file->inputs.end());
+  given.answers = std::move(file->answers);
+  return given;
 }
 
 // The refusals shared by both kinds of file: an option given for the other kind.
@@ -192,19 +319,17 @@ int run_diagram(const RunOptions& options, std::ostream& out, std::ostream& err)
   auto spec = load_diagram_file(options.file, diags);
   CompileOptions compile_options;
   compile_options.params_loc = SourceLoc{"--param", 0, 0, ""};
+  compile_options.for_running = true;
   for (const auto& text : options.params) {
     std::string why;
     auto p = parse_param(text, false, why);
     if (!p || (spec && !check_param(*spec, *p, text, why))) return usage_error(err, kRun, why);
     compile_options.params[p->name] = p->value;
   }
-  std::vector<InputArg> inputs;
-  for (const auto& text : options.inputs) {
-    std::string why;
-    auto in = parse_input(text, why);
-    if (!in) return usage_error(err, kRun, why);
-    inputs.push_back(*in);
-  }
+  std::string why;
+  auto given = diagram_inputs(options, why);
+  if (!given) return usage_error(err, kRun, why);
+  const std::vector<InputArg>& inputs = given->inputs;
   std::shared_ptr<const Schedule> schedule;
   if (spec) schedule = compile(*spec, standard_library(), diags, compile_options);
   err << format_diagnostics(diags);
@@ -214,7 +339,7 @@ int run_diagram(const RunOptions& options, std::ostream& out, std::ostream& err)
       std::vector<std::string> names;
       for (const auto& [n, b] : schedule->inputs) names.push_back(n);
       return usage_error(err, kRun,
-                         "--input: the diagram has no input '" + in.name + "' (" +
+                         in.source + ": the diagram has no input '" + in.name + "' (" +
                              (names.empty() ? std::string("it declares none")
                                             : did_you_mean(in.name, names, "one of")) +
                              ")");
@@ -223,7 +348,12 @@ int run_diagram(const RunOptions& options, std::ostream& out, std::ostream& err)
 
   std::unique_ptr<TextTrace> trace;  // outlives the runtime, which points to it
   Runtime runtime;
-  InstanceId id = runtime.add(schedule, schedule->name.empty() ? "main" : schedule->name);
+  PrintedDialog dialog(out, options.quiet, runtime, given->answers);
+  RobotServices services;  // a diagram on its own has no robot, but a person to talk to
+  services.dialog = &dialog;
+  InstanceId id =
+      runtime.add(schedule, schedule->name.empty() ? "main" : schedule->name, &services);
+  dialog.set_instance(id);
   if (!options.trace_path.empty()) {
     trace = std::make_unique<TextTrace>(options.trace_path);
     if (!trace->ok()) {
@@ -253,7 +383,7 @@ int run_diagram(const RunOptions& options, std::ostream& out, std::ostream& err)
       runtime.post_input(id, inputs[i].name, from_seconds(inputs[i].at), inputs[i].value);
     } catch (const std::invalid_argument& e) {
       // The runtime's own check (a time in the past, a value of the wrong type).
-      return usage_error(err, kRun, "--input " + options.inputs[i] + ": " + e.what());
+      return usage_error(err, kRun, inputs[i].source + ": " + e.what());
     }
   }
   const int stopped_by =
@@ -404,6 +534,11 @@ bool write_page(const sim::ScenarioSpec& spec, const RunOptions& options, std::s
 }  // namespace
 
 int run_scenario(const RunOptions& options, std::ostream& out, std::ostream& err) {
+  if (!options.inputs_file.empty()) {
+    return refuse(err, "--inputs",
+                  "is for diagrams: a scenario's prompts take the answers of its operator "
+                  "timeline (\"answer\"), and its inputs are the timeline's steps");
+  }
   if (!options.inputs.empty()) {
     return refuse(err, "--input",
                   "is for diagrams: a scenario's robots hear the world and the operator's "

@@ -472,6 +472,8 @@ json operator_schema() {
        {{"type", "object"},
         {"description", "button name -> pressed"},
         {"additionalProperties", {{"type", "boolean"}}}}},
+      {"answer", text("the person's answer to a prompt (ui.prompt): the earliest prompt still "
+                      "waiting takes it at `at`, or when it is asked if that is later")},
       {"doc", text("for people")},
   };
   const json described = {

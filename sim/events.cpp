@@ -16,6 +16,10 @@ std::string_view to_string(WorldEventKind kind) {
       return "drive_fault";
     case WorldEventKind::RobotKilled:
       return "robot_killed";
+    case WorldEventKind::MotionCompleted:
+      return "motion_completed";
+    case WorldEventKind::MotionCancelled:
+      return "motion_cancelled";
   }
   return "unknown";
 }

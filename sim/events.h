@@ -13,12 +13,14 @@
 namespace formica::sim {
 
 enum class WorldEventKind : uint8_t {
-  BumperPressed,   // `segment` of `robot` went down
-  BumperReleased,  // `segment` of `robot` came up
-  CollisionBegan,  // `robot` started touching `other` (a robot or an obstacle)
-  CollisionEnded,  // that contact episode is over
-  DriveFault,      // `robot`'s drive refused a command; `fault` says why
-  RobotKilled,     // `robot` was stopped dead by World::kill_robot
+  BumperPressed,    // `segment` of `robot` went down
+  BumperReleased,   // `segment` of `robot` came up
+  CollisionBegan,   // `robot` started touching `other` (a robot or an obstacle)
+  CollisionEnded,   // that contact episode is over
+  DriveFault,       // `robot`'s drive refused a command; `fault` says why
+  RobotKilled,      // `robot` was stopped dead by World::kill_robot
+  MotionCompleted,  // `robot`'s drive_distance or rotate_degrees `motion` got there
+  MotionCancelled,  // another drive command replaced it
 };
 
 std::string_view to_string(WorldEventKind kind);
@@ -31,7 +33,9 @@ struct WorldEvent {
   BodyRef other;     // collisions: the other body (for two robots, the higher index)
   int segment = -1;  // bumpers
   DriveResult fault = DriveResult::Ok;
-  Vec2 position;  // collisions and bumpers: a contact point
+  Vec2 position;        // collisions and bumpers: a contact point
+  uint64_t motion = 0;  // motions: the id drive_distance or rotate_degrees returned
+  double amount = 0;    // motions: how far it got, m or degrees, signed as asked
   friend bool operator==(const WorldEvent&, const WorldEvent&) = default;
 };
 

@@ -81,7 +81,7 @@ std::string validate(const RobotDef& def) {
 Robot::Robot(const RobotDef& def, int index, WorldContext* context, dxWorld* world, dxSpace* space)
     : def_(def),
       index_(index),
-      drive_(def.drive, index, context),
+      drive_(def.drive, index, context, def.chassis.wheel_separation),
       gps_(def.gps, index, context),
       compass_(def.compass, index, context),
       odometry_(def.odometry, index, def.start, def.chassis.wheel_separation, context),
@@ -269,6 +269,7 @@ void Robot::after_step() {
     last_angle_[side] = a;
   }
   odometry_.integrate(travel[0], travel[1]);
+  drive_.observe(travel[0], travel[1]);
 }
 
 void Robot::sample_sensors() {

@@ -79,6 +79,8 @@ const std::vector<RunEventKind>& run_event_kinds() {
       {"drive_fault", {"robot", "fault"}},
       {"robot_killed", {"robot"}},
       {"edit", {"robot", "edit"}},
+      {"dialog", {"robot", "dialog", "message"}},
+      {"speech", {"robot", "message"}},
   };
   return kinds;
 }

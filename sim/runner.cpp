@@ -107,7 +107,9 @@ void check_outputs(const DiagramSpec& diagram, const std::string& robot, Diagnos
 
 // What the runner keeps per robot: the services its diagram sees, and what its diagram's
 // root outputs last said.
-struct ScenarioRunner::RobotState : public OperatorService, public RadioService {
+struct ScenarioRunner::RobotState : public OperatorService,
+                                    public RadioService,
+                                    public DialogService {
   ScenarioRunner* runner = nullptr;
   int index = 0;
   InstanceId instance = 0;
@@ -131,6 +133,10 @@ struct ScenarioRunner::RobotState : public OperatorService, public RadioService 
   void publish(const std::string& topic, const Value& value) override {
     runner->publish(index, topic, value);
   }
+  void message(DialogKind kind, const std::string& text) override {
+    runner->dialog_message(index, kind, text);
+  }
+  int64_t prompt(const std::string& text) override { return runner->prompt(index, text); }
 };
 
 ScenarioRunner::ScenarioRunner(const ScenarioSpec& spec, const BlockRegistry& registry,
@@ -157,6 +163,8 @@ ScenarioRunner::ScenarioRunner(const ScenarioSpec& spec, const BlockRegistry& re
     state->services.laser = from_world.laser;
     state->services.bumpers = from_world.bumpers;
     state->services.radio = state.get();
+    state->services.dialog = state.get();
+    state->options.for_running = true;
     state->options.params = rs.params;
     state->options.params_loc = rs.params_loc;
     if (rs.def.name == spec_.operator_robot) {
@@ -173,6 +181,7 @@ ScenarioRunner::ScenarioRunner(const ScenarioSpec& spec, const BlockRegistry& re
         CompileOptions options;
         options.params = rs.params;
         options.params_loc = rs.params_loc;
+        options.for_running = true;
         auto diagram = load_diagram_file(rs.diagram, local);
         if (diagram) {
           auto compiled = compile(*diagram, registry, local, options);
@@ -204,6 +213,9 @@ ScenarioRunner::ScenarioRunner(const ScenarioSpec& spec, const BlockRegistry& re
   channel_laser_ = runtime_->channel(kChannelLaser);
   channel_bumper_ = runtime_->channel(kChannelBumper);
   channel_operator_ = runtime_->channel(kChannelOperator);
+  channel_motion_ = runtime_->channel(kChannelDriveMotion);
+  channel_answer_ = runtime_->channel(kChannelPromptAnswer);
+  answers_ = PromptAnswers(timeline_answers(spec_));
 
   std::map<InstanceId, int> robot_of;
   for (const auto& r : robots_) robot_of[r->instance] = r->index;
@@ -308,6 +320,39 @@ void ScenarioRunner::publish(int from_robot, const std::string& topic, const Val
   }
 }
 
+std::vector<PromptAnswers::Given> ScenarioRunner::timeline_answers(const ScenarioSpec& spec) {
+  std::vector<PromptAnswers::Given> answers;
+  for (const OperatorStep& step : spec.operator_timeline) {
+    if (step.answer) answers.push_back({step.at, *step.answer});
+  }
+  return answers;
+}
+
+void ScenarioRunner::dialog_message(int robot, DialogKind kind, const std::string& text) {
+  const std::string& name = spec_.robots[static_cast<size_t>(robot)].def.name;
+  if (kind == DialogKind::Speech) {
+    log(runtime_->now().t, json{{"kind", "speech"}, {"robot", name}, {"message", text}});
+    return;
+  }
+  const char* dialog = kind == DialogKind::Alert    ? "alert"
+                       : kind == DialogKind::Prompt ? "prompt"
+                                                    : "answer";
+  log(runtime_->now().t,
+      json{{"kind", "dialog"}, {"robot", name}, {"dialog", dialog}, {"message", text}});
+}
+
+// The prompt's answer is the earliest of the timeline's not yet given, when its time comes.
+int64_t ScenarioRunner::prompt(int robot, const std::string& text) {
+  dialog_message(robot, DialogKind::Prompt, text);
+  const int64_t ticket = answers_.next_ticket();
+  const InstanceId instance = robots_[static_cast<size_t>(robot)]->instance;
+  if (auto answer = answers_.take(runtime_->now().t); answer && instance != UINT32_MAX) {
+    runtime_->notify(instance, channel_answer_, answer->at,
+                     PromptAnswer{ticket, answer->text}.to_value());
+  }
+  return ticket;
+}
+
 void ScenarioRunner::apply_due(Time t) {
   apply_edits(t);  // first: a live edit given between two steps was applied before them
   while (next_event_ < spec_.events.size() && spec_.events[next_event_].at <= t) {
@@ -353,7 +398,11 @@ void ScenarioRunner::apply_due(Time t) {
     RobotState& r = *robots_[static_cast<size_t>(operator_robot_)];
     for (const auto& [k, v] : step.axes) r.axes[k] = v;
     for (const auto& [k, v] : step.buttons) r.buttons[k] = v;
-    if (r.instance != UINT32_MAX) runtime_->notify(r.instance, channel_operator_, t, Value());
+    // A step that only answers a prompt changes no control.
+    const bool answer_only = step.answer && step.axes.empty() && step.buttons.empty();
+    if (r.instance != UINT32_MAX && !answer_only) {
+      runtime_->notify(r.instance, channel_operator_, t, Value());
+    }
   }
   apply_inputs(t);
 }
@@ -684,8 +733,23 @@ void ScenarioRunner::drain_world() {
       case WorldEventKind::RobotKilled:
         log(e.t, json{{"kind", "robot_killed"}, {"robot", name}});
         break;
+      case WorldEventKind::MotionCompleted:
+      case WorldEventKind::MotionCancelled:
+        notify_motion(e);
+        break;
     }
   }
+}
+
+// A cancellation made in a wave reaches the world's outbox after that wave's step, with the
+// wave's time: it starts a wave in the next microstep of that time, before the next step's.
+void ScenarioRunner::notify_motion(const WorldEvent& e) {
+  const RobotState& r = *robots_[static_cast<size_t>(e.robot)];
+  if (r.instance == UINT32_MAX) return;
+  const DriveMotionEvent motion{static_cast<int64_t>(e.motion),
+                                e.kind == WorldEventKind::MotionCompleted, e.amount};
+  runtime_->notify(r.instance, channel_motion_, std::max(e.t, runtime_->now().t),
+                   motion.to_value());
 }
 
 void ScenarioRunner::record(Time t) {

@@ -251,6 +251,10 @@ class ScenarioRunner {
   void apply_due(Time t);
   void apply_inputs(Time t);
   void drain_world();
+  void notify_motion(const WorldEvent& e);
+  void dialog_message(int robot, DialogKind kind, const std::string& text);
+  int64_t prompt(int robot, const std::string& text);
+  static std::vector<PromptAnswers::Given> timeline_answers(const ScenarioSpec& spec);
   void record_obstacles(Time t);
   void record(Time t);
   void log(Time t, nlohmann::ordered_json event);
@@ -305,6 +309,9 @@ class ScenarioRunner {
   int channel_laser_ = 0;
   int channel_bumper_ = 0;
   int channel_operator_ = 0;
+  int channel_motion_ = 0;
+  int channel_answer_ = 0;
+  PromptAnswers answers_;  // the operator timeline's answers to prompts
   bool ok_ = false;
 };
 

@@ -370,6 +370,14 @@ struct ScenarioReader {
         step.buttons[name] = v.boolean();
       }
     }
+    if (auto answer = e.find("answer")) {
+      if (JsonReader::is(*answer, JsonKind::String)) {
+        step.answer = std::string(answer->string());
+      } else {
+        diags.add("E008", at(p + "/answer"), "a timeline step's 'answer' must be a string",
+                  "the text the person types into the prompt: \"answer\": \"3\"");
+      }
+    }
     return step;
   }
 

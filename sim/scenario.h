@@ -43,7 +43,7 @@ inline constexpr std::string_view kBumpers[] = {"fitted"};
 inline constexpr std::string_view kDrive[] = {"max_wheel_speed", "max_wheel_accel",
                                               "max_wheel_torque"};
 inline constexpr std::string_view kOperator[] = {"robot", "live", "timeline", "doc"};
-inline constexpr std::string_view kTimelineStep[] = {"at", "axes", "buttons", "doc"};
+inline constexpr std::string_view kTimelineStep[] = {"at", "axes", "buttons", "answer", "doc"};
 inline constexpr std::string_view kEvent[] = {"at", "do", "robot", "obstacle", "pose", "doc"};
 inline constexpr std::string_view kExpect[] = {
     "max_collisions",  "min_clearance", "max_formation_error", "max_formation_rms",
@@ -74,11 +74,13 @@ struct ObstacleSpec {
   SourceLoc loc;
 };
 
-/// One entry of the operator's timeline: from `at` on, these axes and buttons hold.
+/// One entry of the operator's timeline: from `at` on, these axes and buttons hold; and
+/// the person's answer to a prompt (ui.prompt), given to the earliest prompt still waiting.
 struct OperatorStep {
   Time at = 0;
   std::map<std::string, double> axes;
   std::map<std::string, bool> buttons;
+  std::optional<std::string> answer;
 };
 
 enum class EventKind {

@@ -49,6 +49,8 @@ class SetupContext {
 
   const std::string& path() const;
   SourceLoc loc() const;
+  /// Compiled to run rather than only to be checked (CompileOptions::for_running).
+  bool for_running() const;
 
   // Parameters and ports, by handle ------------------------------------------------------
   template <class T>

@@ -234,6 +234,7 @@ class Compiler {
 
   // Used by the contexts.
   Diagnostics& diags() { return diags_; }
+  const CompileOptions& options() const { return *options_; }
   const Level& level(const CompileNode& n) const { return levels_[n.level]; }
   CompileNode& node(int i) { return nodes_[i]; }
 
@@ -363,6 +364,9 @@ const std::string& SetupContext::path() const {
 }
 SourceLoc SetupContext::loc() const {
   return node_.loc;
+}
+bool SetupContext::for_running() const {
+  return compiler_.options().for_running;
 }
 const Value& SetupContext::param(int i) const {
   return node_.params.at(i);

@@ -29,6 +29,10 @@ struct CompileOptions {
   /// File texts by path, read instead of the disk for the root (compile_file) and for every
   /// sub-diagram file (an edit not saved). Paths match as canonical_path() makes them.
   std::map<std::string, std::string> files;
+  /// The schedule is compiled to run (`formica run`, `formica test`, the scenario runner),
+  /// not only to be checked, shown or edited: blocks that cannot run say so at setup
+  /// (SetupContext::for_running), vpl.unsupported with E081 instead of W080.
+  bool for_running = false;
 };
 
 /// The path as a key: absolute, symlinks resolved, normalised (the file need not exist).

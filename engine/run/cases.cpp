@@ -108,6 +108,7 @@ CaseFile load_case_file(const std::string& path, const std::string_view* text,
   }
   if (!spec || diags.has_errors()) return loaded;
   CompileOptions options;
+  options.for_running = true;  // cases run the diagram (vpl.unsupported refuses: E081)
   if (root.contains("params") && root["params"].is_object()) {
     for (const auto& [name, v] : root["params"].items()) {
       if (auto value = value_from_json(v)) options.params[name] = *value;

@@ -13,6 +13,7 @@ class FakeDrive : public DriveService {
  public:
   DriveResult set_power(double l, double r) override {
     ++commands;
+    cancel();
     if (!std::isfinite(l) || !std::isfinite(r)) return refuse(DriveResult::NotFinite);
     if (std::fabs(l) > 1 || std::fabs(r) > 1) return refuse(DriveResult::OutOfRange);
     if (!enabled_) return refuse(DriveResult::Disabled);
@@ -20,19 +21,51 @@ class FakeDrive : public DriveService {
     right = r;
     return DriveResult::Ok;
   }
-  void set_enabled(bool e) override { enabled_ = e; }
+  void set_enabled(bool e) override {
+    if (!e) cancel();
+    enabled_ = e;
+  }
   bool enabled() const override { return enabled_; }
   void stop() override {
+    cancel();
     left = right = 0;
     enabled_ = false;
     ++stops;
   }
+  /// Motions are only recorded: a test ends them by posting a DriveMotionEvent. Any other
+  /// command cancels the one under way (`cancelled` lists them), as a real drive does.
+  MotionStart drive_distance(double metres, double power) override {
+    return motion("distance", metres, power);
+  }
+  MotionStart rotate_degrees(double degrees, double power) override {
+    return motion("rotation", degrees, power);
+  }
+  struct Motion {
+    std::string kind;
+    double amount;
+    double power;
+    uint64_t id;
+  };
   double left = 0;
   double right = 0;
   int commands = 0;
   int stops = 0;
+  std::vector<Motion> motions;
+  std::vector<uint64_t> cancelled;
 
  private:
+  MotionStart motion(const char* kind, double amount, double power) {
+    cancel();
+    if (!enabled_) return {DriveResult::Disabled, 0};
+    motions.push_back({kind, amount, power, motions.size() + 1});
+    pending_ = motions.back().id;
+    return {DriveResult::Ok, pending_};
+  }
+  void cancel() {
+    if (pending_) cancelled.push_back(pending_);
+    pending_ = 0;
+  }
+  uint64_t pending_ = 0;
   // A refused command holds the drive still, as MRDS did.
   DriveResult refuse(DriveResult r) {
     left = right = 0;
@@ -86,6 +119,19 @@ class FakeOperator : public OperatorService {
   std::map<std::string, bool> buttons;
 };
 
+class FakeDialog : public DialogService {
+ public:
+  void message(DialogKind kind, const std::string& text) override {
+    shown.emplace_back(kind, text);
+  }
+  int64_t prompt(const std::string& text) override {
+    shown.emplace_back(DialogKind::Prompt, text);
+    return ++tickets;
+  }
+  std::vector<std::pair<DialogKind, std::string>> shown;
+  int64_t tickets = 0;
+};
+
 /// Every fake, wired into one RobotServices hub.
 struct FakeRobot {
   FakeDrive drive;
@@ -95,6 +141,7 @@ struct FakeRobot {
   FakeBumpers bumpers;
   FakeRadio radio;
   FakeOperator op;
+  FakeDialog dialog;
   RobotServices hub;
   FakeRobot() {
     hub.drive = &drive;
@@ -104,6 +151,7 @@ struct FakeRobot {
     hub.bumpers = &bumpers;
     hub.radio = &radio;
     hub.operator_input = &op;
+    hub.dialog = &dialog;
   }
 };
 

@@ -130,6 +130,31 @@ TEST(StudioServer, ABrokenScenarioGivesItsDiagnosticsAndTheServerGoesOn) {
       201);
 }
 
+TEST(StudioServer, AHalfImportedVplDiagramDoesNotStartARun) {
+  fs::path dir = studio_project("vpl-unsupported");
+  std::ofstream(dir / "diagrams/half.diagram.json") << R"({"format": "formica-diagram/1",
+    "name": "half", "blocks": [{"id": "begin", "type": "flow.start"},
+    {"id": "tone", "type": "vpl.unsupported", "params": {"service": "LEGO NXT Brick",
+     "operation": "PlayTone"}}], "wires": [{"from": "begin.out", "to": "tone.in"}]})";
+  std::ofstream(dir / "diagrams/scenarios/half.scenario.json")
+      << R"({"format": "formica-scenario/1", "name": "half", "robots": [{"name": "r",
+       "diagram": "../half.diagram.json"}]})";
+  LiveStudio studio(dir);
+  auto c = studio.client();
+  auto r = c->Post("/api/runs", R"({"scenario": "diagrams/scenarios/half.scenario.json"})",
+                   "application/json");
+  ASSERT_TRUE(r);
+  EXPECT_EQ(r->status, 422) << r->body;
+  bool refused = false;
+  for (const auto& d : json_of(r)["diagnostics"]) {
+    refused = refused || (d["code"] == "E081" && d["block"] == "tone");
+  }
+  EXPECT_TRUE(refused) << r->body;
+  // The editor still opens it: checking it only warns.
+  auto file = c->Get("/api/file?path=diagrams/half.diagram.json");
+  EXPECT_EQ(file->status, 200);
+}
+
 // Reads the stream until `done` says so about an event, or 20 s pass.
 bool read_stream(httplib::Client& c, const std::string& path,
                  const std::function<bool(const std::string& name, const nlohmann::json&)>& done) {
