@@ -113,6 +113,7 @@ struct InputArg {
   Value value;
   double at = 0;
   std::string source;  // "--input x=2@1", "--inputs FILE:3": what an error names
+  std::string option;  // "--input", "--inputs FILE:3": what a wrong name's error names
 };
 
 std::optional<InputArg> parse_input(const std::string& spec, std::string& why) {
@@ -141,6 +142,7 @@ std::optional<InputArg> parse_input(const std::string& spec, std::string& why) {
   }
   in.value = *v;
   in.source = "--input " + spec;
+  in.option = "--input";
   return in;
 }
 
@@ -180,7 +182,8 @@ bool read_inputs_line(const nlohmann::ordered_json& j, double t, const std::stri
       why = "an input needs \"name\" (a string) and \"value\"";
       return false;
     }
-    file.inputs.push_back({j["name"].get<std::string>(), *v, t, "--inputs " + where});
+    file.inputs.push_back(
+        {j["name"].get<std::string>(), *v, t, "--inputs " + where, "--inputs " + where});
     return only({"name", "value"});
   }
   why = "unknown kind '" + kind + "' (an --inputs line is of kind answer or input)";
@@ -339,7 +342,7 @@ int run_diagram(const RunOptions& options, std::ostream& out, std::ostream& err)
       std::vector<std::string> names;
       for (const auto& [n, b] : schedule->inputs) names.push_back(n);
       return usage_error(err, kRun,
-                         in.source + ": the diagram has no input '" + in.name + "' (" +
+                         in.option + ": the diagram has no input '" + in.name + "' (" +
                              (names.empty() ? std::string("it declares none")
                                             : did_you_mean(in.name, names, "one of")) +
                              ")");

@@ -119,15 +119,10 @@ const std::vector<DiagnosticCode>& diagnostic_codes() {
        "A flow.variable block or a state.X reference names no declared variable."},
       {"E071", Severity::Error, "invalid variable declaration",
        "A variable needs a known type and an initial value of that type."},
-      // Imported VPL programs
       {"W080", Severity::Warning, "VPL operation without an equivalent",
-       "A vpl.unsupported block: the VPL importer met a service operation that Formica has no "
-       "equivalent for. The message names the service, its contract and the operation. The "
-       "diagram loads, shows and formats, but does not run (E081)."},
-      {"E081", Severity::Error, "diagram with VPL operations that cannot run",
-       "formica run, formica test and the studio refuse to run a diagram that holds a "
-       "vpl.unsupported block, so that nothing runs half-imported; each such block is named "
-       "with its path. Replace the operation with Formica blocks, or delete it."},
+       "A vpl.unsupported block (its VPL service, contract, operation): it loads, never runs."},
+      {"E081", Severity::Error, "unsupported VPL operation in a run",
+       "formica run, formica test and the studio refuse it, naming every vpl.unsupported block."},
       // Scenarios (formica-scenario/1)
       {"E100", Severity::Error, "unknown robot model",
        "The robot's \"model\" is not one the world provides (pioneer3dx)."},

@@ -174,7 +174,7 @@ TEST(DriveMotionScenario, ASquareOfFourLegsCloses) {
   ASSERT_EQ(said.size(), 1u) << "the last turn's completion reaches the end of the chain";
   EXPECT_EQ(said[0]["message"], "square closed");
   EXPECT_LT(distance(run.end, {0, 0, 0}), 0.15) << run.end.x << ", " << run.end.z;
-  EXPECT_NEAR(std::remainder(run.end.heading, 2 * std::numbers::pi), 0, 8 * kDeg);
+  EXPECT_NEAR(std::remainder(run.end.heading, 2 * std::numbers::pi), 0, 3 * kDeg);
   // The corners: each leg took the robot about 1 m from the last corner.
   double farthest = 0;
   for (const auto& row : run.sink.rows) farthest = std::max(farthest, distance(row.pose, {}));

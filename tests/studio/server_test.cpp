@@ -146,7 +146,8 @@ TEST(StudioServer, AHalfImportedVplDiagramDoesNotStartARun) {
   ASSERT_TRUE(r);
   EXPECT_EQ(r->status, 422) << r->body;
   bool refused = false;
-  for (const auto& d : json_of(r)["diagnostics"]) {
+  const auto answer = json_of(r);
+  for (const auto& d : answer["diagnostics"]) {
     refused = refused || (d["code"] == "E081" && d["block"] == "tone");
   }
   EXPECT_TRUE(refused) << r->body;
