@@ -147,6 +147,47 @@ TEST(UiAlert, ShowsTheTextAndPassesItOnWhenOkIsPressed) {
   EXPECT_EQ(robot.dialog.shown[1].second, "2.5");  // other values as their text
 }
 
+// A Join of the alert's text and the alert's `out` would complete if OK came in the same
+// wave; it comes in the next microstep, a wave of its own, so the Join never completes.
+TEST(UiAlert, OkComesInTheNextMicrostepNotTheSameWave) {
+  constexpr const char* kDiagram = R"({
+    "format": "formica-diagram/1",
+    "name": "ok_later",
+    "outputs": { "both": { "type": "any" }, "ok": { "type": "string" } },
+    "blocks": [
+      { "id": "begin", "type": "flow.start" },
+      { "id": "text", "type": "flow.data", "params": { "value": "hi" } },
+      { "id": "show", "type": "ui.alert" },
+      { "id": "pair", "type": "flow.join", "params": { "inputs": ["shown", "ok"] } }
+    ],
+    "wires": [
+      { "from": "begin.out", "to": "text.trigger" },
+      { "from": "text.out", "to": "show.in" },
+      { "from": "text.out", "to": "pair.shown" },
+      { "from": "show.out", "to": "pair.ok" },
+      { "from": "show.out", "to": "outputs.ok" },
+      { "from": "pair.out", "to": "outputs.both" }
+    ]
+  })";
+  Diagnostics diags;
+  auto spec = load_diagram_text(kDiagram, "ok_later.diagram.json", diags);
+  auto schedule = spec ? compile(*spec, standard_library(), diags) : nullptr;
+  ASSERT_NE(schedule, nullptr) << format_diagnostics(diags);
+  FakeRobot robot;
+  Runtime runtime;
+  runtime.add(schedule, "r", &robot.hub);
+  std::vector<std::pair<std::string, Instant>> seen;
+  runtime.on_output([&](InstanceId, const std::string& output, Instant at, const Value&) {
+    seen.emplace_back(output, at);
+  });
+  runtime.start();
+  runtime.run_until(kSecond);
+  ASSERT_EQ(seen.size(), 1u) << "only `ok`, never the join";
+  EXPECT_EQ(seen[0].first, "ok");
+  EXPECT_EQ(seen[0].second.t, 0);
+  ASSERT_EQ(robot.dialog.shown.size(), 1u);
+}
+
 TEST(UiSay, SpeaksAndReportsDone) {
   FakeRobot robot;
   BlockHarness h(standard_library(), "ui.say");
