@@ -119,6 +119,10 @@ const std::vector<DiagnosticCode>& diagnostic_codes() {
        "A flow.variable block or a state.X reference names no declared variable."},
       {"E071", Severity::Error, "invalid variable declaration",
        "A variable needs a known type and an initial value of that type."},
+      {"W080", Severity::Warning, "VPL operation without an equivalent",
+       "A vpl.unsupported block (its VPL service, contract, operation): it loads, never runs."},
+      {"E081", Severity::Error, "unsupported VPL operation in a run",
+       "formica run, formica test and the studio refuse it, naming every vpl.unsupported block."},
       // Scenarios (formica-scenario/1)
       {"E100", Severity::Error, "unknown robot model",
        "The robot's \"model\" is not one the world provides (pioneer3dx)."},
