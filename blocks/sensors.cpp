@@ -438,26 +438,38 @@ struct Motion {
 
   using StartFn = MotionStart (*)(DriveService&, double amount, double power);
 
+  // The inputs are deferred: a command is read at the end of its wave, as every drive
+  // command acts from the next physics step, so `done` (a later wave) never closes a cycle
+  // within one. A refusal comes back as a fault in the next microstep (kRefused).
+  static constexpr uint64_t kRefused = 1;
+  static void refuse(FireContext& c, std::string_view code, std::string message) {
+    c.schedule(0, Value::record(Type::fault(), {c.path(), std::string(code), std::move(message)}),
+               kRefused);
+  }
+
   static void start(FireContext& c, const char* what, StartFn start_motion) {
+    if (!c.has(amount)) return;  // fires on the amount alone
     auto* drive = need(c, &RobotServices::drive, "drive");
     if (!drive) return;
     const double a = c[amount];
     const double p = c.has(power) ? c[power] : c[power_param];
     if (!(p > 0 && p <= 1)) {
-      c.fault("drive.out_of_range",
-              std::string(what) + " power " + Value(p).str() + " is outside (0, 1]");
-      return;
+      return refuse(c, "drive.out_of_range",
+                    std::string(what) + " power " + Value(p).str() + " is outside (0, 1]");
     }
     MotionStart m = start_motion(*drive, a, p);
     if (m.result != DriveResult::Ok) {
-      c.fault(drive_fault_code(m.result),
-              std::string(what) + "(" + Value(a).str() + ", " + Value(p).str() + ") refused");
-      return;
+      return refuse(c, drive_fault_code(m.result),
+                    std::string(what) + "(" + Value(a).str() + ", " + Value(p).str() + ") refused");
     }
     c.state<MotionState>().pending.push_back(static_cast<int64_t>(m.id));
   }
 
-  static void ended(FireContext& c, const Value& payload, uint64_t) {
+  static void ended(FireContext& c, const Value& payload, uint64_t tag) {
+    if (tag == kRefused) {
+      const auto& f = payload.as_record().fields;
+      return c.fault(f[1].as_string(), f[2].as_string());
+    }
     auto e = DriveMotionEvent::from(payload);
     if (!e) return;
     auto& pending = c.state<MotionState>().pending;
@@ -471,8 +483,8 @@ struct Motion {
   static BlockInfo info(std::string type, std::string doc, std::string amount_name,
                         std::string amount_doc, const std::string& measure) {
     return BlockInfo(std::move(type), std::move(doc))
-        .input(amount, amount_name, Type::number(), std::move(amount_doc))
-        .optional_input(power, "power", Type::number(),
+        .deferred_input(amount, amount_name, Type::number(), std::move(amount_doc))
+        .deferred_input(power, "power", Type::number(),
                         "power in (0, 1], read when present; else the parameter `power`")
         .output(done, "done", Type::number(), measure + " (odometry), when completed")
         .output(cancelled, "cancelled", Type::number(),
@@ -480,7 +492,6 @@ struct Motion {
         .param(power_param, "power", Type::number(), Value(0.5), "",
                "power when the `power` input is absent")
         .range(0, 1, true, false)
-        .fires_on_any()
         .state<MotionState>()
         .on_start([](FireContext& c) { c.subscribe(kChannelDriveMotion); })
         .on_event(ended);
@@ -494,8 +505,7 @@ struct DriveDistance {
                         "covered `distance`, then stops (power 0, the drive stays enabled); "
                         "fires on `distance`; `done` comes in a new wave when it has got there",
                         "distance", "how far, m; negative drives backwards", "metres driven")
-        .on_fire([](FireContext& c) {
-          if (!c.has(Motion::amount)) return;  // fires on `distance` alone
+        .on_update([](FireContext& c) {
           Motion::start(c, "DriveDistance",
                         [](DriveService& d, double a, double p) { return d.drive_distance(a, p); });
         });
@@ -511,8 +521,7 @@ struct RotateDegrees {
                         "degrees",
                         "how far, deg; positive turns left (counter-clockwise seen from above)",
                         "degrees turned")
-        .on_fire([](FireContext& c) {
-          if (!c.has(Motion::amount)) return;  // fires on `degrees` alone
+        .on_update([](FireContext& c) {
           Motion::start(c, "RotateDegrees",
                         [](DriveService& d, double a, double p) { return d.rotate_degrees(a, p); });
         });

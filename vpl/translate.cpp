@@ -239,7 +239,48 @@ class DiagramTranslator {
     return std::make_pair(box->left + dx, box->top + dy);
   }
 
-  std::string rewrite(std::string_view e) const { return rewrite_expression(e, state_names_); }
+  // An expression of the node at `path` in Formica's syntax; the variables a Set just
+  // stored reach it in the message (`value.X`), since state is read as of the wave's start.
+  std::string rewrite(std::string_view e, const std::string& path = {}) const {
+    auto it = fresh_.find(path);
+    return rewrite_expression(e, state_names_, it == fresh_.end() ? kNone : it->second);
+  }
+  static inline const std::vector<std::string> kNone;
+  std::map<std::string, std::vector<std::string>> fresh_;  // node path -> variables just set
+
+  // The node a pin belongs to: "a.b.join.Left.sink" is the Join "a.b.join".
+  const Node* node_of_pin(const Body& body, std::string pin) const {
+    while (!pin.empty()) {
+      pin = parent(pin);
+      if (const Node* n = node_at(body, pin)) return n;
+    }
+    return nullptr;
+  }
+
+  // Where the record a Set passes on ({X: value}) goes, through the nodes that pass a
+  // message on unchanged (If, NoOp, Merge): each node reached reads X from its message.
+  void find_fresh(const Body& body) {
+    fresh_.clear();
+    for (const auto& n : body.nodes) {
+      if (n.kind != "Set") continue;
+      std::string var = last_part(n.field);
+      std::vector<std::string> todo{n.path + ".source"};
+      std::set<std::string> seen;
+      while (!todo.empty()) {
+        std::string pin = todo.back();
+        todo.pop_back();
+        for (const auto& c : body.connections) {
+          const Node* t = c.from == pin ? node_of_pin(body, c.to) : nullptr;
+          if (!t || !seen.insert(t->path).second) continue;
+          fresh_[t->path].push_back(var);
+          if (t->kind == "Choice") {
+            for (const auto& k : t->conditions) todo.push_back(t->path + "." + k.name + ".source");
+          }
+          if (t->kind == "NoOp" || t->kind == "Merge") todo.push_back(t->path + ".source");
+        }
+      }
+    }
+  }
 
   // Inputs, outputs and variables -----------------------------------------------------
   void declare_interface(json& d) {
@@ -291,6 +332,7 @@ class DiagramTranslator {
       b_.sources[request].push_back("inputs." + action.name);
     }
     fold_transformations(action.body);
+    find_fresh(action.body);
     for (const auto& n : action.body.nodes) {
       if (!consumed_.count(n.path)) translate_node(n);
     }
@@ -331,6 +373,7 @@ class DiagramTranslator {
     std::string entry;
     std::vector<std::pair<std::string, std::string>> fields;
     bool folded = false;
+    std::string noop;  // the transformation's NoOp, whose message the fields read
   };
   std::map<std::string, Request> requests_;  // by target node path
 
@@ -366,7 +409,7 @@ class DiagramTranslator {
     if (noop.empty()) return;
     parts.push_back(noop);
     for (const auto& p : parts) consumed_.insert(p);
-    r = {noop + ".sink", std::move(fields), true};
+    r = {noop + ".sink", std::move(fields), true, noop};
   }
 
   // Nodes ------------------------------------------------------------------------------
@@ -385,7 +428,7 @@ class DiagramTranslator {
         return;
       }
       std::string id =
-          b_.add("calculate", "flow.calculate", {{"expression", rewrite(n.expression)}},
+          b_.add("calculate", "flow.calculate", {{"expression", rewrite(n.expression, n.path)}},
                  "VPL Calculate '" + n.expression + "'", pos);
       pins(n, id, "in", "out");
     } else if (n.kind == "NoOp") {
@@ -431,10 +474,10 @@ class DiagramTranslator {
     }
     json condition;
     if (tests.size() == 1) {
-      condition = rewrite(tests[0]->test);
+      condition = rewrite(tests[0]->test, n.path);
     } else {
       condition = json::array();
-      for (const auto* t : tests) condition.push_back(rewrite(t->test));
+      for (const auto* t : tests) condition.push_back(rewrite(t->test, n.path));
     }
     std::string id =
         b_.add("if", "flow.if", {{"condition", condition}}, "VPL If '" + n.name + "'", pos);
@@ -448,11 +491,38 @@ class DiagramTranslator {
 
   void translate_merge(const Node& n, std::optional<std::pair<double, double>> pos) {
     int count = std::max<int>(2, static_cast<int>(n.inputs.size()));
-    std::string id = b_.add("merge", "flow.merge", {{"inputs", count}}, "VPL Merge", pos);
+    // A Merge whose messages only make services read (a Get) may merge messages of
+    // different types, as VPL let it; flow.latest takes any types where flow.merge cannot.
+    bool reads = only_reads(n);
+    json params = {{"inputs", count}};
+    if (reads) {
+      params["inputs"] = json::array();
+      for (int i = 0; i < count; ++i) params["inputs"].push_back("in" + std::to_string(i + 1));
+    }
+    std::string id =
+        b_.add("merge", reads ? "flow.latest" : "flow.merge", params,
+               reads ? "VPL Merge of messages that only make a service read" : "VPL Merge", pos);
     for (size_t i = 0; i < n.inputs.size(); ++i) {
       b_.sinks[n.path + "." + n.inputs[i]].push_back(id + ".in" + std::to_string(i + 1));
     }
     b_.sources[n.path + ".source"].push_back(id + ".out");
+  }
+
+  bool only_reads(const Node& merge) const {
+    bool any = false;
+    for (const auto& c : action_->body.connections) {
+      if (c.from != merge.path + ".source") continue;
+      any = true;
+      const Node* t = node_of_pin(action_->body, c.to);
+      const ServiceOperation* op = t && t->kind == "Invoke" ? operation_of(*t) : nullptr;
+      if (!op || op->trigger != "read" || !c.to.ends_with(".in")) return false;
+    }
+    return any;
+  }
+
+  const ServiceOperation* operation_of(const Node& n) const {
+    const Service* s = program_.service(first_part_after_program(n.peer));
+    return find_operation(s ? s->contract : n.contract, n.operation, false);
   }
 
   // Set stores and passes its value on; what follows it reads the new value (VPL runs it
@@ -473,15 +543,13 @@ class DiagramTranslator {
     if (!connected_from(n.path + ".source")) return;
     auto then_pos =
         pos ? std::make_optional(std::make_pair(pos->first + 40, pos->second + 50)) : std::nullopt;
-    // VPL's Set answers, like Get, with a record holding the variable (`center.Center`).
+    // VPL's Set passes on, like Get answers, a record holding the variable (`center.Center`);
+    // what reads the variable downstream reads it from that record (find_fresh).
     std::string record =
         b_.add(prefix + "_value", "flow.calculate", {{"expression", "{" + var + ": value}"}},
                "VPL's Set passes on {" + var + ": the value}", then_pos);
-    std::string then = b_.add(prefix + "_then", "flow.wait", {{"duration", 0.0}},
-                              "what follows the Set of " + var + " sees its new value", then_pos);
     b_.sinks[n.path + ".sink"].push_back(record + ".in");
-    b_.direct.emplace_back(record + ".out", then + ".in");
-    b_.sources[n.path + ".source"].push_back(then + ".out");
+    b_.sources[n.path + ".source"].push_back(record + ".out");
   }
 
   // Reply and Notify: the response or notification record, built from its fields.
@@ -506,7 +574,7 @@ class DiagramTranslator {
                                 std::optional<std::pair<double, double>> pos) {
     std::string e = "{";
     for (const auto& [f, x] : r.fields) {
-      e += (e.size() > 1 ? ", " : "") + f + ": " + (x == "null" ? "0.0" : rewrite(x));
+      e += (e.size() > 1 ? ", " : "") + f + ": " + (x == "null" ? "0.0" : rewrite(x, r.noop));
     }
     e += "}";
     auto p = pos ? std::make_optional(std::make_pair(pos->first - 120, pos->second)) : pos;
@@ -590,7 +658,7 @@ class DiagramTranslator {
       }
       if (x.empty() || x == "null") x = std::string(fp.fallback);
       if (x.empty()) continue;
-      x = rewrite(x);
+      x = rewrite(x, r.noop);
       if (!fp.scale.empty())
         x = std::string(fp.scale).replace(fp.scale.find('x'), 1, "(" + x + ")");
       ports.emplace_back(std::string(fp.port), x);
@@ -839,7 +907,57 @@ class DiagramTranslator {
   }
 
   // Connections ------------------------------------------------------------------------
+  // VPL loops by connecting a node back to one before it (usually into a Merge; the editor
+  // warned "Loop detected"). Each message went round on its own; in a Formica wave a loop
+  // is a cycle, so the connection that closes it carries the message into the next
+  // microstep. Found by a depth-first walk in file order; calls that answer in a later wave
+  // (timers, drive motions, dialogs) already break a loop.
+  std::set<const Connection*> find_loops(const Body& body) const {
+    std::map<std::string, std::vector<const Connection*>> out;
+    for (const auto& c : body.connections) {
+      const Node* f = node_of_pin(body, c.from);
+      if (f && !answers_later(*f)) out[f->path].push_back(&c);
+    }
+    std::set<const Connection*> loops;
+    std::map<std::string, int> colour;  // 0 new, 1 on the path, 2 done
+    for (const auto& start : body.nodes) {
+      if (colour[start.path]) continue;
+      std::vector<std::pair<std::string, size_t>> stack{{start.path, 0}};
+      colour[start.path] = 1;
+      while (!stack.empty()) {
+        auto& [path, next] = stack.back();
+        const auto& edges = out[path];
+        if (next == edges.size()) {
+          colour[path] = 2;
+          stack.pop_back();
+          continue;
+        }
+        const Connection* c = edges[next++];
+        const Node* t = node_of_pin(body, c->to);
+        if (!t) continue;
+        if (colour[t->path] == 1) {
+          loops.insert(c);
+        } else if (colour[t->path] == 0) {
+          colour[t->path] = 1;
+          stack.emplace_back(t->path, 0);
+        }
+      }
+    }
+    return loops;
+  }
+
+  bool answers_later(const Node& n) const {
+    if (n.kind != "Invoke" || !n.action.empty()) return false;
+    const ServiceOperation* op = operation_of(n);
+    if (!op) return false;
+    static const std::set<std::string_view> later = {
+        "flow.wait", "flow.timer", "actuator.drive_distance", "actuator.rotate_degrees", "ui.alert",
+        "ui.prompt", "ui.say"};
+    return later.count(op->block) > 0;
+  }
+
   void connect(const Body& body) {
+    auto loops = find_loops(body);
     for (const auto& c : body.connections) {
       auto from = b_.sources.find(c.from);
       auto to = b_.sinks.find(c.to);
@@ -852,10 +970,27 @@ class DiagramTranslator {
         note("dropped", last_part(parent(c.to)), "connection " + c.from + " -> " + c.to);
         continue;
       }
+      std::vector<std::string> srcs = from->second;
+      if (loops.count(&c)) srcs = {loop_back(srcs, to->second.front())};
       for (const auto& dst : to->second) {
-        for (const auto& src : from->second) b_.feed(dst, src);
+        for (const auto& src : srcs) b_.feed(dst, src);
       }
     }
+  }
+
+  // A flow.wait of 0 s on the connection that closes a loop; returns its output.
+  std::string loop_back(const std::vector<std::string>& srcs, const std::string& dst) {
+    std::string blk = dst.substr(0, dst.find('.'));
+    std::optional<std::pair<double, double>> pos;
+    if (b_.view.contains(blk)) {
+      pos = std::make_pair(b_.view[blk][0].get<double>() - 50, b_.view[blk][1].get<double>() - 50);
+    }
+    std::string id = b_.add("loop", "flow.wait", {{"duration", 0.0}},
+                            "VPL: this connection closes a loop; each message goes round in the "
+                            "next microstep",
+                            pos);
+    for (const auto& src : srcs) b_.feed(id + ".in", src);
+    return id + ".out";
   }
 
   bool folded_inside(const Connection& c) const {
@@ -974,7 +1109,11 @@ Translation translate(const Program& program, const XmlFile& xml, const std::str
   return out;
 }
 
-std::string rewrite_expression(std::string_view e, const std::vector<std::string>& state_names) {
+std::string rewrite_expression(std::string_view e, const std::vector<std::string>& state_names,
+                               const std::vector<std::string>& fresh) {
+  auto is_fresh = [&](const std::string& name) {
+    return std::find(fresh.begin(), fresh.end(), name) != fresh.end();
+  };
   std::string out;
   for (size_t i = 0; i < e.size();) {
     char c = e[i];
@@ -1024,7 +1163,15 @@ std::string rewrite_expression(std::string_view e, const std::vector<std::string
       size_t k = j;
       while (k < e.size() && e[k] == ' ') ++k;
       bool call = k < e.size() && e[k] == '(';
-      out += (is_state && !call ? "state." : "") + word;
+      std::string rest = word.substr(head.size());  // ".Member" or ""
+      if (head == "state" && !member && rest.size() > 1) {
+        std::string var = rest.substr(1, rest.find('.', 1) - 1);
+        out += (is_fresh(var) ? "value" : "state") + rest;
+      } else if (is_state && !call) {
+        out += (is_fresh(head) ? "value." : "state.") + word;
+      } else {
+        out += word;
+      }
     }
     i = j;
   }

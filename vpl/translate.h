@@ -40,9 +40,11 @@ Translation translate(const Program& program, const XmlFile& xml, const std::str
                       Diagnostics& diags);
 
 /// A VPL expression in Formica's syntax: state variables named bare become `state.X`,
-/// VPL's enumeration constants their strings. Text inside string literals is kept.
+/// VPL's enumeration constants their strings, and a variable in `fresh` (just stored by a
+/// Set whose record is the message) `value.X`. Text inside string literals is kept.
 std::string rewrite_expression(std::string_view expression,
-                               const std::vector<std::string>& state_names);
+                               const std::vector<std::string>& state_names,
+                               const std::vector<std::string>& fresh = {});
 
 /// A VPL CLR type name as a Formica type ("System.Double" is "number", "System.Int32[]" is
 /// "list<int>"); "" when there is none.

@@ -450,10 +450,13 @@ class Checker {
       n.bad = true;
       return;
     }
-    bool ok = n.cast == CastTo::Bool ? o.type.kind() == Kind::Bool : o.type.is_numeric();
+    // VPL read a string as a number with a cast ((int)TextData): the text is parsed when
+    // the expression runs, and a text that is no number faults (value.parse).
+    bool ok = n.cast == CastTo::Bool ? o.type.kind() == Kind::Bool
+                                     : o.type.is_numeric() || o.type.kind() == Kind::String;
     if (!ok) {
       bad(i, "E052", "cannot convert " + show(o.type) + " to " + n.text,
-          n.cast == CastTo::Bool ? "" : "casts convert between int and number only");
+          n.cast == CastTo::Bool ? "" : "casts convert between int and number, or read a string");
       return;
     }
     n.type = n.cast == CastTo::Int    ? Type::integer()
@@ -743,6 +746,11 @@ struct Compiler {
         Kind from = n[nd.a].type.kind();
         if (nd.cast == CastTo::Int && from == Kind::Number) emit(Op::N2I);
         if (nd.cast == CastTo::Number && from == Kind::Int) emit(Op::I2N);
+        if (from == Kind::String) {
+          emit(nd.cast == CastTo::Int ? Op::S2I : Op::S2N);
+          object(-1);
+          scalar(1);
+        }
         return;
       }
       case NodeKind::Binary:

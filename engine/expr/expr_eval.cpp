@@ -35,6 +35,25 @@ std::string show(double d) {
   return Value(d).str();
 }
 
+[[gnu::cold, gnu::noinline]] bool not_a_number(Fault& fault, const Value& text) {
+  return fail(fault, "value.parse", "cannot read \"" + text.as_string() + "\" as a number");
+}
+// A string's text as a number, as C#'s Convert read it: surrounding spaces allowed, nothing
+// else; an int takes only whole numbers.
+bool parse_number(const std::string& text, bool integer, double& d, int64_t& i) {
+  size_t b = text.find_first_not_of(" \t"), e = text.find_last_not_of(" \t");
+  if (b == std::string::npos) return false;
+  std::string t = text.substr(b, e - b + 1);
+  char* end = nullptr;
+  errno = 0;
+  if (integer) {
+    long long v = std::strtoll(t.c_str(), &end, 10);
+    i = v;
+    return errno == 0 && end == t.c_str() + t.size();
+  }
+  d = std::strtod(t.c_str(), &end);
+  return errno == 0 && end == t.c_str() + t.size() && std::isfinite(d);
+}
 [[gnu::cold, gnu::noinline]] bool wrong_value(Fault& fault) {
   return fail(fault, "value.type",
               "an input does not have the type the expression was compiled for");
@@ -247,6 +266,22 @@ bool Program::run(const Value& value, const Value* state, Value& out, Fault& fau
         s[sp - 1].i = static_cast<int64_t>(d);  // truncates toward zero, like C#
         break;
       }
+
+      case Op::S2I:
+      case Op::S2N:
+        if constexpr (kObjects > 0) {
+          double d = 0;
+          int64_t i = 0;
+          const Value& text = o[--op];
+          if (!parse_number(text.as_string(), static_cast<Op>(in.op) == Op::S2I, d, i))
+            return not_a_number(fault, text);
+          if (static_cast<Op>(in.op) == Op::S2I) {
+            s[sp++].i = i;
+          } else {
+            s[sp++].d = d;
+          }
+        }
+        break;
 
       case Op::AddI:
         --sp;

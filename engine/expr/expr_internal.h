@@ -22,7 +22,7 @@ namespace formica::expr::detail {
   X(FieldI) X(FieldN) X(FieldB) X(FieldO) /* field a of the record on top; kind i */        \
   X(IndexI) X(IndexN) X(IndexB) X(IndexO) /* list (object) [int (scalar)]; kind i */        \
   X(LenS) X(LenL)                                                                           \
-  X(I2N) X(N2I)                                                                             \
+  X(I2N) X(N2I) X(S2I) X(S2N)             /* S2: a string's text read as a number */        \
   X(AddI) X(SubI) X(MulI) X(DivI) X(ModI) X(NegI)                                           \
   X(AddN) X(SubN) X(MulN) X(DivN) X(ModN) X(NegN)                                           \
   X(AndI) X(OrI) X(XorI) X(NotB)                                                            \
