@@ -254,7 +254,7 @@ Command import_vpl_command(CLI::App& formica, Io io) {
   c->add_flag("--json", o->json, "print import-report.json instead of the summary");
   c->footer(examples({
       "formica import-vpl ../shared/vpl-corpus/Lab4-DrawSquare --out imported/square",
-      "formica run imported/square/DrawSquare.scenario.json --out out/square",
+      "formica import-vpl ../shared/vpl-corpus/Lab4-DrawSquare/DrawSquare.mvpl --out sq --json",
       "formica import-vpl ../shared/vpl-corpus/* --out imported",
   }));
   return {c, [o, io] { return import_vpl(*o, io.out, io.err); }};

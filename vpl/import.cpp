@@ -212,7 +212,7 @@ std::optional<ImportedProject> import_project(const std::string& source, Diagnos
   if (!program) return std::nullopt;
   std::string name = file_name(at->name);
   Translation t = translate(*program, *xml, name, diags);
-  if (t.diagrams.empty()) return std::nullopt;
+  if (t.diagrams.empty() || diags.has_errors()) return std::nullopt;
   ImportedProject out{name, file, {}, {}};
   for (const auto& d : t.diagrams) {
     if (auto c = canonical(d.json.dump(), d.file, diags)) out.files.emplace_back(d.file, *c);

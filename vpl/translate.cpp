@@ -1098,14 +1098,18 @@ Translation translate(const Program& program, const XmlFile& xml, const std::str
     if (a.is_root && !root) root = &a;
   }
   if (!root) root = &program.activities.front();
-  out.diagrams.push_back(
+  // The adapters are added as they are used; the root goes first, then the activities.
+  std::vector<TranslatedDiagram> own;
+  own.push_back(
       DiagramTranslator(program, *root, xml, out, diags, files).run(name, name + ".diagram.json"));
   for (const auto& a : program.activities) {
     if (&a == root) continue;
     std::string stem = files.count(a.name) ? files[a.name] : a.name;
-    out.diagrams.push_back(
+    own.push_back(
         DiagramTranslator(program, a, xml, out, diags, files).run(stem, stem + ".diagram.json"));
   }
+  out.diagrams.insert(out.diagrams.begin(), std::make_move_iterator(own.begin()),
+                      std::make_move_iterator(own.end()));
   return out;
 }
 

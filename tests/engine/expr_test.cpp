@@ -589,7 +589,7 @@ TEST(ExprDiagnostics, CodesAndColumns) {
       {"true ? 1 : \"x\"", "E052", 5, "int and string"},
       {"list[1.5]", "E052", 4, "(int)"},
       {"i[0]", "E052", 1, "index"},
-      {"(int)name", "E052", 0, "string"},
+      {"(int)flag", "E052", 0, "bool"},
       {"sqrt(flag)", "E052", 5, "bool"},
       {"i && flag", "E052", 2, "int and bool"},
       {"1.5 & 2", "E052", 4, "number and int"},

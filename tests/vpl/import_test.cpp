@@ -11,6 +11,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <map>
 #include <nlohmann/json.hpp>
 #include <set>
@@ -209,6 +210,10 @@ TEST(VplCorpus, EveryProjectImportsAndMostCheckWithoutAnError) {
           << " |\n";
   }
   std::ofstream(kBinaryDir / "vpl-corpus-table.md") << table.str();
+  std::ifstream doc(kSourceDir / "docs/vpl-import.md");
+  std::string text((std::istreambuf_iterator<char>(doc)), std::istreambuf_iterator<char>());
+  EXPECT_NE(text.find(table.str()), std::string::npos)
+      << "docs/vpl-import.md does not show this table; paste build/vpl-corpus-table.md there";
   std::cout << table.str();
   EXPECT_EQ(projects.size(), 21u);
   EXPECT_GE(clean, 15) << table.str();
