@@ -151,7 +151,8 @@ std::string scenario_text(const std::string& name, const Translation& t, const L
       {"robots", json::array({{{"name", "robot"},
                                {"start", {{"x", 0.0}, {"z", 0.0}, {"heading_deg", 0.0}}},
                                {"diagram", name + ".diagram.json"}}})}};
-  if (uses(t, "gamecontroller") || uses(t, "xinputgamepad")) {
+  if (uses(t, "gamecontroller") || uses(t, "xinputgamepad") || uses(t, "joystickform") ||
+      uses(t, "directiondialog")) {
     s["operator"] = {{"robot", "robot"},
                      {"timeline", json::array({{{"at", 0.0}, {"axes", json::object()}}})}};
   }

@@ -178,7 +178,7 @@ class DiagramTranslator {
     finish_subscriptions();
     for (const auto& action : activity_.actions) {
       action_ = &action;
-      connect(action.body);
+      connect(body_of(action));
     }
     json wires = make_wires();
     d["blocks"] = b_.blocks;
@@ -208,6 +208,49 @@ class DiagramTranslator {
   std::map<std::string, std::string> activity_blocks_;
   std::map<std::string, std::vector<std::string>> instance_blocks_;
   std::map<std::string, std::string> request_merge_;  // this activity's action -> its entry
+
+  // An action's body, with what VPL left implicit made explicit: a Data or Calculate that
+  // nothing feeds and whose value goes into a Join runs in that Join's handler (VPL inlined
+  // it there), so it gets the connections that feed the Join's other inputs.
+  mutable std::map<const Action*, Body> bodies_;
+  const Body& body_of(const Action& a) const {
+    auto [it, fresh] = bodies_.try_emplace(&a, a.body);
+    if (fresh) inline_constants(it->second);
+    return it->second;
+  }
+  static void inline_constants(Body& body) {
+    auto feeds = [&](const std::string& sink) {
+      std::vector<const Connection*> in;
+      for (const auto& c : body.connections) {
+        if (c.to == sink) in.push_back(&c);
+      }
+      return in;
+    };
+    std::vector<Connection> added;
+    for (const auto& d : body.nodes) {
+      if (d.kind != "Calculate" || !feeds(d.path + ".sink").empty()) continue;
+      for (const auto& c : body.connections) {
+        if (c.from != d.path + ".source") continue;
+        std::string join = parent(parent(c.to));
+        for (const auto& j : body.nodes) {
+          if (j.path != join || j.kind != "Join") continue;
+          for (const auto& other : j.inputs) {
+            for (const auto* f : feeds(j.path + "." + other + ".sink")) {
+              if (f->from == c.from) continue;
+              for (const auto* g : feeds(parent(f->from) + ".sink")) {
+                added.push_back({g->from, d.path + ".sink", g->xml});
+              }
+            }
+          }
+        }
+      }
+    }
+    for (auto& c : added) {
+      bool dup = false;
+      for (const auto& e : body.connections) dup |= e.from == c.from && e.to == c.to;
+      if (!dup) body.connections.push_back(std::move(c));
+    }
+  }
 
   std::string program_prefix() const {
     size_t dot = action_path_prefix().find('.');
@@ -331,23 +374,23 @@ class DiagramTranslator {
     } else {
       b_.sources[request].push_back("inputs." + action.name);
     }
-    fold_transformations(action.body);
-    find_fresh(action.body);
-    for (const auto& n : action.body.nodes) {
+    fold_transformations(body_of(action));
+    find_fresh(body_of(action));
+    for (const auto& n : body_of(action).nodes) {
       if (!consumed_.count(n.path)) translate_node(n);
     }
-    for (const auto& s : action.body.subscriptions) translate_subscription(s);
+    for (const auto& s : body_of(action).subscriptions) translate_subscription(s);
   }
 
   bool connected_to(const std::string& pin) const {
-    for (const auto& c : action_->body.connections) {
+    for (const auto& c : body_of(*action_).connections) {
       if (c.to == pin) return true;
     }
     return false;
   }
 
   bool connected_from(const std::string& pin) const {
-    for (const auto& c : action_->body.connections) {
+    for (const auto& c : body_of(*action_).connections) {
       if (c.from == pin) return true;
     }
     return false;
@@ -510,10 +553,10 @@ class DiagramTranslator {
 
   bool only_reads(const Node& merge) const {
     bool any = false;
-    for (const auto& c : action_->body.connections) {
+    for (const auto& c : body_of(*action_).connections) {
       if (c.from != merge.path + ".source") continue;
       any = true;
-      const Node* t = node_of_pin(action_->body, c.to);
+      const Node* t = node_of_pin(body_of(*action_), c.to);
       const ServiceOperation* op = t && t->kind == "Invoke" ? operation_of(*t) : nullptr;
       if (!op || op->trigger != "read" || !c.to.ends_with(".in")) return false;
     }
@@ -532,9 +575,9 @@ class DiagramTranslator {
     std::string prefix = (n.kind == "Set" ? "set_" : "get_") + snake(var);
     if (n.kind == "Get") {
       // VPL's Get answers with a record holding the variable: `center.Center`.
-      std::string id =
-          b_.add(prefix, "flow.calculate", {{"expression", "{" + var + ": state." + var + "}"}},
-                 "VPL Variable Get " + var, pos);
+      std::string id = b_.add(prefix, "flow.calculate",
+                              {{"expression", rewrite("{" + var + ": state." + var + "}", n.path)}},
+                              "VPL Variable Get " + var, pos);
       return pins(n, id, "in", "out");
     }
     std::string id =
@@ -1167,6 +1210,11 @@ std::string rewrite_expression(std::string_view e, const std::vector<std::string
       size_t k = j;
       while (k < e.size() && e[k] == ' ') ++k;
       bool call = k < e.size() && e[k] == '(';
+      // A record literal's field name ({D: ...}) is no variable.
+      size_t before = out.find_last_not_of(' ');
+      bool key = k < e.size() && e[k] == ':' && before != std::string::npos &&
+                 (out[before] == '{' || out[before] == ',');
+      if (key) is_state = false;
       std::string rest = word.substr(head.size());  // ".Member" or ""
       if (head == "state" && !member && rest.size() > 1) {
         std::string var = rest.substr(1, rest.find('.', 1) - 1);

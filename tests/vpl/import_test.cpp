@@ -135,6 +135,9 @@ TEST(VplExpression, BareStateNamesBecomeStateAndEnumsTheirStrings) {
   EXPECT_EQ(rewrite_expression("MotorOn", state), "state.MotorOn");
   EXPECT_EQ(rewrite_expression("Count + 1 > value.Count", state), "state.Count + 1 > value.Count");
   EXPECT_EQ(rewrite_expression("state.Count", state), "state.Count");
+  EXPECT_EQ(rewrite_expression("{Count: Count + 1, b: x ? Count : 0}", state),
+            "{Count: state.Count + 1, b: x ? state.Count : 0}");
+  EXPECT_EQ(rewrite_expression("{Count: state.Count}", state, {"Count"}), "{Count: value.Count}");
   EXPECT_EQ(rewrite_expression("value.DriveDistanceStage = DriveStage.Completed", state),
             "value.DriveDistanceStage = \"Completed\"");
   EXPECT_EQ(rewrite_expression("\"Count: \" + Count", state), "\"Count: \" + state.Count");
