@@ -22,7 +22,7 @@ import type { Diagnostic } from "../types";
 import * as D from "./doc";
 import { DiagramInspector, Inspector } from "./Inspector";
 import { entries as catalogEntries, placeOf, portsOf, typeColour, typeFamily, withTypedPorts, type CheckView, type Entry } from "./model";
-import { kWidth, nodeHeight, nodeTypes, type EditNode } from "./Nodes";
+import { geometry, kWidth, nodeHeight, nodeTypes, useFar, type EditNode } from "./Nodes";
 import { kDragType, Palette } from "./Palette";
 
 /** The canvas draws the file's `view` this much wider and taller: the files' positions are
@@ -108,6 +108,9 @@ export const Editor = memo(
 
 const kNoDiagnostics: Diagnostic[] = [];
 
+/** A node of fixed size: React Flow takes it as measured, and its handles as given. */
+const fixedSize = (g: { width: number; height: number; handles: EditNode["handles"] }) => ({ width: g.width, height: g.height, measured: { width: g.width, height: g.height }, handles: g.handles });
+
 /** The same object for a node whose drawing did not change, so that React Flow redraws only
  *  the nodes that did (a 1,000-block diagram pans and zooms smoothly). */
 function useStable<T extends { id: string }>(list: T[], key: (x: T) => string): T[] {
@@ -135,7 +138,8 @@ function EditorInner({ path, active, live, onOpen, onDirty }: Props) {
   const [selected, setSelected] = useState<string[]>([]);
   const [selectedWires, setSelectedWires] = useState<number[]>([]);
   const [dragPos, setDragPos] = useState<Record<string, [number, number]>>({});
-  /** Each node's size as React Flow measured it (controlled nodes carry it back). */
+  /** The size React Flow measured of each node that has no fixed size (a note): controlled
+   *  nodes carry it back. Blocks have fixed sizes (Nodes.tsx `geometry`): never measured. */
   const [measured, setMeasured] = useState<Record<string, { width: number; height: number }>>({});
   const [autoPos, setAutoPos] = useState<Map<string, [number, number]>>(new Map());
   const [status, setStatus] = useState<string>("");
@@ -146,6 +150,8 @@ function EditorInner({ path, active, live, onOpen, onDirty }: Props) {
   const pointer = useRef({ x: 0, y: 0 });
   const wrapper = useRef<HTMLDivElement | null>(null);
   const flow = useReactFlow();
+  /** Zoomed out: blocks drawn as boxes, wires without labels (changes only at the threshold). */
+  const far = useFar();
   const { cat, error: catError } = useCatalog(path);
 
   const doc = hist ? D.current(hist) : null;
@@ -177,7 +183,11 @@ function EditorInner({ path, active, live, onOpen, onDirty }: Props) {
 
   // Where the file has no `view` for a block (an imported diagram), elkjs lays it out,
   // left to right; a move writes the block's view.
-  const needLayout = !!doc && D.blocks(doc).some((b) => !D.view(doc)[b.id]);
+  const needLayout = useMemo(() => {
+    if (!doc) return false;
+    const v = D.view(doc);
+    return D.blocks(doc).some((b) => !v[b.id]);
+  }, [doc]);
   useEffect(() => {
     if (!doc || !needLayout || autoPos.size) return;
     const lp = new Map<string, LoadPorts>([...ports].map(([id, x]) => [id, { inputs: x.inputs.map((q: { name: string }) => q.name), outputs: x.outputs.map((q: { name: string }) => q.name) }]));
@@ -204,18 +214,13 @@ function EditorInner({ path, active, live, onOpen, onDirty }: Props) {
     const v = D.view(doc);
     const out: EditNode[] = [];
     const scaled = (p: [number, number] | undefined): [number, number] | undefined => (p ? [p[0] * kSX, p[1] * kSY] : undefined);
+    const sel = new Set(selected);
     const at = (id: string, i: number): [number, number] => dragPos[id] ?? scaled(v[id]) ?? autoPos.get(id) ?? [40 + (i % 6) * 220, 40 + Math.floor(i / 6) * 160];
     D.blocks(doc).forEach((b, i) => {
       const params = b.params && typeof b.params === "object" && !Array.isArray(b.params) ? (b.params as D.Obj) : {};
       const comment = b.type === "flow.comment";
       const [x, y] = at(b.id, i);
-      out.push({
-        id: b.id,
-        type: comment ? "note" : "block",
-        position: { x, y },
-        selected: selected.includes(b.id),
-        measured: measured[b.id],
-        data: {
+      const data = {
           id: b.id,
           type: b.type,
           doc: typeof b.doc === "string" ? b.doc : undefined,
@@ -223,9 +228,10 @@ function EditorInner({ path, active, live, onOpen, onDirty }: Props) {
           ports: ports.get(b.id) ?? { inputs: [], outputs: [] },
           sub: b.type.endsWith(".diagram.json"),
           diagnostics: placed.byBlock.get(b.id) ?? [],
-          text: comment && typeof params.text === "string" ? params.text : undefined,
-        },
-      });
+        text: comment && typeof params.text === "string" ? params.text : undefined,
+      };
+      const size = comment ? { measured: measured[b.id] } : fixedSize(geometry(data, sel.has(b.id), false));
+      out.push({ id: b.id, type: comment ? "note" : "block", position: { x, y }, selected: sel.has(b.id), ...size, data });
     });
     for (const own of ["inputs", "outputs"]) {
       if (!ports.has(own)) continue;
@@ -234,20 +240,22 @@ function EditorInner({ path, active, live, onOpen, onDirty }: Props) {
       const mid = ys.length ? (Math.min(...ys) + Math.max(...ys)) / 2 : 80;
       const def: [number, number] = own === "inputs" ? [Math.min(0, ...xs) - 220, mid] : [Math.max(0, ...xs) + 260, mid];
       const [x, y] = dragPos[own] ?? scaled(v[own]) ?? def;
-      out.push({ id: own, type: "own", position: { x, y }, measured: measured[own], selected: selected.includes(own), deletable: false, draggable: false, data: { id: own, type: own, params: [], ports: ports.get(own)!, sub: false, diagnostics: placed.byBlock.get(own) ?? [] } });
+      const data = { id: own, type: own, params: [], ports: ports.get(own)!, sub: false, diagnostics: placed.byBlock.get(own) ?? [] };
+      out.push({ id: own, type: "own", position: { x, y }, ...fixedSize(geometry(data, sel.has(own), true)), selected: sel.has(own), deletable: false, draggable: false, data });
     }
     return out;
   }, [doc, dragPos, autoPos, ports, selected, placed, measured]);
-  const nodes = useStable(derivedNodes, (n) => JSON.stringify([n.position, n.selected, n.measured, n.type, n.data]));
+  const notes = useMemo(() => new Set(doc ? D.blocks(doc).filter((b) => b.type === "flow.comment").map((b) => b.id) : []), [doc]);
+  const nodes = useStable(derivedNodes, (n) => JSON.stringify([n.position, n.selected, n.measured, n.handles, n.type, n.data]));
 
   const derivedEdges = useMemo<Edge[]>(() => {
     if (!doc) return [];
-    const ids = new Set(nodes.map((n) => n.id));
+    const sel = new Set(selectedWires);
     const out: Edge[] = [];
     D.wires(doc).forEach((w, i) => {
       const f = D.endOf(w.from);
       const t = D.endOf(w.to);
-      if (!ids.has(f.block) || !ids.has(t.block)) return;
+      if (!ports.has(f.block) || !ports.has(t.block)) return;
       const type = ports.get(f.block)?.outputs.find((x: { name: string }) => x.name === f.port)?.type ?? "?";
       const member = w.from.split(".").slice(2).join(".");
       const diags = placed.byWire.get(i) ?? [];
@@ -258,7 +266,7 @@ function EditorInner({ path, active, live, onOpen, onDirty }: Props) {
         sourceHandle: f.port,
         target: t.block,
         targetHandle: t.port,
-        selected: selectedWires.includes(i),
+        selected: sel.has(i),
         label: member ? `.${member}` : undefined,
         className: `ewire${sev ? " " + sev : ""}`,
         style: { stroke: sev === "error" ? "#c0172b" : sev === "warning" ? "#e08a00" : typeColour(type), strokeWidth: sev ? 2.5 : 1.6 },
@@ -266,7 +274,7 @@ function EditorInner({ path, active, live, onOpen, onDirty }: Props) {
       });
     });
     return out;
-  }, [doc, nodes, ports, placed, selectedWires]);
+  }, [doc, ports, placed, selectedWires]);
   const edges = useStable(derivedEdges, (e) => JSON.stringify([e.source, e.sourceHandle, e.target, e.targetHandle, e.selected, e.label, e.className, e.style]));
 
   // ---- edits ----
@@ -372,7 +380,8 @@ function EditorInner({ path, active, live, onOpen, onDirty }: Props) {
     let stopped = false;
     const sizes: Record<string, { width: number; height: number }> = {};
     for (const c of changes) {
-      if (c.type === "dimensions" && c.dimensions) sizes[c.id] = c.dimensions;
+      // Blocks have fixed sizes: only a note's measured size is kept.
+      if (c.type === "dimensions" && c.dimensions && notes.has(c.id)) sizes[c.id] = c.dimensions;
       if (c.type === "select") {
         sel = sel ?? [...selected];
         sel = c.selected ? [...new Set([...sel, c.id])] : sel.filter((s) => s !== c.id);
@@ -542,7 +551,7 @@ function EditorInner({ path, active, live, onOpen, onDirty }: Props) {
       <div className="editor-body">
         <Palette entries={cat} error={catError} onAdd={(t) => addBlock(t)} />
         <div
-          className="editor-canvas"
+          className={`editor-canvas${far ? " far" : ""}`}
           ref={wrapper}
           onMouseMove={(e) => (pointer.current = { x: e.clientX, y: e.clientY })}
           onDragOver={(e) => {

@@ -24,9 +24,17 @@ export function parseDoc(text: string): Doc {
   return v as Doc;
 }
 
+/** Documents are never changed in place (every edit makes a new one), so what is derived
+ *  from one is kept with it: a 1,000-block diagram asks for its text and its view many
+ *  times a render. */
+const texts = new WeakMap<Doc, string>();
+const views = new WeakMap<Doc, Record<string, [number, number]>>();
+
 /** The document as JSON text (compact; the server lays it out canonically). */
 export function serialize(d: Doc): string {
-  return stringify(d) ?? "{}";
+  let t = texts.get(d);
+  if (t === undefined) texts.set(d, (t = stringify(d) ?? "{}"));
+  return t;
 }
 
 export const num = (v: number) => new LosslessNumber(String(v));
@@ -49,12 +57,17 @@ export function blocks(d: Doc): Block[] {
 export function wires(d: Doc): Wire[] {
   return Array.isArray(d.wires) ? (d.wires as Wire[]) : [];
 }
+/** The blocks' positions (a copy: the caller may change it). */
 export function view(d: Doc): Record<string, [number, number]> {
-  const v = d.view;
-  const out: Record<string, [number, number]> = {};
-  if (!v || typeof v !== "object" || Array.isArray(v) || isNum(v)) return out;
-  for (const [k, p] of Object.entries(v)) if (Array.isArray(p) && p.length === 2) out[k] = [Number(plain(p[0])), Number(plain(p[1]))];
-  return out;
+  let out = views.get(d);
+  if (!out) {
+    out = {};
+    const v = d.view;
+    if (v && typeof v === "object" && !Array.isArray(v) && !isNum(v))
+      for (const [k, p] of Object.entries(v)) if (Array.isArray(p) && p.length === 2) out[k] = [Number(plain(p[0])), Number(plain(p[1]))];
+    views.set(d, out);
+  }
+  return { ...out };
 }
 export function block(d: Doc, id: string): Block | undefined {
   return blocks(d).find((b) => b.id === id);
