@@ -251,6 +251,35 @@ describe("the editor", () => {
     await page.locator(`.tab[data-tab="${rel}"] .tab-close`).click();
   });
 
+  test("a handle answers the mouse over all of it, the half outside its block's border too", async () => {
+    const rel = "diagrams/examples/counter.diagram.json";
+    const ed = await openDiagram(page, rel);
+    // Each handle straddles its block's border: a point near each of its four sides is the
+    // handle (a clip on the block, overflow: hidden, took the outer half away).
+    const missed = await ed.locator(".react-flow__node .react-flow__handle").evaluateAll((hs) =>
+      hs.flatMap((h) => {
+        const pane = h.closest(".react-flow").getBoundingClientRect();
+        const r = h.getBoundingClientRect();
+        const at = [[0.2, 0.5], [0.8, 0.5], [0.5, 0.2], [0.5, 0.8]].map(([fx, fy]) => [r.x + r.width * fx, r.y + r.height * fy]);
+        const node = h.closest(".react-flow__node").dataset.id;
+        if (r.x < pane.x || r.y < pane.y || r.right > pane.right || r.bottom > pane.bottom) return [`${node}.${h.dataset.handleid} out of view`];
+        return at.filter(([x, y]) => document.elementFromPoint(x, y) !== h).map(([x, y]) => `${node}.${h.dataset.handleid} at (${x.toFixed(1)}, ${y.toFixed(1)}): ${document.elementFromPoint(x, y)?.className}`);
+      }),
+    );
+    const count = await ed.locator(".react-flow__node .react-flow__handle").count();
+    assert.ok(count >= 6, `${count} handles drawn`);
+    assert.deepEqual(missed, []);
+    // A press on the outer part of an output starts a wire (React Flow's connection line).
+    const out = await handle(ed, "tick", "tick", "out").boundingBox();
+    await page.mouse.move(out.x + out.width * 0.85, out.y + out.height / 2);
+    await page.mouse.down();
+    await page.mouse.move(out.x + 60, out.y + 40, { steps: 5 });
+    await ed.locator(".react-flow__connectionline").waitFor({ timeout: 3000 });
+    await page.mouse.up();
+    assert.equal((await editorTab(page, rel)).dirty, false, "no wire made, nothing moved");
+    await page.locator(`.tab[data-tab="${rel}"] .tab-close`).click();
+  });
+
   test("every shipped diagram opened and saved is byte-identical", async () => {
     const files = fs.readdirSync(path.join(dir, "diagrams"), { recursive: true }).filter((f) => f.endsWith(".diagram.json")).map((f) => `diagrams/${f}`);
     assert.ok(files.length >= 10, files.join(" "));
