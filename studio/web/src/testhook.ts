@@ -18,6 +18,8 @@ export interface HookEditorTab {
   dirty: boolean;
   nodes: number;
   edges: number;
+  /** How the canvas is drawn: React Flow's nodes, or one canvas (a large diagram zoomed out). */
+  drawing?: "nodes" | "canvas";
   selected: string[];
   diagnostics: unknown[];
   /** How many check replies arrived; `checkMs` the last one's time on the server. */

@@ -55,14 +55,20 @@ try {
   for (const rel of ["diagrams/follower.diagram.json", kBig]) {
     const t0 = Date.now();
     await page.locator(`.file.diagram .file-name[data-path="${rel}"]`).click();
-    await waitFor(page, (x) => document.querySelectorAll(`[data-testid=editor][data-path="${x}"] .react-flow__node`).length > 0 && window.__formica.editor.tabs.some((t) => t.path === x && t.nodes > 0), rel, 60000);
+    // Drawn: React Flow's nodes, or (a large diagram zoomed out) the canvas that stands for them.
+    const drawn = (x) => {
+      const ed = `[data-testid=editor][data-path="${x}"]`;
+      const shown = document.querySelectorAll(`${ed} .react-flow__node`).length > 0 || !!document.querySelector(`${ed} [data-testid=far-canvas][data-drawn]`);
+      return shown && window.__formica.editor.tabs.some((t) => t.path === x && t.nodes > 0);
+    };
+    await waitFor(page, drawn, rel, 60000);
     const shown = Date.now() - t0;
     const checked = await waitFor(page, (x) => window.__formica.editor.tabs.some((t) => t.path === x && t.checked > 0), rel, 10000).then(
       () => Date.now() - t0,
       () => "never (no POST /api/check?)",
     );
     const tab = await page.evaluate((x) => window.__formica.editor.tabs.find((t) => t.path === x), rel);
-    console.log(`${rel}: ${tab.nodes} nodes, ${tab.edges} edges drawn in ${shown} ms; first check back at ${checked} ms (server ${tab.checkMs?.toFixed(1)} ms)`);
+    console.log(`${rel}: ${tab.nodes} nodes, ${tab.edges} edges drawn (${tab.drawing}) in ${shown} ms; first check back at ${checked} ms (server ${tab.checkMs?.toFixed(1)} ms)`);
     const box = await page.locator(`[data-testid=editor][data-path="${rel}"] .react-flow__pane`).boundingBox();
     const cx = box.x + box.width / 2;
     const cy = box.y + box.height / 2;

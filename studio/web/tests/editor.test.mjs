@@ -14,6 +14,20 @@ let browser;
 
 /** The counter without its `view`, as an importer might write it. */
 const kNoView = "diagrams/examples/counter_no_view.diagram.json";
+/** A large diagram: a clock and a chain of 400 low-pass filters on a grid of 20 columns; f7
+ *  has a parameter its type does not have (an error on the block). */
+const kLarge = "diagrams/examples/large.diagram.json";
+function largeDiagram() {
+  const blocks = [{ id: "tick", type: "flow.clock", params: { period: 0.1 } }];
+  const wires = [];
+  const view = { tick: [0, 0] };
+  for (let i = 0; i < 400; i++) {
+    blocks.push({ id: `f${i}`, type: "control.low_pass", params: i === 7 ? { tau: 0.5, nope: 1 } : { tau: 0.5 } });
+    wires.push({ from: i ? `f${i - 1}.out` : "tick.tick", to: `f${i}.in` });
+    view[`f${i}`] = [220 * ((i + 1) % 20), 140 * Math.floor((i + 1) / 20)];
+  }
+  return { format: "formica-diagram/1", name: "large", doc: "400 blocks: drawn on one canvas when zoomed out", blocks, wires, view };
+}
 
 before(async () => {
   dir = projectCopy();
@@ -22,6 +36,8 @@ before(async () => {
   counter.name = "counter_no_view";
   fs.writeFileSync(path.join(dir, kNoView), JSON.stringify(counter, null, 2) + "\n");
   spawnSync(formica, ["fmt", path.join(dir, kNoView)]);
+  fs.writeFileSync(path.join(dir, kLarge), JSON.stringify(largeDiagram(), null, 2) + "\n");
+  spawnSync(formica, ["fmt", path.join(dir, kLarge)]);
   studio = await startStudio(dir);
   browser = await openBrowser();
 });
@@ -278,6 +294,52 @@ describe("the editor", () => {
     await page.mouse.up();
     assert.equal((await editorTab(page, rel)).dirty, false, "no wire made, nothing moved");
     await page.locator(`.tab[data-tab="${rel}"] .tab-close`).click();
+  });
+
+  test("a large diagram zoomed out is drawn on one canvas: blocks where they are, an error's border, a click selects, zoomed in the nodes are back", async () => {
+    const ed = await openDiagram(page, kLarge);
+    await waitFor(page, (x) => window.__formica.editor.tabs.find((t) => t.path === x).drawing === "canvas", kLarge);
+    const canvas = ed.locator("[data-testid=far-canvas]");
+    await page.waitForFunction((c) => Number(c.dataset.drawn) > 0, await canvas.elementHandle());
+    assert.equal(await ed.locator(".react-flow__node").count(), 0, "React Flow draws no node");
+    assert.equal(await ed.locator(".react-flow__edge").count(), 0, "nor any edge");
+    // Where React Flow would put a block: its transform, and the file's view (Editor.tsx kSX, kSY).
+    const onScreen = async (id, fx, fy) => {
+      const v = JSON.parse(read(kLarge)).view[id];
+      const t = await ed.locator(".react-flow__viewport").evaluate((e) => e.style.transform.match(/-?[\d.]+/g).map(Number));
+      const c = await canvas.boundingBox();
+      return { x: c.x + t[0] + (v[0] * 1.15 + 160 * fx) * t[2], y: c.y + t[1] + (v[1] * 1.5 + 60 * fy) * t[2], zoom: t[2] };
+    };
+    const pixel = (p) =>
+      canvas.evaluate((c, q) => {
+        const r = c.getBoundingClientRect();
+        const k = c.width / r.width;
+        return [...c.getContext("2d").getImageData(Math.round((q.x - r.x) * k), Math.round((q.y - r.y) * k), 1, 1).data];
+      }, p);
+    const inside = await onScreen("f30", 0.5, 0.5);
+    assert.ok(inside.zoom < 0.4, `zoomed out: ${inside.zoom}`);
+    assert.deepEqual((await pixel(inside)).slice(0, 3), [0xee, 0xf2, 0xf8], "f30's box is drawn in the block colour");
+    assert.equal((await pixel(await onScreen("f30", 1.2, 0.3)))[3], 0, "nothing between two blocks");
+    const red = await pixel(await onScreen("f7", 0, 0.5));
+    assert.ok(red[0] > 150 && red[1] < 90 && red[2] < 90, `f7 (an error) has a red border: ${red}`);
+    // A click on a block selects it: the inspector shows it, its border is the accent colour.
+    await page.mouse.click(inside.x, inside.y);
+    await waitFor(page, (x) => window.__formica.editor.tabs.find((t) => t.path === x).selected.join() === "f30", kLarge);
+    await ed.locator(".editor-side h4", { hasText: "Block f30" }).waitFor();
+    await page.waitForTimeout(100);
+    const blue = await pixel(await onScreen("f30", 0, 0.5));
+    assert.ok(blue[2] > 200 && blue[0] < 90, `the selected block's border is blue: ${blue}`);
+    await screenshot(page, "31-editor-large-canvas");
+    // Zoomed in at it: React Flow's nodes again, the block still selected.
+    for (let i = 0; i < 30 && (await editorTab(page, kLarge)).drawing === "canvas"; i++) {
+      const p = await onScreen("f30", 0.5, 0.5);
+      await page.mouse.move(p.x, p.y);
+      await page.mouse.wheel(0, -200);
+      await page.waitForTimeout(60);
+    }
+    await ed.locator('.react-flow__node[data-id="f30"] .eblock.selected').waitFor();
+    assert.equal(await canvas.count(), 0, "no canvas");
+    await page.locator(`.tab[data-tab="${kLarge}"] .tab-close`).click();
   });
 
   test("every shipped diagram opened and saved is byte-identical", async () => {

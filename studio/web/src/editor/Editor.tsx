@@ -20,6 +20,7 @@ import { dirname, joinPath, layout as elkLayout, type DiagramFile, type NodePort
 import { hook, type HookEditorTab } from "../testhook";
 import type { Diagnostic } from "../types";
 import * as D from "./doc";
+import { boxAt, FarCanvas, farScene } from "./FarCanvas";
 import { DiagramInspector, Inspector } from "./Inspector";
 import { entries as catalogEntries, placeOf, portsOf, typeColour, typeFamily, withTypedPorts, type CheckView, type Entry } from "./model";
 import { geometry, kWidth, nodeHeight, nodeTypes, useFar, type EditNode } from "./Nodes";
@@ -107,6 +108,11 @@ export const Editor = memo(
 );
 
 const kNoDiagnostics: Diagnostic[] = [];
+const kNoNodes: EditNode[] = [];
+const kNoEdges: Edge[] = [];
+/** A diagram of more nodes than this is large: React Flow draws only the nodes in view, and
+ *  zoomed out (Nodes.tsx kFarZoom) the diagram is drawn on one canvas (FarCanvas.tsx). */
+const kLarge = 300;
 
 /** A node of fixed size: React Flow takes it as measured, and its handles as given. */
 const fixedSize = (g: { width: number; height: number; handles: EditNode["handles"] }) => ({ width: g.width, height: g.height, measured: { width: g.width, height: g.height }, handles: g.handles });
@@ -128,6 +134,14 @@ function useStable<T extends { id: string }>(list: T[], key: (x: T) => string): 
     return out;
     // eslint-disable-next-line react-hooks/exhaustive-deps
   }, [list]);
+}
+
+/** The rectangle around the nodes (React Flow's own fit sees no nodes while on the canvas). */
+function boundsOf(nodes: EditNode[]) {
+  const xs = nodes.flatMap((n) => [n.position.x, n.position.x + (n.width ?? n.measured?.width ?? 0)]);
+  const ys = nodes.flatMap((n) => [n.position.y, n.position.y + (n.height ?? n.measured?.height ?? 0)]);
+  const [x, y] = [Math.min(...xs), Math.min(...ys)];
+  return { x, y, width: Math.max(...xs) - x, height: Math.max(...ys) - y };
 }
 
 function EditorInner({ path, active, live, onOpen, onDirty }: Props) {
@@ -276,6 +290,9 @@ function EditorInner({ path, active, live, onOpen, onDirty }: Props) {
     return out;
   }, [doc, ports, placed, selectedWires]);
   const edges = useStable(derivedEdges, (e) => JSON.stringify([e.source, e.sourceHandle, e.target, e.targetHandle, e.selected, e.label, e.className, e.style]));
+  /** A large diagram zoomed out: on the canvas, React Flow given no nodes and no edges. */
+  const onCanvas = far && nodes.length > kLarge;
+  const scene = useMemo(() => (onCanvas ? farScene(nodes, edges) : null), [onCanvas, nodes, edges]);
 
   // ---- edits ----
   const centre = (): [number, number] => {
@@ -479,6 +496,7 @@ function EditorInner({ path, active, live, onOpen, onDirty }: Props) {
     const t = hookTab();
     t.dirty = dirty;
     t.nodes = nodes.length;
+    t.drawing = onCanvas ? "canvas" : "nodes";
     t.edges = edges.length;
     t.selected = selected;
     t.diagnostics = diagnostics;
@@ -569,8 +587,8 @@ function EditorInner({ path, active, live, onOpen, onDirty }: Props) {
           }}
         >
           <ReactFlow
-            nodes={nodes}
-            edges={edges}
+            nodes={onCanvas ? kNoNodes : nodes}
+            edges={onCanvas ? kNoEdges : edges}
             nodeTypes={nodeTypes}
             onNodesChange={onNodesChange}
             onEdgesChange={onEdgesChange}
@@ -582,8 +600,11 @@ function EditorInner({ path, active, live, onOpen, onDirty }: Props) {
               const b = D.block(doc, n.id);
               if (b?.type.endsWith(".diagram.json")) onOpen(cat.get(b.type)?.diagram?.file ?? joinPath(dirname(path), b.type));
             }}
-            onPaneClick={() => {
-              setSelected([]);
+            onPaneClick={(e) => {
+              // On the canvas, a click on a block selects it.
+              const p = scene && flow.screenToFlowPosition({ x: e.clientX, y: e.clientY });
+              const hit = scene && p ? boxAt(scene, p.x, p.y) : null;
+              setSelected(hit ? [hit.id] : []);
               setSelectedWires([]);
             }}
             deleteKeyCode={null}
@@ -592,11 +613,12 @@ function EditorInner({ path, active, live, onOpen, onDirty }: Props) {
             fitView
             fitViewOptions={{ padding: 0.05, maxZoom: 1 }}
             minZoom={0.05}
-            onlyRenderVisibleElements={nodes.length > 300}
+            onlyRenderVisibleElements={nodes.length > kLarge}
             proOptions={{ hideAttribution: true }}
           >
-            <Background />
-            <Controls showInteractive={false} />
+            {!far && <Background />}
+            {scene && <FarCanvas scene={scene} />}
+            <Controls showInteractive={false} onFitView={() => scene && void flow.fitBounds(boundsOf(nodes), { padding: 0.05 })} />
           </ReactFlow>
           <div className="legend" data-testid="legend">
             {types.map((t) => (
