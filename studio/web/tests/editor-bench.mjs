@@ -53,22 +53,41 @@ try {
   const { page } = await openStudioPage(browser, studio.url);
   await page.locator(".file.diagram").first().waitFor();
   for (const rel of ["diagrams/follower.diagram.json", kBig]) {
-    const t0 = Date.now();
-    await page.locator(`.file.diagram .file-name[data-path="${rel}"]`).click();
     // Drawn: React Flow's nodes, or (a large diagram zoomed out) the canvas that stands for them.
     const drawn = (x) => {
       const ed = `[data-testid=editor][data-path="${x}"]`;
       const shown = document.querySelectorAll(`${ed} .react-flow__node`).length > 0 || !!document.querySelector(`${ed} [data-testid=far-canvas][data-drawn]`);
       return shown && window.__formica.editor.tabs.some((t) => t.path === x && t.nodes > 0);
     };
+    // Timed in the page too, from the click event to the first frame that shows it (without
+    // playwright's own round trips: its checks before the click, its polling after).
+    await page.evaluate(
+      ([x, f]) => {
+        const shown = new Function(`return (${f})`)();
+        const t = (window.__open = {});
+        document.addEventListener("click", () => (t.click ??= performance.now()), { capture: true, once: true });
+        const poll = () => {
+          if (t.click !== undefined && t.drawn === undefined && shown(x)) t.drawn = performance.now() - t.click;
+          if (t.click !== undefined && window.__formica.editor.tabs.some((q) => q.path === x && q.checked > 0)) t.checked = performance.now() - t.click;
+          else requestAnimationFrame(poll);
+        };
+        requestAnimationFrame(poll);
+      },
+      [rel, drawn.toString()],
+    );
+    const t0 = Date.now();
+    await page.locator(`.file.diagram .file-name[data-path="${rel}"]`).click();
     await waitFor(page, drawn, rel, 60000);
     const shown = Date.now() - t0;
     const checked = await waitFor(page, (x) => window.__formica.editor.tabs.some((t) => t.path === x && t.checked > 0), rel, 10000).then(
       () => Date.now() - t0,
       () => "never (no POST /api/check?)",
     );
+    await waitFor(page, () => window.__open.checked !== undefined, undefined, 10000);
+    const inPage = await page.evaluate(() => window.__open);
     const tab = await page.evaluate((x) => window.__formica.editor.tabs.find((t) => t.path === x), rel);
     console.log(`${rel}: ${tab.nodes} nodes, ${tab.edges} edges drawn (${tab.drawing}) in ${shown} ms; first check back at ${checked} ms (server ${tab.checkMs?.toFixed(1)} ms)`);
+    console.log(`  in the page, from the click: drawn in ${inPage.drawn.toFixed(0)} ms, first check back at ${inPage.checked.toFixed(0)} ms`);
     const box = await page.locator(`[data-testid=editor][data-path="${rel}"] .react-flow__pane`).boundingBox();
     const cx = box.x + box.width / 2;
     const cy = box.y + box.height / 2;
