@@ -235,13 +235,13 @@ function EditorInner({ path, active, live, onOpen, onDirty }: Props) {
       const comment = b.type === "flow.comment";
       const [x, y] = at(b.id, i);
       const data = {
-          id: b.id,
-          type: b.type,
-          doc: typeof b.doc === "string" ? b.doc : undefined,
-          params: Object.entries(params).map(([k, x]) => `${k} ${typeof x === "string" ? x : D.jsonText(x)}`),
-          ports: ports.get(b.id) ?? { inputs: [], outputs: [] },
-          sub: b.type.endsWith(".diagram.json"),
-          diagnostics: placed.byBlock.get(b.id) ?? [],
+        id: b.id,
+        type: b.type,
+        doc: typeof b.doc === "string" ? b.doc : undefined,
+        params: Object.entries(params).map(([k, x]) => `${k} ${typeof x === "string" ? x : D.jsonText(x)}`),
+        ports: ports.get(b.id) ?? { inputs: [], outputs: [] },
+        sub: b.type.endsWith(".diagram.json"),
+        diagnostics: placed.byBlock.get(b.id) ?? [],
         text: comment && typeof params.text === "string" ? params.text : undefined,
       };
       const size = comment ? { measured: measured[b.id] } : fixedSize(geometry(data, sel.has(b.id), false));
