@@ -23,6 +23,14 @@ if(FORMICA_CHECKED)
   add_compile_definitions(FORMICA_CHECKED=1)
 endif()
 
+# The fuzz build instruments every library for coverage and ASan+UBSan, not only the
+# targets, so that libFuzzer sees (and the sanitizers check) the code it feeds.
+if(FORMICA_FUZZ)
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer
+                      -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
 if(FORMICA_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)

@@ -30,6 +30,8 @@ formica_tests(sim formica_sim)
 formica_tests(cli formica_cli)
 formica_tests(studio formica_cli)
 formica_tests(vpl formica_cli)
+# The VPL fuzz target's entry function, run on its seeds by tests/vpl/fuzz_seeds_test.cpp.
+target_sources(formica_vpl_tests PRIVATE ${PROJECT_SOURCE_DIR}/tests/fuzz/vpl_fuzz.cpp)
 # The command-line tests also run the program itself (FORMICA_BINARY_DIR/cli/formica).
 add_dependencies(formica_cli_tests formica)
 # The docs and comments against the tree (reads files only, links no library).

@@ -127,6 +127,13 @@ bool uses(const Translation& t, std::string_view contract_part) {
   return false;
 }
 
+// JSON text of what the translation built. Names and expressions come from the XML as
+// they are, and a file may hold bytes that are not UTF-8 (pugixml passes them through):
+// they become U+FFFD here, where nlohmann::json would throw.
+std::string json_text(const json& j, int indent = -1) {
+  return j.dump(indent, ' ', false, json::error_handler_t::replace);
+}
+
 std::string scenario_text(const std::string& name, const Translation& t, const Located& at) {
   json walls = json::array();
   auto wall = [&](const char* n, double length, double width, double x, double z) {
@@ -155,7 +162,7 @@ std::string scenario_text(const std::string& name, const Translation& t, const L
     s["operator"] = {{"robot", "robot"},
                      {"timeline", json::array({{{"at", 0.0}, {"axes", json::object()}}})}};
   }
-  return s.dump();
+  return json_text(s);
 }
 
 std::optional<std::string> canonical(const std::string& text, const std::string& file,
@@ -195,6 +202,33 @@ json make_report(const std::string& name, const Located& at, const Translation& 
           {"scenario", scenario.empty() ? json() : json(scenario)}};
 }
 
+// The pipeline past the bytes: the diagram's XML, its program, the translation and the
+// files, for a project located at `at` whose diagram text was read from `file`.
+std::optional<ImportedProject> import_text(const Located& at, std::string text,
+                                           const std::string& file, const Limits& limits,
+                                           Diagnostics& diags) {
+  auto xml = parse_xml(std::move(text), file, "ViewModel", limits, diags);
+  if (!xml) return std::nullopt;
+  auto program = read_program(*xml, diags);
+  if (!program) return std::nullopt;
+  std::string name = file_name(at.name);
+  Translation t = translate(*program, *xml, name, diags);
+  if (t.diagrams.empty() || diags.has_errors()) return std::nullopt;
+  ImportedProject out{name, file, {}, {}};
+  for (const auto& d : t.diagrams) {
+    if (auto c = canonical(json_text(d.json), d.file, diags)) out.files.emplace_back(d.file, *c);
+  }
+  std::string scenario;
+  if (t.drives_robot) {
+    scenario = name + ".scenario.json";
+    if (auto c = canonical(scenario_text(name, t, at), scenario, diags))
+      out.files.emplace_back(scenario, *c);
+  }
+  out.report = json::parse(json_text(make_report(name, at, t, scenario)));
+  out.files.emplace_back("import-report.json", out.report.dump(2) + "\n");
+  return out;
+}
+
 }  // namespace
 
 std::optional<ImportedProject> import_project(const std::string& source, Diagnostics& diags,
@@ -206,26 +240,25 @@ std::optional<ImportedProject> import_project(const std::string& source, Diagnos
   if (!packed) return std::nullopt;
   auto text = gunzip(*packed, file, limits, diags);
   if (!text) return std::nullopt;
-  auto xml = parse_xml(std::move(*text), file, "ViewModel", limits, diags);
-  if (!xml) return std::nullopt;
-  auto program = read_program(*xml, diags);
-  if (!program) return std::nullopt;
-  std::string name = file_name(at->name);
-  Translation t = translate(*program, *xml, name, diags);
-  if (t.diagrams.empty() || diags.has_errors()) return std::nullopt;
-  ImportedProject out{name, file, {}, {}};
-  for (const auto& d : t.diagrams) {
-    if (auto c = canonical(d.json.dump(), d.file, diags)) out.files.emplace_back(d.file, *c);
+  return import_text(*at, std::move(*text), file, limits, diags);
+}
+
+std::optional<ImportedProject> import_bytes(std::string_view bytes, const std::string& name,
+                                            Diagnostics& diags, const Limits& limits) {
+  if (bytes.size() > limits.max_file_bytes) {
+    diags.add("E303", at_file(name),
+              "'" + name + "' is " + std::to_string(bytes.size()) + " bytes, more than the " +
+                  std::to_string(limits.max_file_bytes >> 20) + " MiB a VPL file may have");
+    return std::nullopt;
   }
-  std::string scenario;
-  if (t.drives_robot) {
-    scenario = name + ".scenario.json";
-    if (auto c = canonical(scenario_text(name, t, *at), scenario, diags))
-      out.files.emplace_back(scenario, *c);
+  Located at{{}, fs::path(name), {}, name};
+  if (bytes.size() >= 2 && static_cast<unsigned char>(bytes[0]) == 0x1f &&
+      static_cast<unsigned char>(bytes[1]) == 0x8b) {
+    auto text = gunzip(bytes, name, limits, diags);
+    if (!text) return std::nullopt;
+    return import_text(at, std::move(*text), name, limits, diags);
   }
-  out.report = make_report(name, *at, t, scenario);
-  out.files.emplace_back("import-report.json", out.report.dump(2) + "\n");
-  return out;
+  return import_text(at, std::string(bytes), name, limits, diags);
 }
 
 std::string report_text(const json& r) {

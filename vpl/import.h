@@ -10,6 +10,7 @@
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <utility>
 #include <vector>
 
@@ -33,6 +34,12 @@ struct ImportedProject {
 /// read; nullopt when nothing can be imported.
 std::optional<ImportedProject> import_project(const std::string& source, Diagnostics& diags,
                                               const Limits& limits = {});
+
+/// The same for a diagram file's bytes in memory (the fuzz target's and the tests' entry):
+/// a gzip stream when they start with 1f 8b, else the XML itself. `name` is the project's
+/// name and the file the diagnostics name; E303 past limits.max_file_bytes.
+std::optional<ImportedProject> import_bytes(std::string_view bytes, const std::string& name,
+                                            Diagnostics& diags, const Limits& limits = {});
 
 /// The report's summary for people: diagrams, blocks, wires, and what could not be mapped.
 std::string report_text(const nlohmann::ordered_json& report);

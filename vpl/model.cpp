@@ -92,7 +92,9 @@ Node read_node(const pugi::xml_node& x, const std::string& scope) {
 void read_body(const pugi::xml_node& root, const std::string& root_scope, Body& body) {
   std::vector<std::pair<pugi::xml_node, std::string>> todo{{root, root_scope}};
   while (!todo.empty()) {
-    auto [x, scope] = todo.back();
+    // Not a structured binding: clang (the fuzz build) cannot capture one in the lambdas.
+    pugi::xml_node x = todo.back().first;
+    std::string scope = std::move(todo.back().second);
     todo.pop_back();
     each(child(x, "Nodes"), "",
          [&](const pugi::xml_node& n) { body.nodes.push_back(read_node(n, scope)); });

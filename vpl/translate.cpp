@@ -746,6 +746,14 @@ class DiagramTranslator {
     }
     const Request& r = requests_[n.path];
     if (callee == &activity_) return self_call(n, action, r);
+    if (!activity_files_.count(activity)) {
+      diags_.add("E308", SourceRef::fixed(xml_loc(xml_, n.xml)),
+                 "'" + n.name + "' calls action '" + n.action +
+                     "' of the program's root activity '" + activity +
+                     "', which is no custom activity",
+                 "only custom activities can be called; the root activity runs the program");
+      return;
+    }
     std::string use = parent(parent(n.path));
     std::string key = use + "|" + n.peer;
     std::string& id = activity_blocks_[key];
@@ -1044,30 +1052,38 @@ bool check_cycles(const Program& program, const XmlFile& xml, Diagnostics& diags
   }
   enum { White, Grey, Black };
   std::map<std::string, int> colour;
-  std::vector<std::string> path;
   bool ok = true;
-  std::function<void(const std::string&)> visit = [&](const std::string& a) {
-    colour[a] = Grey;
-    path.push_back(a);
-    for (const auto& c : calls[a]) {
+  // Depth first without recursion (a hostile file can chain any number of activities): the
+  // stack is the path, each entry an activity and the next of its callees to visit.
+  for (const auto& a : program.activities) {
+    if (colour[a.name] != White) continue;
+    std::vector<std::pair<std::string, std::set<std::string>::const_iterator>> path;
+    colour[a.name] = Grey;
+    path.emplace_back(a.name, calls[a.name].cbegin());
+    while (!path.empty()) {
+      std::string at = path.back().first;
+      auto& next = path.back().second;
+      if (next == calls[at].cend()) {
+        colour[at] = Black;
+        path.pop_back();
+        continue;
+      }
+      std::string c = *next++;
       if (colour[c] == Grey) {
         std::string cycle;
-        for (auto it = std::find(path.begin(), path.end(), c); it != path.end(); ++it)
-          cycle += *it + " -> ";
-        diags.add("E309", SourceRef::fixed(xml_loc(xml, where[a])),
+        auto it =
+            std::find_if(path.begin(), path.end(), [&](const auto& p) { return p.first == c; });
+        for (; it != path.end(); ++it) cycle += it->first + " -> ";
+        diags.add("E309", SourceRef::fixed(xml_loc(xml, where[at])),
                   "custom activities call each other in a cycle: " + cycle + c,
                   "an activity may call itself (recursion); a cycle through others cannot be "
                   "flattened into sub-diagrams");
         ok = false;
       } else if (colour[c] == White) {
-        visit(c);
+        colour[c] = Grey;
+        path.emplace_back(c, calls[c].cbegin());
       }
     }
-    path.pop_back();
-    colour[a] = Black;
-  };
-  for (const auto& a : program.activities) {
-    if (colour[a.name] == White) visit(a.name);
   }
   return ok;
 }
@@ -1183,16 +1199,22 @@ std::string rewrite_expression(std::string_view e, const std::vector<std::string
 }
 
 std::string formica_type(std::string_view clr) {
+  // The list wrappers unwrapped in a loop, at most kMaxLists deep: a hostile file's type
+  // name of a million "[]" is no type, not a million nested calls.
+  constexpr int kMaxLists = 16;
+  constexpr std::string_view kList = "System.Collections.Generic.List`1[[";
+  int lists = 0;
+  for (;; ++lists) {
+    if (lists > kMaxLists) return "";
+    if (clr.ends_with("[]")) {
+      clr.remove_suffix(2);
+    } else if (clr.starts_with(kList)) {
+      clr = clr.substr(kList.size(), clr.find(',') - kList.size());
+    } else {
+      break;
+    }
+  }
   std::string t(clr);
-  if (t.ends_with("[]")) {
-    std::string inner = formica_type(t.substr(0, t.size() - 2));
-    return inner.empty() ? "" : "list<" + inner + ">";
-  }
-  if (t.rfind("System.Collections.Generic.List`1[[", 0) == 0) {
-    std::string inner = t.substr(35, t.find(',') - 35);
-    std::string f = formica_type(inner);
-    return f.empty() ? "" : "list<" + f + ">";
-  }
   static const std::map<std::string, std::string> names = {
       {"bool", "bool"},        {"System.Boolean", "bool"},
       {"int", "int"},          {"System.Int32", "int"},
@@ -1206,7 +1228,11 @@ std::string formica_type(std::string_view clr) {
       {"string", "string"},    {"System.String", "string"},
   };
   auto it = names.find(t);
-  return it == names.end() ? "" : it->second;
+  if (it == names.end()) return "";
+  std::string out;
+  for (int i = 0; i < lists; ++i) out += "list<";
+  out += it->second;
+  return out + std::string(static_cast<size_t>(lists), '>');
 }
 
 }  // namespace formica::vpl

@@ -150,6 +150,67 @@ TEST(VplExpression, ClrTypesBecomeFormicaTypes) {
                          "Version=2.0.0.0, Culture=neutral, PublicKeyToken=b77a5c561934e089]]"),
             "list<int>");
   EXPECT_EQ(formica_type("Microsoft.Robotics.Unknown"), "");
+  EXPECT_EQ(formica_type("System.Collections.Generic.List`1[[System.Double[], mscorlib]][]"),
+            "list<list<list<number>>>");
+}
+
+// A type name of a million "[]" (a hostile file's) is no type, read in a loop without a
+// nested call per "[]"; a few nested lists are still lists.
+TEST(VplExpression, DeeplyNestedClrTypesAreNoType) {
+  std::string deep = "System.Int32";
+  for (int i = 0; i < 1'000'000; ++i) deep += "[]";
+  EXPECT_EQ(formica_type(deep), "");
+  EXPECT_EQ(formica_type("System.Int32[][][][]"), "list<list<list<list<int>>>>");
+}
+
+// A custom activity calling the program's root activity is E308 (it used to end the import
+// with an uncaught std::out_of_range: the root has no sub-diagram). Found by the fuzz target.
+TEST(VplBadInput, CallingTheRootActivityIsE308) {
+  Diagnostics diags;
+  auto p = import_project(
+      (kSourceDir / "tests/data/bad-vpl/E308-calls-the-root.xml.compressed").string(), diags);
+  EXPECT_FALSE(p.has_value());
+  ASSERT_TRUE(diags.contains("E308")) << format_diagnostics(diags);
+  EXPECT_NE(format_diagnostics(diags).find("root activity"), std::string::npos)
+      << format_diagnostics(diags);
+}
+
+// Bytes that are not UTF-8 in a diagram's names and expressions (pugixml passes them
+// through) become U+FFFD in the files written: the JSON dump used to throw
+// nlohmann::json's type_error 316 out of the import. Found by the fuzz target.
+TEST(VplBadInput, BytesThatAreNotUtf8BecomeReplacementCharacters) {
+  Diagnostics diags;
+  auto p = import_project((kSourceDir / "tests/data/bad-vpl/W310-not-utf8.xml.compressed").string(),
+                          diags);
+  ASSERT_TRUE(p.has_value()) << format_diagnostics(diags);
+  EXPECT_TRUE(diags.contains("W310")) << format_diagnostics(diags);
+  bool replaced = false;
+  for (const auto& [path, text] : p->files) {
+    EXPECT_NO_THROW((void)nlohmann::json::parse(text)) << path;
+    replaced = replaced || text.find("\xEF\xBF\xBD") != std::string::npos;
+  }
+  EXPECT_TRUE(replaced);
+  EXPECT_NO_THROW((void)p->report.dump());
+}
+
+// 100,000 custom activities calling each other in a chain closed into a cycle: E309, found
+// without a nested call per activity (a hostile file can chain any number of them).
+TEST(VplBadInput, ALongChainOfActivitiesIsWalkedWithoutRecursion) {
+  const int n = 100'000;
+  std::string xml = "<ViewModel><Program><Name>p</Name><Activities>";
+  xml +=
+      "<Activity><Name>root</Name><IsRoot>true</IsRoot><Actions><Action><Name>Start</Name>"
+      "<IsStartHandler>true</IsStartHandler><Nodes><Invoke><Name>c</Name><Action>p.a0.Run"
+      "</Action></Invoke></Nodes></Action></Actions></Activity>";
+  for (int i = 0; i < n; ++i) {
+    xml += "<Activity><Name>a" + std::to_string(i) + "</Name><Actions><Action><Name>Run</Name>" +
+           "<Nodes><Invoke><Name>c</Name><Action>p.a" + std::to_string((i + 1) % n) +
+           ".Run</Action></Invoke></Nodes></Action></Actions></Activity>";
+  }
+  xml += "</Activities></Program></ViewModel>";
+  Diagnostics diags;
+  EXPECT_FALSE(import_bytes(xml, "chain", diags).has_value());
+  EXPECT_TRUE(diags.contains("E309")) << format_diagnostics(diags).substr(0, 2000);
 }
 
 // ------------------------------------------------------------------------------------------
