@@ -186,11 +186,11 @@ TEST(VplBadInput, BytesThatAreNotUtf8BecomeReplacementCharacters) {
   EXPECT_TRUE(diags.contains("W310")) << format_diagnostics(diags);
   bool replaced = false;
   for (const auto& [path, text] : p->files) {
-    EXPECT_NO_THROW((void)nlohmann::json::parse(text)) << path;
+    EXPECT_TRUE(nlohmann::json::accept(text)) << path;
     replaced = replaced || text.find("\xEF\xBF\xBD") != std::string::npos;
   }
   EXPECT_TRUE(replaced);
-  EXPECT_NO_THROW((void)p->report.dump());
+  EXPECT_FALSE(p->report.dump().empty());
 }
 
 // 100,000 custom activities calling each other in a chain closed into a cycle: E309, found
