@@ -60,6 +60,7 @@ if(TARGET formica_studio_web)
            WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}/studio/web)
   if(CHROMIUM_EXECUTABLE)
     add_test(NAME StudioWeb.Browser COMMAND ${NODE_EXECUTABLE} --test tests/studio.test.mjs tests/editor.test.mjs tests/walkthrough.test.mjs
+                     tests/vpl-import.test.mjs
              WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}/studio/web)
     set_tests_properties(StudioWeb.Browser PROPERTIES
       ENVIRONMENT "FORMICA_BUILD_DIR=${CMAKE_BINARY_DIR};FORMICA_STUDIO_DIST=${CMAKE_BINARY_DIR}/studio/web-dist;CHROMIUM=${CHROMIUM_EXECUTABLE}"

@@ -22,6 +22,8 @@ export interface HookEditorTab {
   drawing?: "nodes" | "canvas";
   selected: string[];
   diagnostics: unknown[];
+  /** How much wider and taller than the file's `view` the canvas draws it (Editor.tsx). */
+  viewScale?: [number, number];
   /** How many check replies arrived; `checkMs` the last one's time on the server. */
   checked: number;
   checkMs?: number;

@@ -15,7 +15,7 @@ before(async () => {
   const out = path.join(fs.mkdtempSync(path.join(os.tmpdir(), "formica-units-")), "units.mjs");
   await build({
     stdin: {
-      contents: `export * from "./replay"; export * from "./operator"; export * from "./diagram/values"; export { joinPath, portsOf, fromView } from "./diagram/load"; export { ReplayRun } from "./model"; export { align } from "./plot/align";`,
+      contents: `export * from "./replay"; export * from "./operator"; export * from "./diagram/values"; export { joinPath, portsOf, fromView, isSubDiagramType, subDiagramFile } from "./diagram/load"; export { ReplayRun } from "./model"; export { align } from "./plot/align";`,
       resolveDir: src,
       loader: "ts",
     },
@@ -112,6 +112,15 @@ test("wire names: block path, a dot, the port; field access is left to the value
   assert.equal(m.member({ pose: { x: 1 } }, ["pose", "x"]), 1);
   assert.equal(m.formatValue(true), "true");
   assert.equal(m.joinPath("diagrams/scenarios", "../leader.diagram.json"), "diagrams/leader.diagram.json");
+});
+
+test("sub-diagram types: a path ending .diagram.json or a bare name beside the file (as import-vpl writes them)", () => {
+  for (const t of ["parts/own_pose.diagram.json", "Worker", "TurningRadiusToWheelPowers", "_x2"]) assert.equal(m.isSubDiagramType(t), true, t);
+  for (const t of ["flow.calculate", "math.add", ".diagram.json", "2x", "a-b"]) assert.equal(m.isSubDiagramType(t), false, t);
+  assert.equal(m.subDiagramFile("Worker", "VplExplorer/VplExplorer.diagram.json"), "VplExplorer/Worker.diagram.json");
+  assert.equal(m.subDiagramFile("vpl/laser_replace.diagram.json", "VplExplorer/VplExplorer.diagram.json"), "VplExplorer/vpl/laser_replace.diagram.json");
+  assert.equal(m.subDiagramFile("../parts/own_pose.diagram.json", "diagrams/scenarios/x.diagram.json"), "diagrams/parts/own_pose.diagram.json");
+  assert.equal(m.subDiagramFile("Top", "Top.diagram.json"), "Top.diagram.json");
 });
 
 test("edge labels: numbers to 3 significant digits, records and lists abbreviated", () => {

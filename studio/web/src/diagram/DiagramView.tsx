@@ -16,14 +16,13 @@ import { memo, useEffect, useMemo, useRef, useState } from "react";
 import type { WireValues } from "../types";
 import { formatValue, member, wireKey } from "./values";
 import {
-  dirname,
   isSubDiagram,
-  joinPath,
   kNodeWidth,
   layout,
   loadDiagram,
   parsePort,
   portsOf,
+  subDiagramFile,
   type DiagramFile,
   type WireSpec,
   type NodePorts,
@@ -160,7 +159,7 @@ export function DiagramView({ root, values, selectedWire, hitWire, onWire, onPlo
       const t = parsePort(w.to);
       if (t.block === blockId) inputKeys[t.port] = wireOf(w);
     }
-    const file = d.subs?.[blockId]?.path ?? joinPath(dirname(level.file), type);
+    const file = d.subs?.[blockId]?.path ?? subDiagramFile(type, level.file);
     setStack([...stack, { path: [...level.path, blockId], file, inputKeys }]);
   };
 

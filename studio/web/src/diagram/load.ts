@@ -1,6 +1,6 @@
 // A diagram file as the read-only view needs it: blocks, the ports that wires use, wires,
 // positions (the file's `view`, or a layout by elkjs where it has none), and which blocks
-// are sub-diagrams (a block whose type is a *.diagram.json file beside this one).
+// are sub-diagrams (a block whose type names another diagram file).
 import ELK from "elkjs/lib/elk.bundled.js";
 import { getFile } from "../api";
 
@@ -60,7 +60,13 @@ export function joinPath(base: string, rel: string): string {
   return out.join("/");
 }
 
-export const isSubDiagram = (b: BlockSpec) => b.type.endsWith(".diagram.json");
+/** A block type that names another diagram (docs/diagram-format.md): a path ending
+ *  `.diagram.json`, or a bare name (an id, as an importer writes `Worker`) for
+ *  NAME.diagram.json beside the file. A library type always has a family (`flow.`). */
+export const isSubDiagramType = (t: string) => (t.length > 13 && t.endsWith(".diagram.json")) || /^[A-Za-z_][A-Za-z0-9_]*$/.test(t);
+export const isSubDiagram = (b: BlockSpec) => isSubDiagramType(b.type);
+/** The project file that sub-diagram type `type` names, used in the diagram file `from`. */
+export const subDiagramFile = (type: string, from: string) => joinPath(dirname(from), type.endsWith(".diagram.json") ? type : `${type}.diagram.json`);
 
 const cache = new Map<string, Promise<DiagramFile>>();
 

@@ -16,7 +16,7 @@ import {
 import "@xyflow/react/dist/style.css";
 import { memo, useCallback, useEffect, useMemo, useRef, useState } from "react";
 import * as api from "../api";
-import { dirname, joinPath, layout as elkLayout, type DiagramFile, type NodePorts as LoadPorts } from "../diagram/load";
+import { isSubDiagramType, layout as elkLayout, subDiagramFile, type DiagramFile, type NodePorts as LoadPorts } from "../diagram/load";
 import { hook, type HookEditorTab } from "../testhook";
 import type { Diagnostic } from "../types";
 import * as D from "./doc";
@@ -240,7 +240,7 @@ function EditorInner({ path, active, live, onOpen, onDirty }: Props) {
         doc: typeof b.doc === "string" ? b.doc : undefined,
         params: Object.entries(params).map(([k, x]) => `${k} ${typeof x === "string" ? x : D.jsonText(x)}`),
         ports: ports.get(b.id) ?? { inputs: [], outputs: [] },
-        sub: b.type.endsWith(".diagram.json"),
+        sub: isSubDiagramType(b.type),
         diagnostics: placed.byBlock.get(b.id) ?? [],
         text: comment && typeof params.text === "string" ? params.text : undefined,
       };
@@ -497,6 +497,7 @@ function EditorInner({ path, active, live, onOpen, onDirty }: Props) {
     t.dirty = dirty;
     t.nodes = nodes.length;
     t.drawing = onCanvas ? "canvas" : "nodes";
+    t.viewScale = [kSX, kSY];
     t.edges = edges.length;
     t.selected = selected;
     t.diagnostics = diagnostics;
@@ -598,7 +599,7 @@ function EditorInner({ path, active, live, onOpen, onDirty }: Props) {
             isValidConnection={isValidConnection}
             onNodeDoubleClick={(_, n) => {
               const b = D.block(doc, n.id);
-              if (b?.type.endsWith(".diagram.json")) onOpen(cat.get(b.type)?.diagram?.file ?? joinPath(dirname(path), b.type));
+              if (b && isSubDiagramType(b.type)) onOpen(cat.get(b.type)?.diagram?.file ?? subDiagramFile(b.type, path));
             }}
             onPaneClick={(e) => {
               // On the canvas, a click on a block selects it.
