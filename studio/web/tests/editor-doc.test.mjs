@@ -169,3 +169,30 @@ test("a diagnostic is placed by its pointer: a block by index, a wire by index, 
   assert.deepEqual(M.placeOf({ block: "me/gps", code: "E", severity: "error", message: "" }, d), { block: "me" });
   assert.notEqual(M.typeColour("number"), M.typeColour("bool"));
 });
+
+test("blocks the view does not place go beside their wired neighbours; a diagram with no view is left to elkjs", () => {
+  const doc = (view) =>
+    D.parseDoc(
+      JSON.stringify({
+        format: "formica-diagram/1",
+        name: "partial",
+        blocks: ["a", "b", "reply", "req", "lone"].map((id) => ({ id, type: "flow.noop" })),
+        wires: [
+          { from: "a.out", to: "reply.in" },
+          { from: "b.out", to: "reply.in" },
+          { from: "req.out", to: "b.in" },
+        ],
+        view,
+      }),
+    );
+  const at = M.besideNeighbours(doc({ a: [100, 40], b: [300, 120] }));
+  const [ax, ay] = [100, 40];
+  const [bx, by] = [300, 120];
+  assert.ok(at.get("reply")[0] > Math.max(ax, bx), `reply (${at.get("reply")}) right of its sources`);
+  assert.equal(at.get("reply")[1], (ay + by) / 2);
+  assert.ok(at.get("req")[0] < bx, `req (${at.get("req")}) left of its target`);
+  assert.equal(at.get("req")[1], by);
+  assert.equal(at.has("lone"), false, "wired to nothing placed: not placed");
+  assert.equal(at.has("a"), false, "the view's own blocks are not moved");
+  assert.equal(M.besideNeighbours(doc({})).size, 0);
+});

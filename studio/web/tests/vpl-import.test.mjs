@@ -156,6 +156,12 @@ describe("an imported VPL program in the editor", { skip: missing.length > 0 && 
       const subOwn = ["inputs", "outputs"].filter((k) => Object.keys(subFile[k] ?? {}).length).length;
       assert.equal((await tabOf(page, subPath)).nodes, subFile.blocks.length + subOwn, `${subPath}: its blocks and port nodes`);
       assert.equal(await page.locator(".tab.on").getAttribute("data-tab"), subPath, "the new tab is in front");
+      // Its blocks that the view does not place (a reply, a notify) are beside their
+      // neighbours: all of it in the panel once fitted.
+      const subEd = page.locator(`[data-testid=editor][data-path="${subPath}"]`);
+      const pane = await subEd.locator(".react-flow").boundingBox();
+      const outside = Object.entries(await rectsOf(subEd)).filter(([, r]) => r.x < pane.x - 1 || r.y < pane.y - 1 || r.x + r.w > pane.x + pane.width + 1 || r.y + r.h > pane.y + pane.height + 1);
+      assert.deepEqual(outside.map(([id]) => id), [], `${subPath}: nodes outside the fitted panel`);
       await screenshot(page, `61-vpl-${name}-${sub.type.replace(/\.diagram\.json$/, "").replace(/\//g, "-")}`);
       console.log(`${name}: ${comments.length} comments drawn as notes; ${sub.id} opened ${subPath} (${subFile.blocks.length} blocks)`);
 

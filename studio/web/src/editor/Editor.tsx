@@ -22,7 +22,7 @@ import type { Diagnostic } from "../types";
 import * as D from "./doc";
 import { boxAt, FarCanvas, farScene } from "./FarCanvas";
 import { DiagramInspector, Inspector } from "./Inspector";
-import { entries as catalogEntries, placeOf, portsOf, typeColour, typeFamily, withTypedPorts, type CheckView, type Entry } from "./model";
+import { besideNeighbours, entries as catalogEntries, placeOf, portsOf, typeColour, typeFamily, withTypedPorts, type CheckView, type Entry } from "./model";
 import { geometry, kWidth, nodeHeight, nodeTypes, useFar, type EditNode } from "./Nodes";
 import { kDragType, Palette } from "./Palette";
 
@@ -195,15 +195,18 @@ function EditorInner({ path, active, live, onOpen, onDirty }: Props) {
 
   const ports = useMemo(() => (doc ? portsOf(doc, cat, checkView) : new Map()), [doc, cat, checkView]);
 
-  // Where the file has no `view` for a block (an imported diagram), elkjs lays it out,
-  // left to right; a move writes the block's view.
+  // Where the file has no `view` for a block, it goes beside the blocks it is wired with
+  // that the view places; a diagram with no view at all is laid out by elkjs, left to
+  // right. A move writes the block's view.
   const needLayout = useMemo(() => {
     if (!doc) return false;
     const v = D.view(doc);
     return D.blocks(doc).some((b) => !v[b.id]);
   }, [doc]);
+  const beside = useMemo(() => (doc && needLayout ? besideNeighbours(doc) : new Map<string, [number, number]>()), [doc, needLayout]);
+  const viewed = !!doc && D.blocks(doc).some((b) => D.view(doc)[b.id]);
   useEffect(() => {
-    if (!doc || !needLayout || autoPos.size) return;
+    if (!doc || !needLayout || viewed || autoPos.size) return;
     const lp = new Map<string, LoadPorts>([...ports].map(([id, x]) => [id, { inputs: x.inputs.map((q: { name: string }) => q.name), outputs: x.outputs.map((q: { name: string }) => q.name) }]));
     const file: DiagramFile = { path, name: "", doc: "", blocks: D.blocks(doc), wires: D.wires(doc), inputs: {}, outputs: {}, view: {} };
     void elkLayout(file, lp).then((m) => setAutoPos(m));
@@ -229,7 +232,7 @@ function EditorInner({ path, active, live, onOpen, onDirty }: Props) {
     const out: EditNode[] = [];
     const scaled = (p: [number, number] | undefined): [number, number] | undefined => (p ? [p[0] * kSX, p[1] * kSY] : undefined);
     const sel = new Set(selected);
-    const at = (id: string, i: number): [number, number] => dragPos[id] ?? scaled(v[id]) ?? autoPos.get(id) ?? [40 + (i % 6) * 220, 40 + Math.floor(i / 6) * 160];
+    const at = (id: string, i: number): [number, number] => dragPos[id] ?? scaled(v[id] ?? beside.get(id)) ?? autoPos.get(id) ?? [40 + (i % 6) * 220, 40 + Math.floor(i / 6) * 160];
     D.blocks(doc).forEach((b, i) => {
       const params = b.params && typeof b.params === "object" && !Array.isArray(b.params) ? (b.params as D.Obj) : {};
       const comment = b.type === "flow.comment";
@@ -258,7 +261,7 @@ function EditorInner({ path, active, live, onOpen, onDirty }: Props) {
       out.push({ id: own, type: "own", position: { x, y }, ...fixedSize(geometry(data, sel.has(own), true)), selected: sel.has(own), deletable: false, draggable: false, data });
     }
     return out;
-  }, [doc, dragPos, autoPos, ports, selected, placed, measured]);
+  }, [doc, dragPos, autoPos, beside, ports, selected, placed, measured]);
   const notes = useMemo(() => new Set(doc ? D.blocks(doc).filter((b) => b.type === "flow.comment").map((b) => b.id) : []), [doc]);
   const nodes = useStable(derivedNodes, (n) => JSON.stringify([n.position, n.selected, n.measured, n.handles, n.type, n.data]));
 

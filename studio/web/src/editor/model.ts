@@ -2,7 +2,7 @@
 // ports with their types, the colour of a type, where a diagnostic belongs.
 import type { Catalog, CatalogBlock, CatalogDiagram, CatalogParam, CatalogPort } from "../api";
 import type { Diagnostic } from "../types";
-import { blocks, declared, endOf, wires, type Doc } from "./doc";
+import { blocks, declared, endOf, view, wires, type Doc } from "./doc";
 
 export interface Port {
   name: string;
@@ -184,3 +184,39 @@ export function placeOf(diag: Diagnostic, checked: Doc): { block?: string; wire?
 }
 
 export const worst = (list: Diagnostic[]) => (list.some((d) => d.severity === "error") ? "error" : list.some((d) => d.severity === "warning") ? "warning" : list.length ? "note" : "");
+
+/** How far (in the file's units) a block the view does not place goes from its neighbour. */
+const kBeside = 160;
+
+/** Where a file's `view` places some blocks but not all (import-vpl's reply and notify
+ *  blocks), each of the others beside the blocks it is wired with, in the view's own units:
+ *  right of its sources, else left of its targets, at their mean height. Empty when the
+ *  view places no block (elkjs lays such a diagram out). A block wired to nothing placed
+ *  is left out. */
+export function besideNeighbours(d: Doc): Map<string, [number, number]> {
+  const v = view(d);
+  const at = new Map<string, [number, number]>();
+  for (const b of blocks(d)) if (v[b.id]) at.set(b.id, v[b.id]);
+  const out = new Map<string, [number, number]>();
+  if (!at.size) return out;
+  const links = wires(d).map((w) => [endOf(w.from).block, endOf(w.to).block]);
+  const missing = blocks(d)
+    .map((b) => b.id)
+    .filter((id) => !at.has(id));
+  for (let more = true; more; ) {
+    more = false;
+    for (const id of missing) {
+      if (at.has(id)) continue;
+      const from = links.flatMap(([f, t]) => (t === id && at.has(f) ? [at.get(f)!] : []));
+      const to = links.flatMap(([f, t]) => (f === id && at.has(t) ? [at.get(t)!] : []));
+      const near = from.length ? from : to;
+      if (!near.length) continue;
+      const x = from.length ? Math.max(...from.map((p) => p[0])) + kBeside : Math.min(...to.map((p) => p[0])) - kBeside;
+      const p: [number, number] = [x, near.reduce((s, q) => s + q[1], 0) / near.length];
+      at.set(id, p);
+      out.set(id, p);
+      more = true;
+    }
+  }
+  return out;
+}
