@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Lists the longest functions of engine/ blocks/ sim/ cli/ (their lines, file and name, as
+# Lists the longest functions of engine/ blocks/ sim/ vpl/ cli/ (their lines, file and name, as
 # universal-ctags finds their start and end), and fails when one is over the limit.
 #
 #   scripts/longest-functions.sh          # top 20; exit 1 if any function is over 150 lines
@@ -26,7 +26,7 @@ fi
 
 # One line per function: "<lines> <file> <scope::name>".
 list=$(ctags -R --languages=C++ --kinds-C++=f --fields=+ne -o - \
-  engine blocks sim cli |
+  engine blocks sim vpl cli |
   awk -F'\t' '
     {
       start = 0; end = 0; scope = ""

@@ -1,10 +1,10 @@
 #include "vpl/adapters.h"
 
 namespace formica::vpl {
+namespace {
 
-const std::vector<Adapter>& adapters() {
-  static const std::vector<Adapter> list = {
-      {"vpl/contact_update.diagram.json", R"({
+// clang-format off
+constexpr std::string_view kContactUpdate = R"({
   "format": "formica-diagram/1",
   "name": "contact_update",
   "doc": "VPL's Generic Contact Sensors Update notification: a message per press or release of a bumper segment, as VPL sent it.",
@@ -24,8 +24,9 @@ const std::vector<Adapter>& adapters() {
     {"from": "released.out", "to": "either.in2"},
     {"from": "either.out", "to": "outputs.Update"}
   ]
-})"},
-      {"vpl/laser_replace.diagram.json", R"({
+})";
+
+constexpr std::string_view kLaserReplace = R"({
   "format": "formica-diagram/1",
   "name": "laser_replace",
   "doc": "VPL's SICK laser Replace notification: every scan, with its ranges in whole millimetres (index 0 the rightmost ray), as VPL saw them.",
@@ -40,8 +41,9 @@ const std::vector<Adapter>& adapters() {
     {"from": "laser.ranges_mm", "to": "scan.in"},
     {"from": "scan.out", "to": "outputs.Replace"}
   ]
-})"},
-      {"vpl/laser_get.diagram.json", R"({
+})";
+
+constexpr std::string_view kLaserGet = R"({
   "format": "formica-diagram/1",
   "name": "laser_get",
   "doc": "VPL's SICK laser Get: the latest scan when asked, its ranges in whole millimetres.",
@@ -60,8 +62,9 @@ const std::vector<Adapter>& adapters() {
     {"from": "laser.ranges_mm", "to": "scan.in"},
     {"from": "scan.out", "to": "outputs.Replace"}
   ]
-})"},
-      {"vpl/gamecontroller_axes.diagram.json", R"({
+})";
+
+constexpr std::string_view kGamecontrollerAxes = R"({
   "format": "formica-diagram/1",
   "name": "gamecontroller_axes",
   "doc": "VPL's Game Controller UpdateAxes notification, from the scenario's operator: its axes X, Y and Z in [-1, 1] become VPL's whole numbers in [-1000, 1000] (Y forward is negative, as on a joystick).",
@@ -80,8 +83,9 @@ const std::vector<Adapter>& adapters() {
     {"from": "axes.out", "to": "scaled.in"},
     {"from": "scaled.out", "to": "outputs.Axes"}
   ]
-})"},
-      {"vpl/xinput_thumbsticks.diagram.json", R"({
+})";
+
+constexpr std::string_view kXinputThumbsticks = R"({
   "format": "formica-diagram/1",
   "name": "xinput_thumbsticks",
   "doc": "VPL's XInput gamepad ThumbsticksChanged notification, from the scenario's operator axes LeftX, LeftY, RightX and RightY, each in [-1, 1] (up is positive).",
@@ -99,8 +103,9 @@ const std::vector<Adapter>& adapters() {
     {"from": "pad.RightY", "to": "sticks.RightY"},
     {"from": "sticks.out", "to": "outputs.Thumbsticks"}
   ]
-})"},
-      {"vpl/xinput_triggers.diagram.json", R"({
+})";
+
+constexpr std::string_view kXinputTriggers = R"({
   "format": "formica-diagram/1",
   "name": "xinput_triggers",
   "doc": "VPL's XInput gamepad TriggersChanged notification, from the scenario's operator axes LeftTrigger and RightTrigger, each in [0, 1].",
@@ -116,8 +121,9 @@ const std::vector<Adapter>& adapters() {
     {"from": "pad.RightTrigger", "to": "triggers.Right"},
     {"from": "triggers.out", "to": "outputs.Triggers"}
   ]
-})"},
-      {"vpl/xinput_buttons.diagram.json", R"({
+})";
+
+constexpr std::string_view kXinputButtons = R"({
   "format": "formica-diagram/1",
   "name": "xinput_buttons",
   "doc": "VPL's XInput gamepad ButtonsChanged notification, from the scenario's operator buttons of the same names (A, B, X, Y, Back, Start, LeftShoulder, RightShoulder, LeftStick, RightStick, DPadUp, DPadDown, DPadLeft, DPadRight).",
@@ -236,8 +242,9 @@ const std::vector<Adapter>& adapters() {
       "to": "outputs.Buttons"
     }
   ]
-})"},
-      {"vpl/xinput_state.diagram.json", R"({
+})";
+
+constexpr std::string_view kXinputState = R"({
   "format": "formica-diagram/1",
   "name": "xinput_state",
   "doc": "VPL's XInput gamepad Get: the whole state of the pad when asked, from the scenario's operator (axes LeftX, LeftY, RightX, RightY, LeftTrigger, RightTrigger; buttons A, B, X, Y, Back, Start, LeftShoulder, RightShoulder, LeftStick, RightStick, DPadUp, DPadDown, DPadLeft, DPadRight).",
@@ -414,8 +421,9 @@ const std::vector<Adapter>& adapters() {
       "to": "outputs.State"
     }
   ]
-})"},
-      {"vpl/nxt_sonar.diagram.json", R"({
+})";
+
+constexpr std::string_view kNxtSonar = R"({
   "format": "formica-diagram/1",
   "name": "nxt_sonar",
   "doc": "The LEGO NXT ultrasonic sensor's update, from the robot's laser: the closest return within 15 degrees of straight ahead, in whole centimetres up to the sensor's 255.",
@@ -432,8 +440,9 @@ const std::vector<Adapter>& adapters() {
     {"from": "ahead.range", "to": "cm.in"},
     {"from": "cm.out", "to": "outputs.Update"}
   ]
-})"},
-      {"vpl/roomba_drive.diagram.json", R"({
+})";
+
+constexpr std::string_view kRoombaDrive = R"({
   "format": "formica-diagram/1",
   "name": "roomba_drive",
   "doc": "The iRobot Create's RoombaDrive (Velocity in mm/s, Radius in mm; 32768 drives straight, 1 and -1 turn in place, positive turns left) on the robot's differential drive, keeping the Create's geometry: its 258 mm wheel base and 500 mm/s top speed, as wheel powers in [-1, 1].",
@@ -502,8 +511,9 @@ const std::vector<Adapter>& adapters() {
       "to": "outputs.done"
     }
   ]
-})"},
-      {"vpl/irobot_bumps.diagram.json", R"({
+})";
+
+constexpr std::string_view kIrobotBumps = R"({
   "format": "formica-diagram/1",
   "name": "irobot_bumps",
   "doc": "The iRobot Create's UpdateBumpsCliffsAndWalls notification from the robot's bumper ring: BumpsWheeldrops has bit 1 (BumpRight) when a right segment or the centre is pressed and bit 2 (BumpLeft) for a left one or the centre.",
@@ -536,8 +546,9 @@ const std::vector<Adapter>& adapters() {
       "to": "outputs.Update"
     }
   ]
-})"},
-      {"vpl/direction_buttons.diagram.json", R"({
+})";
+
+constexpr std::string_view kDirectionButtons = R"({
   "format": "formica-diagram/1",
   "name": "direction_buttons",
   "doc": "VPL's Direction Dialog (the five buttons Forwards, Backwards, Left, Right and Stop), from the scenario's operator buttons of those names: a ButtonPress when one goes down, a ButtonRelease when it comes up.",
@@ -843,7 +854,26 @@ const std::vector<Adapter>& adapters() {
       "to": "outputs.Released"
     }
   ]
-})"},
+})";
+
+// clang-format on
+
+}  // namespace
+
+const std::vector<Adapter>& adapters() {
+  static const std::vector<Adapter> list = {
+      {"vpl/contact_update.diagram.json", kContactUpdate},
+      {"vpl/laser_replace.diagram.json", kLaserReplace},
+      {"vpl/laser_get.diagram.json", kLaserGet},
+      {"vpl/gamecontroller_axes.diagram.json", kGamecontrollerAxes},
+      {"vpl/xinput_thumbsticks.diagram.json", kXinputThumbsticks},
+      {"vpl/xinput_triggers.diagram.json", kXinputTriggers},
+      {"vpl/xinput_buttons.diagram.json", kXinputButtons},
+      {"vpl/xinput_state.diagram.json", kXinputState},
+      {"vpl/nxt_sonar.diagram.json", kNxtSonar},
+      {"vpl/roomba_drive.diagram.json", kRoombaDrive},
+      {"vpl/irobot_bumps.diagram.json", kIrobotBumps},
+      {"vpl/direction_buttons.diagram.json", kDirectionButtons},
   };
   return list;
 }

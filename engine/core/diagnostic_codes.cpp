@@ -6,8 +6,58 @@
 
 namespace formica {
 
+namespace {
+
+// VPL import (formica import-vpl, docs/vpl-import.md): a table of its own.
+std::vector<DiagnosticCode> vpl_import_codes() {
+  return {
+      {"E300", Severity::Error, "cannot read VPL source",
+       "The file or folder given to import-vpl does not exist, cannot be read, or holds no VPL "
+       "project (*.mvpl) and no diagram (Diagrams.xml.compressed, Dataflow.xml.compressed)."},
+      {"E301", Severity::Error, "not gzip",
+       "A VPL diagram file (*.xml.compressed) is a gzip stream; this file does not start like "
+       "one."},
+      {"E302", Severity::Error, "truncated or corrupt gzip",
+       "The gzip stream ends early or its data is damaged."},
+      {"E303", Severity::Error, "VPL input too large",
+       "A file is larger than 50 MiB, a gzip stream expands past 64 MiB, or the XML nests deeper "
+       "than 256 elements or holds more than two million: the importer reads no further."},
+      {"E304", Severity::Error, "malformed XML",
+       "The project or diagram file is not well-formed XML; the position is where the parser "
+       "stopped."},
+      {"E305", Severity::Error, "wrong root element",
+       "A VPL diagram's root element is <ViewModel>, a project file's <RoboticsProject>."},
+      {"E306", Severity::Error, "document type declaration",
+       "The XML declares a document type (<!DOCTYPE>). VPL files have none, and the importer "
+       "reads no DTD and expands no entity, so an entity-expansion bomb never expands."},
+      {"E307", Severity::Error, "no VPL program",
+       "The diagram has no <Program> or no activity, or the project file names no diagram."},
+      {"E308", Severity::Error, "unknown VPL activity",
+       "A node calls an action of a custom activity that the program does not define."},
+      {"E309", Severity::Error, "cycle of custom activities",
+       "Custom activities call each other in a cycle. An activity calling itself is VPL's "
+       "recursion and imports as a loop; a cycle through others cannot become sub-diagrams."},
+      {"W310", Severity::Warning, "VPL part not imported",
+       "A node of a kind the importer does not know, or a connection naming a pin it cannot "
+       "find, is left out; the report lists it."},
+      {"W311", Severity::Warning, "response of a recursive call",
+       "A custom activity calls itself and uses the call's response. The importer turns the "
+       "recursion into a loop, which delivers the response only to the outermost caller."},
+      {"E312", Severity::Error, "VPL diagram file missing",
+       "The project file names a diagram file that is not beside it."},
+  };
+}
+
+std::vector<DiagnosticCode> with_vpl_import(std::vector<DiagnosticCode> codes) {
+  auto vpl = vpl_import_codes();
+  codes.insert(codes.end() - 1, vpl.begin(), vpl.end());  // before N001, the last
+  return codes;
+}
+
+}  // namespace
+
 const std::vector<DiagnosticCode>& diagnostic_codes() {
-  static const std::vector<DiagnosticCode> codes = {
+  static const std::vector<DiagnosticCode> codes = with_vpl_import({
       // Files
       {"E001", Severity::Error, "malformed JSON",
        "The file is not valid JSON. The position is where the parser stopped."},
@@ -151,44 +201,9 @@ const std::vector<DiagnosticCode>& diagnostic_codes() {
       {"W111", Severity::Warning, "retired robot output name",
        "A robot diagram declares a root output named error. The runner reads a robot's distance to "
        "its target from formation_error: error is the fault output of every block."},
-      // VPL import (formica import-vpl, docs/vpl-import.md)
-      {"E300", Severity::Error, "cannot read VPL source",
-       "The file or folder given to import-vpl does not exist, cannot be read, or holds no VPL "
-       "project (*.mvpl) and no diagram (Diagrams.xml.compressed, Dataflow.xml.compressed)."},
-      {"E301", Severity::Error, "not gzip",
-       "A VPL diagram file (*.xml.compressed) is a gzip stream; this file does not start like "
-       "one."},
-      {"E302", Severity::Error, "truncated or corrupt gzip",
-       "The gzip stream ends early or its data is damaged."},
-      {"E303", Severity::Error, "VPL input too large",
-       "A file is larger than 50 MiB, a gzip stream expands past 64 MiB, or the XML nests deeper "
-       "than 256 elements or holds more than two million: the importer reads no further."},
-      {"E304", Severity::Error, "malformed XML",
-       "The project or diagram file is not well-formed XML; the position is where the parser "
-       "stopped."},
-      {"E305", Severity::Error, "wrong root element",
-       "A VPL diagram's root element is <ViewModel>, a project file's <RoboticsProject>."},
-      {"E306", Severity::Error, "document type declaration",
-       "The XML declares a document type (<!DOCTYPE>). VPL files have none, and the importer "
-       "reads no DTD and expands no entity, so an entity-expansion bomb never expands."},
-      {"E307", Severity::Error, "no VPL program",
-       "The diagram has no <Program> or no activity, or the project file names no diagram."},
-      {"E308", Severity::Error, "unknown VPL activity",
-       "A node calls an action of a custom activity that the program does not define."},
-      {"E309", Severity::Error, "cycle of custom activities",
-       "Custom activities call each other in a cycle. An activity calling itself is VPL's "
-       "recursion and imports as a loop; a cycle through others cannot become sub-diagrams."},
-      {"W310", Severity::Warning, "VPL part not imported",
-       "A node of a kind the importer does not know, or a connection naming a pin it cannot "
-       "find, is left out; the report lists it."},
-      {"W311", Severity::Warning, "response of a recursive call",
-       "A custom activity calls itself and uses the call's response. The importer turns the "
-       "recursion into a loop, which delivers the response only to the outermost caller."},
-      {"E312", Severity::Error, "VPL diagram file missing",
-       "The project file names a diagram file that is not beside it."},
       // Notes
       {"N001", Severity::Note, "too many diagnostics", "Collection stopped after 500 diagnostics."},
-  };
+  });
   return codes;
 }
 

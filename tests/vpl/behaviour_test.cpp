@@ -146,14 +146,6 @@ std::string show(const std::vector<double>& v) {
   return s;
 }
 
-std::vector<std::string> messages(const RunResult& r, const std::string& kind) {
-  std::vector<std::string> out;
-  for (const auto& e : r.events) {
-    if (e["kind"] == kind) out.push_back(e.value("message", ""));
-  }
-  return out;
-}
-
 #define IMPORT_OR_SKIP(dir, project)                                   \
   auto dir##_opt = import(project);                                    \
   if (!dir##_opt) GTEST_SKIP() << "no VPL corpus at " << corpus_dir(); \
@@ -277,11 +269,31 @@ TEST(VplPrograms, Lab1JoystickControlDrivesAsItsExpressionsSay) {
   expect_joystick_drive("Lab1-JoystickControl");
 }
 
-// xcud-Application2: runs, and its messages appear.
-TEST(VplPrograms, XcudApplication2RunsAndShowsItsMessages) {
+// xcud-Application2: a LEGO NXT driven from the Direction Dialog. Its messages, the dialog's
+// ButtonPress and ButtonRelease, come from the operator's buttons: Forwards drives both wheels
+// at 0.3, Left spins (-0.3, 0.3), and a release stops (null powers: 0).
+TEST(VplPrograms, XcudApplication2RunsOnItsDirectionDialogsMessages) {
   IMPORT_OR_SKIP(dir, "xcud-Application2");
-  RunResult r = run_scenario(dir, 5);
-  EXPECT_FALSE(messages(r, "dialog").empty());
+  RunResult r = run_scenario(dir, 5, [](json& s) {
+    s["operator"]["timeline"] = json::array({{{"at", 0.0}, {"buttons", json::object()}},
+                                             {{"at", 1.0}, {"buttons", {{"Forwards", true}}}},
+                                             {{"at", 1.5}, {"buttons", {{"Forwards", false}}}},
+                                             {{"at", 3.0}, {"buttons", {{"Left", true}}}},
+                                             {{"at", 3.5}, {"buttons", {{"Left", false}}}}});
+  });
+  auto at = [&](double t) {
+    for (const auto& row : r.rows) {
+      if (row.t >= t) return row;
+    }
+    return r.rows.back();
+  };
+  EXPECT_NEAR(at(1.2).left, 0.3, 1e-9);
+  EXPECT_NEAR(at(1.2).right, 0.3, 1e-9);
+  EXPECT_NEAR(at(2.0).left, 0.0, 1e-9);
+  EXPECT_NEAR(at(3.2).left, -0.3, 1e-9);
+  EXPECT_NEAR(at(3.2).right, 0.3, 1e-9);
+  EXPECT_NEAR(at(4.5).right, 0.0, 1e-9);
+  EXPECT_GT(at(5.0).z, 0.1);  // it drove forwards
 }
 
 }  // namespace
