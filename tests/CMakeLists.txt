@@ -30,6 +30,8 @@ formica_tests(sim formica_sim)
 formica_tests(cli formica_cli)
 formica_tests(studio formica_cli)
 formica_tests(vpl formica_cli)
+# The VPL fuzz target's entry function, run on its seeds by tests/vpl/fuzz_seeds_test.cpp.
+target_sources(formica_vpl_tests PRIVATE ${PROJECT_SOURCE_DIR}/tests/fuzz/vpl_fuzz.cpp)
 # The command-line tests also run the program itself (FORMICA_BINARY_DIR/cli/formica).
 add_dependencies(formica_cli_tests formica)
 # The docs and comments against the tree (reads files only, links no library).
@@ -60,6 +62,7 @@ if(TARGET formica_studio_web)
            WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}/studio/web)
   if(CHROMIUM_EXECUTABLE)
     add_test(NAME StudioWeb.Browser COMMAND ${NODE_EXECUTABLE} --test tests/studio.test.mjs tests/editor.test.mjs tests/walkthrough.test.mjs
+                     tests/vpl-import.test.mjs
              WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}/studio/web)
     set_tests_properties(StudioWeb.Browser PROPERTIES
       ENVIRONMENT "FORMICA_BUILD_DIR=${CMAKE_BINARY_DIR};FORMICA_STUDIO_DIST=${CMAKE_BINARY_DIR}/studio/web-dist;CHROMIUM=${CHROMIUM_EXECUTABLE}"

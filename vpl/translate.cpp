@@ -178,7 +178,7 @@ class DiagramTranslator {
     finish_subscriptions();
     for (const auto& action : activity_.actions) {
       action_ = &action;
-      connect(action.body);
+      connect(body_of(action));
     }
     json wires = make_wires();
     d["blocks"] = b_.blocks;
@@ -208,6 +208,49 @@ class DiagramTranslator {
   std::map<std::string, std::string> activity_blocks_;
   std::map<std::string, std::vector<std::string>> instance_blocks_;
   std::map<std::string, std::string> request_merge_;  // this activity's action -> its entry
+
+  // An action's body, with what VPL left implicit made explicit: a Data or Calculate that
+  // nothing feeds and whose value goes into a Join runs in that Join's handler (VPL inlined
+  // it there), so it gets the connections that feed the Join's other inputs.
+  mutable std::map<const Action*, Body> bodies_;
+  const Body& body_of(const Action& a) const {
+    auto [it, fresh] = bodies_.try_emplace(&a, a.body);
+    if (fresh) inline_constants(it->second);
+    return it->second;
+  }
+  static void inline_constants(Body& body) {
+    auto feeds = [&](const std::string& sink) {
+      std::vector<const Connection*> in;
+      for (const auto& c : body.connections) {
+        if (c.to == sink) in.push_back(&c);
+      }
+      return in;
+    };
+    std::vector<Connection> added;
+    for (const auto& d : body.nodes) {
+      if (d.kind != "Calculate" || !feeds(d.path + ".sink").empty()) continue;
+      for (const auto& c : body.connections) {
+        if (c.from != d.path + ".source") continue;
+        std::string join = parent(parent(c.to));
+        for (const auto& j : body.nodes) {
+          if (j.path != join || j.kind != "Join") continue;
+          for (const auto& other : j.inputs) {
+            for (const auto* f : feeds(j.path + "." + other + ".sink")) {
+              if (f->from == c.from) continue;
+              for (const auto* g : feeds(parent(f->from) + ".sink")) {
+                added.push_back({g->from, d.path + ".sink", g->xml});
+              }
+            }
+          }
+        }
+      }
+    }
+    for (auto& c : added) {
+      bool dup = false;
+      for (const auto& e : body.connections) dup |= e.from == c.from && e.to == c.to;
+      if (!dup) body.connections.push_back(std::move(c));
+    }
+  }
 
   std::string program_prefix() const {
     size_t dot = action_path_prefix().find('.');
@@ -331,23 +374,23 @@ class DiagramTranslator {
     } else {
       b_.sources[request].push_back("inputs." + action.name);
     }
-    fold_transformations(action.body);
-    find_fresh(action.body);
-    for (const auto& n : action.body.nodes) {
+    fold_transformations(body_of(action));
+    find_fresh(body_of(action));
+    for (const auto& n : body_of(action).nodes) {
       if (!consumed_.count(n.path)) translate_node(n);
     }
-    for (const auto& s : action.body.subscriptions) translate_subscription(s);
+    for (const auto& s : body_of(action).subscriptions) translate_subscription(s);
   }
 
   bool connected_to(const std::string& pin) const {
-    for (const auto& c : action_->body.connections) {
+    for (const auto& c : body_of(*action_).connections) {
       if (c.to == pin) return true;
     }
     return false;
   }
 
   bool connected_from(const std::string& pin) const {
-    for (const auto& c : action_->body.connections) {
+    for (const auto& c : body_of(*action_).connections) {
       if (c.from == pin) return true;
     }
     return false;
@@ -510,10 +553,10 @@ class DiagramTranslator {
 
   bool only_reads(const Node& merge) const {
     bool any = false;
-    for (const auto& c : action_->body.connections) {
+    for (const auto& c : body_of(*action_).connections) {
       if (c.from != merge.path + ".source") continue;
       any = true;
-      const Node* t = node_of_pin(action_->body, c.to);
+      const Node* t = node_of_pin(body_of(*action_), c.to);
       const ServiceOperation* op = t && t->kind == "Invoke" ? operation_of(*t) : nullptr;
       if (!op || op->trigger != "read" || !c.to.ends_with(".in")) return false;
     }
@@ -532,9 +575,9 @@ class DiagramTranslator {
     std::string prefix = (n.kind == "Set" ? "set_" : "get_") + snake(var);
     if (n.kind == "Get") {
       // VPL's Get answers with a record holding the variable: `center.Center`.
-      std::string id =
-          b_.add(prefix, "flow.calculate", {{"expression", "{" + var + ": state." + var + "}"}},
-                 "VPL Variable Get " + var, pos);
+      std::string id = b_.add(prefix, "flow.calculate",
+                              {{"expression", rewrite("{" + var + ": state." + var + "}", n.path)}},
+                              "VPL Variable Get " + var, pos);
       return pins(n, id, "in", "out");
     }
     std::string id =
@@ -746,6 +789,14 @@ class DiagramTranslator {
     }
     const Request& r = requests_[n.path];
     if (callee == &activity_) return self_call(n, action, r);
+    if (!activity_files_.count(activity)) {
+      diags_.add("E308", SourceRef::fixed(xml_loc(xml_, n.xml)),
+                 "'" + n.name + "' calls action '" + n.action +
+                     "' of the program's root activity '" + activity +
+                     "', which is no custom activity",
+                 "only custom activities can be called; the root activity runs the program");
+      return;
+    }
     std::string use = parent(parent(n.path));
     std::string key = use + "|" + n.peer;
     std::string& id = activity_blocks_[key];
@@ -1044,30 +1095,38 @@ bool check_cycles(const Program& program, const XmlFile& xml, Diagnostics& diags
   }
   enum { White, Grey, Black };
   std::map<std::string, int> colour;
-  std::vector<std::string> path;
   bool ok = true;
-  std::function<void(const std::string&)> visit = [&](const std::string& a) {
-    colour[a] = Grey;
-    path.push_back(a);
-    for (const auto& c : calls[a]) {
+  // Depth first without recursion (a hostile file can chain any number of activities): the
+  // stack is the path, each entry an activity and the next of its callees to visit.
+  for (const auto& a : program.activities) {
+    if (colour[a.name] != White) continue;
+    std::vector<std::pair<std::string, std::set<std::string>::const_iterator>> path;
+    colour[a.name] = Grey;
+    path.emplace_back(a.name, calls[a.name].cbegin());
+    while (!path.empty()) {
+      std::string at = path.back().first;
+      auto& next = path.back().second;
+      if (next == calls[at].cend()) {
+        colour[at] = Black;
+        path.pop_back();
+        continue;
+      }
+      std::string c = *next++;
       if (colour[c] == Grey) {
         std::string cycle;
-        for (auto it = std::find(path.begin(), path.end(), c); it != path.end(); ++it)
-          cycle += *it + " -> ";
-        diags.add("E309", SourceRef::fixed(xml_loc(xml, where[a])),
+        auto it =
+            std::find_if(path.begin(), path.end(), [&](const auto& p) { return p.first == c; });
+        for (; it != path.end(); ++it) cycle += it->first + " -> ";
+        diags.add("E309", SourceRef::fixed(xml_loc(xml, where[at])),
                   "custom activities call each other in a cycle: " + cycle + c,
                   "an activity may call itself (recursion); a cycle through others cannot be "
                   "flattened into sub-diagrams");
         ok = false;
       } else if (colour[c] == White) {
-        visit(c);
+        colour[c] = Grey;
+        path.emplace_back(c, calls[c].cbegin());
       }
     }
-    path.pop_back();
-    colour[a] = Black;
-  };
-  for (const auto& a : program.activities) {
-    if (colour[a.name] == White) visit(a.name);
   }
   return ok;
 }
@@ -1167,6 +1226,11 @@ std::string rewrite_expression(std::string_view e, const std::vector<std::string
       size_t k = j;
       while (k < e.size() && e[k] == ' ') ++k;
       bool call = k < e.size() && e[k] == '(';
+      // A record literal's field name ({D: ...}) is no variable.
+      size_t before = out.find_last_not_of(' ');
+      bool key = k < e.size() && e[k] == ':' && before != std::string::npos &&
+                 (out[before] == '{' || out[before] == ',');
+      if (key) is_state = false;
       std::string rest = word.substr(head.size());  // ".Member" or ""
       if (head == "state" && !member && rest.size() > 1) {
         std::string var = rest.substr(1, rest.find('.', 1) - 1);
@@ -1183,16 +1247,22 @@ std::string rewrite_expression(std::string_view e, const std::vector<std::string
 }
 
 std::string formica_type(std::string_view clr) {
+  // The list wrappers unwrapped in a loop, at most kMaxLists deep: a hostile file's type
+  // name of a million "[]" is no type, not a million nested calls.
+  constexpr int kMaxLists = 16;
+  constexpr std::string_view kList = "System.Collections.Generic.List`1[[";
+  int lists = 0;
+  for (;; ++lists) {
+    if (lists > kMaxLists) return "";
+    if (clr.ends_with("[]")) {
+      clr.remove_suffix(2);
+    } else if (clr.starts_with(kList)) {
+      clr = clr.substr(kList.size(), clr.find(',') - kList.size());
+    } else {
+      break;
+    }
+  }
   std::string t(clr);
-  if (t.ends_with("[]")) {
-    std::string inner = formica_type(t.substr(0, t.size() - 2));
-    return inner.empty() ? "" : "list<" + inner + ">";
-  }
-  if (t.rfind("System.Collections.Generic.List`1[[", 0) == 0) {
-    std::string inner = t.substr(35, t.find(',') - 35);
-    std::string f = formica_type(inner);
-    return f.empty() ? "" : "list<" + f + ">";
-  }
   static const std::map<std::string, std::string> names = {
       {"bool", "bool"},        {"System.Boolean", "bool"},
       {"int", "int"},          {"System.Int32", "int"},
@@ -1206,7 +1276,11 @@ std::string formica_type(std::string_view clr) {
       {"string", "string"},    {"System.String", "string"},
   };
   auto it = names.find(t);
-  return it == names.end() ? "" : it->second;
+  if (it == names.end()) return "";
+  std::string out;
+  for (int i = 0; i < lists; ++i) out += "list<";
+  out += it->second;
+  return out + std::string(static_cast<size_t>(lists), '>');
 }
 
 }  // namespace formica::vpl
