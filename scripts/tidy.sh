@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# clang-tidy with the project's .clang-tidy over engine/ blocks/ sim/ studio/ cli/, zero warnings
+# clang-tidy with the project's .clang-tidy over engine/ blocks/ sim/ vpl/ studio/ cli/, zero warnings
 # allowed. Needs a configured build folder for compile_commands.json (default build/).
 #   scripts/tidy.sh [BUILD_DIR] [FILE...]     (files: only those; default: every source)
 set -euo pipefail
@@ -9,7 +9,7 @@ shift || true
 if [ $# -gt 0 ]; then
   files=("$@")
 else
-  mapfile -t files < <(git ls-files 'engine/*.cpp' 'blocks/*.cpp' 'sim/*.cpp' 'studio/*.cpp' 'cli/*.cpp')
+  mapfile -t files < <(git ls-files 'engine/*.cpp' 'blocks/*.cpp' 'sim/*.cpp' 'vpl/*.cpp' 'studio/*.cpp' 'cli/*.cpp')
 fi
 log=$(mktemp)
 # run-clang-tidy runs the files in parallel and exits non-zero on a crash; warnings are
