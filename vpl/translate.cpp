@@ -480,11 +480,7 @@ class DiagramTranslator {
     } else if (n.kind == "Choice") {
       translate_choice(n, pos);
     } else if (n.kind == "Join") {
-      json inputs = json::array();
-      for (const auto& i : n.inputs) inputs.push_back(i);
-      std::string id = b_.add("join", "flow.join", {{"inputs", inputs}}, origin, pos);
-      for (const auto& i : n.inputs) b_.sinks[n.path + "." + i + ".sink"].push_back(id + "." + i);
-      b_.sources[n.path + ".source"].push_back(id + ".out");
+      translate_join(n, origin, pos);
     } else if (n.kind == "Merge") {
       translate_merge(n, pos);
     } else if (n.kind == "Set" || n.kind == "Get") {
@@ -530,6 +526,39 @@ class DiagramTranslator {
       b_.sources[n.path + "." + tests[i]->name + ".source"].push_back(id + "." + port);
     }
     if (otherwise) b_.sources[n.path + "." + otherwise->name + ".source"].push_back(id + ".else");
+  }
+
+  // A VPL handler goes on across a call's response, so a Join may wait for a message that
+  // comes back from a call (a later wave in Formica) and one sent before it. flow.join
+  // completes within one wave only; then a flow.latest keeps the early message and sends
+  // the record when the call's answer arrives (its trigger).
+  void translate_join(const Node& n, const std::string& origin,
+                      std::optional<std::pair<double, double>> pos) {
+    json inputs = json::array();
+    for (const auto& i : n.inputs) inputs.push_back(i);
+    std::vector<std::string> late;
+    for (const auto& i : n.inputs) {
+      for (const auto& c : body_of(*action_).connections) {
+        const Node* p =
+            c.to == n.path + "." + i + ".sink" ? node_of_pin(body_of(*action_), c.from) : nullptr;
+        if (p && p->kind == "Invoke" && c.from.find(".iftype.") != std::string::npos)
+          late.push_back(i);
+      }
+    }
+    bool across = !late.empty() && late.size() < n.inputs.size();
+    std::string id = b_.add("join", across ? "flow.latest" : "flow.join", {{"inputs", inputs}},
+                            across ? origin + ", completed by the answer of a call" : origin, pos);
+    for (const auto& i : n.inputs) {
+      b_.sinks[n.path + "." + i + ".sink"].push_back(id + "." + i);
+      bool is_late = std::find(late.begin(), late.end(), i) != late.end();
+      if (across && is_late) b_.sinks[n.path + "." + i + ".sink"].push_back(id + ".trigger");
+    }
+    b_.sources[n.path + ".source"].push_back(id + ".out");
+    if (across) {
+      note("semantics", id,
+           "the Join waits for the answer of a call and a message sent before it: in VPL one "
+           "handler, in Formica two waves; imported as flow.latest, sent when the answer comes");
+    }
   }
 
   void translate_merge(const Node& n, std::optional<std::pair<double, double>> pos) {

@@ -296,5 +296,46 @@ TEST(VplPrograms, XcudApplication2RunsOnItsDirectionDialogsMessages) {
   EXPECT_GT(at(5.0).z, 0.1);  // it drove forwards
 }
 
+// RoboticsTutorial3: a bumper press makes it back up, wait and turn. Nothing moves it
+// before a press, so a crate is pushed against its front bumper at 1 s and taken away.
+TEST(VplPrograms, RoboticsTutorial3BacksUpAndTurnsWhenItsBumperIsPressed) {
+  IMPORT_OR_SKIP(dir, "RoboticsTutorial3");
+  RunResult r = run_scenario(dir, 6, [](json& s) {
+    s["world"]["obstacles"].push_back({{"name", "crate"},
+                                       {"shape", "box"},
+                                       {"length", 0.3},
+                                       {"width", 1.0},
+                                       {"height", 0.5},
+                                       {"pose", {{"x", 0.0}, {"z", 2.0}}}});
+    s["events"] = json::array({{{"at", 1.0},
+                                {"do", "move_obstacle"},
+                                {"obstacle", "crate"},
+                                {"pose", {{"x", 0.0}, {"z", 0.36}}}},
+                               {{"at", 1.5},
+                                {"do", "move_obstacle"},
+                                {"obstacle", "crate"},
+                                {"pose", {{"x", 0.0}, {"z", 3.0}}}}});
+  });
+  double pressed = -1;
+  for (const auto& e : r.events) {
+    if (e["kind"] == "bumper_pressed" && pressed < 0) pressed = e["t"];
+  }
+  ASSERT_GT(pressed, 0.9) << "the crate never pressed the bumper";
+  double backed = -1, turned = -1;
+  for (const auto& row : r.rows) {
+    if (row.t < pressed) {
+      EXPECT_EQ(row.left, 0.0) << row.t;  // still before the press
+      continue;
+    }
+    if (backed < 0 && row.left < 0 && row.right < 0) backed = row.t;
+    if (backed > 0 && turned < 0 && row.left * row.right < 0) turned = row.t;
+  }
+  EXPECT_GT(backed, 0) << "it never backed up";
+  EXPECT_LT(backed - pressed, 0.5);
+  EXPECT_GT(turned, backed) << "it never turned after backing up";
+  const Row& end = r.rows.back();
+  EXPECT_GT(std::abs(wrap(end.heading - r.rows.front().heading)), 0.35);
+}
+
 }  // namespace
 }  // namespace formica::vpl
