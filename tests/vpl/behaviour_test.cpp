@@ -296,26 +296,55 @@ TEST(VplPrograms, XcudApplication2RunsOnItsDirectionDialogsMessages) {
   EXPECT_GT(at(5.0).z, 0.1);  // it drove forwards
 }
 
+// A crate pushed against the robot's front bumper at 1 s and carried off at 1.5 s.
+void push_a_crate_against_the_bumper(json& s) {
+  s["world"]["obstacles"].push_back({{"name", "crate"},
+                                     {"shape", "box"},
+                                     {"length", 0.3},
+                                     {"width", 1.0},
+                                     {"height", 0.5},
+                                     {"pose", {{"x", 0.0}, {"z", 2.0}}}});
+  s["events"] = json::array({{{"at", 1.0},
+                              {"do", "move_obstacle"},
+                              {"obstacle", "crate"},
+                              {"pose", {{"x", 0.0}, {"z", 0.36}}}},
+                             {{"at", 1.5},
+                              {"do", "move_obstacle"},
+                              {"obstacle", "crate"},
+                              {"pose", {{"x", 0.0}, {"z", 3.0}}}}});
+}
+
+// RoboticsTutorial2: its MotorOn variable follows the bumper (MotorOn = Pressed): a press
+// turns the motor on ("Motor On", power 1 on the drive), the release turns it off.
+TEST(VplPrograms, RoboticsTutorial2RunsItsMotorWhileTheBumperIsPressed) {
+  IMPORT_OR_SKIP(dir, "RoboticsTutorial2");
+  RunResult r = run_scenario(dir, 4, push_a_crate_against_the_bumper);
+  double pressed = -1, released = -1, on = -1, off = -1;
+  for (const auto& e : r.events) {
+    if (e["kind"] == "bumper_pressed" && pressed < 0) pressed = e["t"];
+    if (e["kind"] == "bumper_released" && released < 0) released = e["t"];
+    if (e["kind"] == "dialog" && e["message"] == "Motor On" && on < 0) on = e["t"];
+    if (e["kind"] == "dialog" && e["message"] == "Motor Off" && off < 0) off = e["t"];
+  }
+  ASSERT_GT(pressed, 0) << "the crate never pressed the bumper";
+  EXPECT_NEAR(on, pressed, 0.02);
+  ASSERT_GT(released, pressed);
+  EXPECT_NEAR(off, released, 0.02);
+  for (const auto& row : r.rows) {
+    double want = row.t < pressed ? 0.0 : row.t > pressed + 0.05 && row.t < released ? 1.0 : -1;
+    if (row.t > released + 0.05) want = 0.0;
+    if (want >= 0) {
+      EXPECT_EQ(row.left, want) << row.t;
+      EXPECT_EQ(row.right, want) << row.t;
+    }
+  }
+}
+
 // RoboticsTutorial3: a bumper press makes it back up, wait and turn. Nothing moves it
 // before a press, so a crate is pushed against its front bumper at 1 s and taken away.
 TEST(VplPrograms, RoboticsTutorial3BacksUpAndTurnsWhenItsBumperIsPressed) {
   IMPORT_OR_SKIP(dir, "RoboticsTutorial3");
-  RunResult r = run_scenario(dir, 6, [](json& s) {
-    s["world"]["obstacles"].push_back({{"name", "crate"},
-                                       {"shape", "box"},
-                                       {"length", 0.3},
-                                       {"width", 1.0},
-                                       {"height", 0.5},
-                                       {"pose", {{"x", 0.0}, {"z", 2.0}}}});
-    s["events"] = json::array({{{"at", 1.0},
-                                {"do", "move_obstacle"},
-                                {"obstacle", "crate"},
-                                {"pose", {{"x", 0.0}, {"z", 0.36}}}},
-                               {{"at", 1.5},
-                                {"do", "move_obstacle"},
-                                {"obstacle", "crate"},
-                                {"pose", {{"x", 0.0}, {"z", 3.0}}}}});
-  });
+  RunResult r = run_scenario(dir, 6, push_a_crate_against_the_bumper);
   double pressed = -1;
   for (const auto& e : r.events) {
     if (e["kind"] == "bumper_pressed" && pressed < 0) pressed = e["t"];
