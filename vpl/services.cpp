@@ -42,8 +42,8 @@ const std::vector<ServiceOperation>& service_operations() {
       {kDrive, "SetDrivePower", false, "actuator.set_power", "{}", {{"LeftWheelPower", "left", "0.0"}, {"RightWheelPower", "right", "0.0"}}, "", "done"},
       {kDrive, "AllStop", false, "actuator.stop", "{}", {}, "in", "done"},
       {kDrive, "EnableDrive", false, "actuator.enable", "{}", {{"Enable", "enable", "true"}}, "", "done"},
-      {kDrive, "DriveDistance", false, "actuator.drive_distance", "{}", {{"Distance", "distance", "0.0"}, {"Power", "power"}}, "", "done", "{DriveDistanceStage: \"Completed\", RotateDegreesStage: \"InitialRequest\", Distance: value, Degrees: 0.0}"},
-      {kDrive, "RotateDegrees", false, "actuator.rotate_degrees", "{}", {{"Degrees", "degrees", "0.0"}, {"Power", "power"}}, "", "done", "{DriveDistanceStage: \"InitialRequest\", RotateDegreesStage: \"Completed\", Distance: 0.0, Degrees: value}"},
+      {kDrive, "DriveDistance", false, "actuator.drive_distance", "{}", {{"Distance", "distance", "0.0", "x * sign(${Power})"}, {"Power", "power", "", "abs(x)"}}, "", "done", "{DriveDistanceStage: \"Completed\", RotateDegreesStage: \"InitialRequest\", Distance: value, Degrees: 0.0}"},
+      {kDrive, "RotateDegrees", false, "actuator.rotate_degrees", "{}", {{"Degrees", "degrees", "0.0", "x * sign(${Power})"}, {"Power", "power", "", "abs(x)"}}, "", "done", "{DriveDistanceStage: \"InitialRequest\", RotateDegreesStage: \"Completed\", Distance: 0.0, Degrees: value}"},
       {kDrive, "DriveDistance", true, "flow.merge", "{}", {}, "", "out", "{DriveDistanceStage: \"Completed\", RotateDegreesStage: \"InitialRequest\", Distance: value, Degrees: 0.0}", {"actuator.drive_distance", "done"}},
       {kDrive, "RotateDegrees", true, "flow.merge", "{}", {}, "", "out", "{DriveDistanceStage: \"InitialRequest\", RotateDegreesStage: \"Completed\", Distance: 0.0, Degrees: value}", {"actuator.rotate_degrees", "done"}},
       // Generic Motor: onto both wheels of the drive

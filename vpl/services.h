@@ -16,7 +16,9 @@ struct FieldPort {
   std::string_view field;
   std::string_view port;
   std::string_view fallback = "";
-  std::string_view scale = "";  // an expression of `x` turning VPL's unit into Formica's
+  // An expression of `x` turning VPL's value into Formica's; ${F} is field F's expression
+  // (MRDS drove a negative power backwards: distance * sign(power), at |power|).
+  std::string_view scale = "";
 };
 
 /// How a notification is fed when it has no block of its own: from every block of this

@@ -731,8 +731,19 @@ class DiagramTranslator {
       if (x.empty() || x == "null") x = std::string(fp.fallback);
       if (x.empty()) continue;
       x = rewrite(x, r.noop);
-      if (!fp.scale.empty())
+      if (!fp.scale.empty()) {
         x = std::string(fp.scale).replace(fp.scale.find('x'), 1, "(" + x + ")");
+        // ${F}: another field's expression (1.0 when it is unset).
+        for (size_t at = x.find("${"); at != std::string::npos; at = x.find("${")) {
+          size_t end = x.find('}', at);
+          std::string other = x.substr(at + 2, end - at - 2), e = "1.0";
+          for (const auto& [f, fx] : r.fields) {
+            if (f == other && fx != "null") e = rewrite(fx, r.noop);
+          }
+          if (!r.folded) e = "value." + other;
+          x.replace(at, end - at + 1, "(" + e + ")");
+        }
+      }
       ports.emplace_back(std::string(fp.port), x);
     }
     if (ports.size() == 1 && ports[0].second == "value") {

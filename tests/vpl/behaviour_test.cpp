@@ -366,5 +366,35 @@ TEST(VplPrograms, RoboticsTutorial3BacksUpAndTurnsWhenItsBumperIsPressed) {
   EXPECT_GT(std::abs(wrap(end.heading - r.rows.front().heading)), 0.35);
 }
 
+// Lab3-DriveAndRotate: the Direction Dialog's buttons drive 0.5 m forwards, turn 90 degrees
+// left and drive 0.5 m backwards (DriveDistance at a negative power, as MRDS did), each
+// answered with its stage "Completed".
+TEST(VplPrograms, Lab3DrivesAndRotatesOnItsButtons) {
+  IMPORT_OR_SKIP(dir, "Lab3-DriveAndRotate");
+  RunResult r = run_scenario(dir, 13, [](json& s) {
+    auto press = [](double at, const char* button) {
+      return json::array({{{"at", at}, {"buttons", {{button, true}}}},
+                          {{"at", at + 0.2}, {"buttons", {{button, false}}}}});
+    };
+    json t = json::array({{{"at", 0.0}, {"buttons", json::object()}}});
+    for (auto& step : press(1.0, "Forwards")) t.push_back(step);
+    for (auto& step : press(5.0, "Left")) t.push_back(step);
+    for (auto& step : press(9.0, "Backwards")) t.push_back(step);
+    s["operator"]["timeline"] = t;
+  });
+  auto at = [&](double t) {
+    for (const auto& row : r.rows) {
+      if (row.t >= t) return row;
+    }
+    return r.rows.back();
+  };
+  EXPECT_NEAR(at(4.5).z, 0.5, 0.03);                         // forwards 0.5 m
+  EXPECT_NEAR(at(8.5).heading, std::numbers::pi / 2, 0.05);  // 90 degrees left
+  EXPECT_NEAR(at(12.5).x - at(8.5).x, -0.5, 0.03);           // backwards 0.5 m
+  int completed = 0;
+  for (const auto& e : r.events) completed += e["kind"] == "dialog" && e["message"] == "Completed";
+  EXPECT_EQ(completed, 3);
+}
+
 }  // namespace
 }  // namespace formica::vpl
