@@ -98,6 +98,29 @@ struct Compass {
   }
 };
 
+// Wheel odometry: the dead-reckoned pose, read when asked (the encoders count all the time).
+struct OdometryPose {
+  static constexpr In<Value> read{0};
+  static constexpr Out<geometry::Pose> pose{0};
+  static constexpr Out<double> distance{1};
+
+  static BlockInfo info() {
+    return BlockInfo("sensor.odometry",
+                     "The pose dead-reckoned from the wheel encoders since the start, when `read` "
+                     "arrives: it drifts from the truth as wheels slip")
+        .input(read, "read", Type::any(), "reads the latest odometry now")
+        .output(pose, "pose", Type::pose(), "{x, z, heading} in the world's frame, m and rad")
+        .output(distance, "distance", Type::number(), "path length so far, m")
+        .on_fire([](FireContext& c) {
+          auto* odometry = need(c, &RobotServices::odometry, "odometry");
+          if (!odometry) return;
+          const OdometryReading o = odometry->reading();
+          c.emit(pose, geometry::Pose{o.x, o.z, o.heading});
+          c.emit(distance, o.distance);
+        });
+  }
+};
+
 // Where each field of a scan sits, looked up once by name in scan_type(). A scan input only
 // accepts a record with the same fields in the same order (types.h, assignable), so every
 // scan that arrives has its fields at these positions too.
@@ -354,6 +377,8 @@ const char* drive_fault_code(DriveResult r) {
       return "drive.not_finite";
     case DriveResult::Disabled:
       return "drive.disabled";
+    case DriveResult::NoResponse:
+      return "drive.no_response";
     default:
       return "";
   }
@@ -570,6 +595,7 @@ struct RotateDegrees {
 void register_sensor_blocks(BlockRegistry& r) {
   r.add(Gps::info());
   r.add(Compass::info());
+  r.add(OdometryPose::info());
   r.add(Laser::info());
   r.add(LaserSector::info());
   r.add(LaserClosest::info());

@@ -35,7 +35,9 @@ inline constexpr const char* kChannelDriveMotion = "drive_motion";
 inline constexpr const char* kChannelPromptAnswer = "prompt_answer";
 
 /// Result of a drive command, as MRDS answers SetDrivePower.
-enum class DriveResult { Ok, OutOfRange, NotFinite, Disabled };
+/// NoResponse: the drive's controller does not answer (a hung drive, as MRDS's drive service
+/// times out); the robot's own controller stops the motors.
+enum class DriveResult { Ok, OutOfRange, NotFinite, Disabled, NoResponse };
 
 /// What a drive answers when asked for a motion it carries out on its own (MRDS
 /// DriveDistance, RotateDegrees): the id that the motion's end will carry, or a refusal
@@ -98,6 +100,22 @@ class GpsService {
   virtual ~GpsService() = default;
   /// World position (x, z) of the antenna; nothing during a dropout.
   virtual std::optional<std::pair<double, double>> position() const = 0;
+};
+
+/// Wheel odometry: the pose dead-reckoned from the wheel encoders since the start (in the
+/// world's frame, from the start pose), as of its latest reading. A slipping wheel makes it
+/// drift from the truth, as a real encoder's does.
+struct OdometryReading {
+  double x = 0;
+  double z = 0;
+  double heading = 0;
+  double distance = 0;  // m, path length of the axle middle
+};
+
+class OdometryService {
+ public:
+  virtual ~OdometryService() = default;
+  virtual OdometryReading reading() const = 0;
 };
 
 class CompassService {
@@ -234,6 +252,7 @@ struct RobotServices : ServiceHub {
   DriveService* drive = nullptr;
   GpsService* gps = nullptr;
   CompassService* compass = nullptr;
+  OdometryService* odometry = nullptr;
   RangefinderService* laser = nullptr;
   BumperService* bumpers = nullptr;
   RadioService* radio = nullptr;

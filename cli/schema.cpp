@@ -495,6 +495,10 @@ json event_rules() {
   for (const auto& e : sim::event_targets()) {
     json required = json::array({e.robot ? "robot" : "obstacle"});
     if (e.name == "move_obstacle") required.push_back("pose");
+    if (e.name == "wheel_slip") {
+      required.push_back("wheel");
+      required.push_back("factor");
+    }
     rules.push_back(
         {{"if", {{"properties", {{"do", {{"const", e.name}}}}}, {"required", json::array({"do"})}}},
          {"then", {{"required", std::move(required)}}}});
@@ -512,6 +516,18 @@ json event_schema() {
       {"robot", text("the robot it happens to (E106)")},
       {"obstacle", text("the obstacle it happens to (E106)")},
       {"pose", ref_to("pose")},
+      {"with", text("radio_loss, radio_restore: the link's other robot; none: the whole radio")},
+      {"segment",
+       {{"type", "integer"},
+        {"minimum", 0},
+        {"maximum", 4},
+        {"description", "bumper_stuck, bumper_release: the segment (default 2, the front)"}}},
+      {"wheel", {{"enum", {"left", "right"}}, {"description", "wheel_slip: which wheel"}}},
+      {"factor",
+       {{"type", "number"},
+        {"exclusiveMinimum", 0},
+        {"maximum", 1},
+        {"description", "wheel_slip: share of the surface speed that grips (1: all)"}}},
       {"doc", text("for people")},
   };
   json s = with_required(closed(sk::kEvent, described, "an event", "a timeline edit of the world"),
@@ -566,6 +582,22 @@ json end_distance_schema() {
                        {"from", "within"});
 }
 
+json during_schema() {
+  const json described = {
+      {"after", seconds("the window's start", Bound::NonNegative, 0)},
+      {"by", seconds("the window's end (inclusive)", Bound::NonNegative, 0)},
+      {"robots", list_of(text("a robot (E106)"), "whose rows count (default: every robot)")},
+      {"max_formation_error",
+       quantity("formation error at most in every row", "m", Bound::Positive)},
+      {"max_speed", quantity("speed between successive rows at most", "m/s", Bound::NonNegative)},
+      {"min_travel", quantity("path length in the window at least", "m", Bound::NonNegative)},
+      {"doc", text("for people")},
+  };
+  return with_required(closed(sk::kDuring, described, "a during expectation",
+                              "bounds on the robots' rows in a time window"),
+                       {"after", "by"});
+}
+
 json expect_schema() {
   const json reach = {
       {"robot", text("the robot (E106)")},
@@ -601,6 +633,8 @@ json expect_schema() {
       {"events_seen",
        list_of(event_expectation_schema(), "events the run must log, each at least once")},
       {"events_never", list_of(event_expectation_schema(), "events the run must never log")},
+      {"during",
+       list_of(during_schema(), "bounds in time windows: a fault's stop, hold, recovery")},
       {"max_faults", quantity("unhandled block faults at most (default 0)", "", Bound::NonNegative,
                               {}, "integer")},
   };

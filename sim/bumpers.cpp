@@ -1,6 +1,8 @@
 #include "sim/bumpers.h"
 
 #include <cmath>
+#include <stdexcept>
+#include <string>
 
 namespace formica::sim {
 
@@ -32,12 +34,25 @@ void Bumpers::add_contact(Vec2 point, Vec2 chassis_center, double heading) {
   active_ = true;
 }
 
+void Bumpers::set_stuck(int segment, bool stuck) {
+  if (segment < 0 || segment >= segment_count()) {
+    throw std::out_of_range("Bumpers::set_stuck: no segment " + std::to_string(segment) +
+                            " (the ring has " + std::to_string(segment_count()) + ")");
+  }
+  segments_[segment].stuck = stuck;
+  active_ = true;
+}
+
+bool Bumpers::stuck(int segment) const {
+  return segment >= 0 && segment < segment_count() && segments_[segment].stuck;
+}
+
 void Bumpers::update() {
   if (!active_) return;
   active_ = false;
   for (int i = 0; i < segment_count(); ++i) {
     Segment& s = segments_[i];
-    if (s.touched) {
+    if (s.touched || s.stuck) {
       s.quiet_steps = 0;
       if (!s.pressed) {
         s.pressed = true;
@@ -54,7 +69,7 @@ void Bumpers::update() {
       context_->events.push_back(e);
     }
     s.touched = false;
-    active_ = active_ || s.pressed;
+    active_ = active_ || s.pressed || s.stuck;
   }
 }
 

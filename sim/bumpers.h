@@ -35,6 +35,11 @@ class Bumpers final : public BumperService {
   /// Segment whose arc holds `bearing` (rad from the heading, positive left), or -1.
   int segment_at(double bearing) const;
 
+  /// A stuck segment (a jammed switch) reads pressed whatever touches it, from the next
+  /// update() on, until it is freed; freed, it is released as after a contact. Throws
+  /// std::out_of_range for a segment the ring does not have.
+  void set_stuck(int segment, bool stuck);
+  bool stuck(int segment) const;
   /// World side: a chassis contact at `point`, seen from the chassis centre and heading.
   void add_contact(Vec2 point, Vec2 chassis_center, double heading);
   /// World side: after a step's contacts, emits press and release events.
@@ -44,6 +49,7 @@ class Bumpers final : public BumperService {
   struct Segment {
     bool pressed = false;
     bool touched = false;  // this step
+    bool stuck = false;    // a jammed switch: touched at every step
     int quiet_steps = 0;   // steps since the last contact
     Vec2 point;
   };

@@ -29,6 +29,10 @@ Drive::Drive(const DriveDef& def, int robot, WorldContext* context, double wheel
       separation_(wheel_separation) {}
 
 DriveResult Drive::accept(bool finite, bool in_range) {
+  if (hung_) {
+    fault(DriveResult::NoResponse);
+    return DriveResult::NoResponse;
+  }
   if (motion_) end_motion(false);
   DriveResult result = !finite     ? DriveResult::NotFinite
                        : !in_range ? DriveResult::OutOfRange
@@ -49,7 +53,7 @@ DriveResult Drive::set_power(double left, double right) {
 }
 
 void Drive::set_enabled(bool enabled) {
-  if (killed_) return;
+  if (killed_ || hung_) return;
   if (!enabled && motion_) end_motion(false);
   if (enabled && !enabled_) disabled_fault_reported_ = false;
   enabled_ = enabled;
@@ -58,6 +62,15 @@ void Drive::set_enabled(bool enabled) {
 
 void Drive::stop() {
   set_enabled(false);
+}
+
+void Drive::set_hung(bool hung) {
+  if (hung == hung_) return;
+  if (hung && motion_) end_motion(false);
+  hung_ = hung;
+  hung_fault_reported_ = false;
+  power_ = {};
+  setpoint_ = {};
 }
 
 void Drive::kill() {
@@ -156,6 +169,10 @@ void Drive::fault(DriveResult result) {
   if (result == DriveResult::Disabled) {
     if (disabled_fault_reported_) return;
     disabled_fault_reported_ = true;
+  }
+  if (result == DriveResult::NoResponse) {
+    if (hung_fault_reported_) return;
+    hung_fault_reported_ = true;
   }
   WorldEvent e{.t = context_->now, .kind = WorldEventKind::DriveFault, .robot = robot_};
   e.fault = result;

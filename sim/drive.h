@@ -18,6 +18,7 @@ struct DriveDef {
   double max_wheel_speed = 1.2;   // m/s
   double max_wheel_accel = 3.0;   // m/s^2 per wheel: full speed in 0.4 s
   double max_wheel_torque = 4.0;  // N m per wheel motor
+  double coast_torque = 0.3;      // N m per wheel: an unpowered motor's gearbox drag (a hang)
   bool start_enabled = true;
 };
 
@@ -59,6 +60,13 @@ class Drive final : public DriveService {
   /// Surface speed setpoints the motors are tracking (m/s).
   WheelPair setpoints() const { return setpoint_; }
   bool killed() const { return killed_; }
+  /// A hung drive: its controller has stopped answering, as a drive whose link times out.
+  /// Every command is refused with NoResponse (one DriveFault event per hang), a motion
+  /// under way is cancelled, and the motors are left unpowered, so the robot coasts to a
+  /// stop against the gearbox drag (DriveDef::coast_torque). Unhung, it answers again,
+  /// enabled as it was and with zero power.
+  void set_hung(bool hung);
+  bool hung() const { return hung_; }
   /// Refused commands so far, reported or not.
   int fault_count() const { return faults_; }
   const DriveDef& def() const { return def_; }
@@ -101,6 +109,8 @@ class Drive final : public DriveService {
   WheelPair setpoint_;
   bool enabled_;
   bool killed_ = false;
+  bool hung_ = false;
+  bool hung_fault_reported_ = false;
   bool disabled_fault_reported_ = false;
   int faults_ = 0;
   double separation_;

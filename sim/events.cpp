@@ -34,6 +34,8 @@ std::string_view to_string(DriveResult result) {
       return "not_finite";
     case DriveResult::Disabled:
       return "disabled";
+    case DriveResult::NoResponse:
+      return "no_response";
   }
   return "unknown";
 }

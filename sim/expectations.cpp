@@ -108,6 +108,51 @@ int robot_index(const RunMeasures& m, const std::string& name) {
   return it == m.robots.end() ? -1 : static_cast<int>(it - m.robots.begin());
 }
 
+// One bound of a "during" window over the robots it lists: the worst of them decides.
+ExpectationResult window_bound(const WindowExpectation& e, const RunMeasures::Window& w,
+                               const RunMeasures& m, const char* key, double limit) {
+  const std::string what = std::string(key);
+  const bool at_most = what != "min_travel";
+  const char* unit = what == "max_speed" ? " m/s" : " m";
+  const std::string name = "during " + report_number(e.after) + "-" + report_number(e.by) + " s " +
+                           what + (e.robots.empty() ? "" : " of " + joined(e.robots));
+  double worst = at_most ? 0.0 : INFINITY;
+  std::string who;
+  for (size_t i = 0; i < m.robots.size() && i < w.rows.size(); ++i) {
+    const bool listed =
+        e.robots.empty() || std::count(e.robots.begin(), e.robots.end(), m.robots[i]) > 0;
+    if (!listed || w.rows[i] == 0) continue;
+    const double v = what == "max_speed" ? w.max_speed[i] : at_most ? w.max_error[i] : w.travel[i];
+    if (std::isnan(v)) continue;
+    if (who.empty() || (at_most ? v > worst : v < worst)) {
+      worst = v;
+      who = m.robots[i];
+    }
+  }
+  if (who.empty()) {
+    ExpectationResult r;
+    r.name = name;
+    r.measured = "no rows";
+    r.message = "no robot it names has a row with that figure between " + secs(e.after) + " and " +
+                secs(e.by);
+    return r;
+  }
+  ExpectationResult r = bound(name, worst, limit, at_most, unit);
+  r.message = "the worst is " + who;
+  return r;
+}
+
+void windows(const Expectations& x, const RunMeasures& m, std::vector<ExpectationResult>& out) {
+  for (size_t i = 0; i < x.during.size() && i < m.during.size(); ++i) {
+    const WindowExpectation& e = x.during[i];
+    if (e.max_formation_error) {
+      out.push_back(window_bound(e, m.during[i], m, "max_formation_error", *e.max_formation_error));
+    }
+    if (e.max_speed) out.push_back(window_bound(e, m.during[i], m, "max_speed", *e.max_speed));
+    if (e.min_travel) out.push_back(window_bound(e, m.during[i], m, "min_travel", *e.min_travel));
+  }
+}
+
 ExpectationResult end_distance(const EndDistanceExpectation& e, const RunMeasures& m) {
   std::string name = "max_distance_at_end from " + e.from;
   const int from = robot_index(m, e.from);
@@ -228,13 +273,37 @@ void ExpectationSink::begin(const RunHeader& header) {
   measures_.robots.clear();
   for (const auto& r : header.robots) measures_.robots.push_back(r.name);
   measures_.last.assign(measures_.robots.size(), std::nullopt);
+  measures_.last_t.assign(measures_.robots.size(), 0);
+  const size_t n = measures_.robots.size();
+  measures_.during.assign(
+      expect_.during.size(),
+      RunMeasures::Window{std::vector<double>(n, NAN), std::vector<double>(n, 0.0),
+                          std::vector<double>(n, 0.0), std::vector<size_t>(n, 0)});
   reach_robot_.clear();
   for (const auto& e : expect_.reach) reach_robot_.push_back(robot_index(measures_, e.robot));
 }
 
 void ExpectationSink::row(const TrajectoryRow& row) {
   if (row.robot < 0 || static_cast<size_t>(row.robot) >= measures_.last.size()) return;
-  measures_.last[static_cast<size_t>(row.robot)] = row.pose;
+  const size_t k = static_cast<size_t>(row.robot);
+  for (size_t i = 0; i < expect_.during.size(); ++i) {
+    const WindowExpectation& e = expect_.during[i];
+    if (row.t < from_seconds(e.after) || row.t > from_seconds(e.by)) continue;
+    RunMeasures::Window& w = measures_.during[i];
+    ++w.rows[k];
+    if (!std::isnan(row.formation_error)) {
+      w.max_error[k] = std::isnan(w.max_error[k]) ? row.formation_error
+                                                  : std::max(w.max_error[k], row.formation_error);
+    }
+    const auto& before = measures_.last[k];
+    if (before && measures_.last_t[k] >= from_seconds(e.after) && row.t > measures_.last_t[k]) {
+      const double d = std::hypot(row.pose.x - before->x, row.pose.z - before->z);
+      w.travel[k] += d;
+      w.max_speed[k] = std::max(w.max_speed[k], d / to_seconds(row.t - measures_.last_t[k]));
+    }
+  }
+  measures_.last[k] = row.pose;
+  measures_.last_t[k] = row.t;
   measures_.last_row = row.t;
   for (size_t i = 0; i < expect_.reach.size(); ++i) {
     const ReachExpectation& e = expect_.reach[i];
@@ -290,6 +359,7 @@ std::vector<ExpectationResult> check_expectations(const Expectations& x, const R
     out.push_back(reach(x.reach[i], m.reach[i], m));
   }
   for (const auto& e : x.max_distance_at_end) out.push_back(end_distance(e, m));
+  windows(x, m, out);
   for (size_t i = 0; i < x.events_seen.size() && i < m.seen.size(); ++i) {
     out.push_back(event_seen(x.events_seen[i], m.seen[i], true));
   }

@@ -38,7 +38,16 @@ struct RunMeasures {
   };
   std::vector<Reach> reach;               // parallel to Expectations::reach
   std::vector<std::optional<Pose>> last;  // each robot's pose at its last row
-  Time last_row = 0;                      // time of the last row
+  std::vector<Time> last_t;               // and that row's time
+  /// One "during" window, per robot (by index): what its rows in the window showed.
+  struct Window {
+    std::vector<double> max_error;  // m; NaN: no row with an error
+    std::vector<double> max_speed;  // m/s
+    std::vector<double> travel;     // m
+    std::vector<size_t> rows;
+  };
+  std::vector<Window> during;  // parallel to Expectations::during
+  Time last_row = 0;           // time of the last row
   std::vector<std::string> leader_formations;
   std::vector<EventMatches> seen;   // parallel to Expectations::events_seen
   std::vector<EventMatches> never;  // parallel to Expectations::events_never

@@ -2,6 +2,7 @@
 // step (so it sees wheel slip as a real encoder would) and published at a fixed rate.
 #pragma once
 
+#include "blocks/services.h"
 #include "sim/context.h"
 #include "sim/periodic.h"
 
@@ -12,7 +13,7 @@ struct OdometryDef {
   Time first = 0;
 };
 
-class Odometry {
+class Odometry final : public OdometryService {
  public:
   Odometry(const OdometryDef& def, int robot, Pose start, double wheel_separation,
            WorldContext* context);
@@ -21,6 +22,9 @@ class Odometry {
   Pose pose() const { return published_; }
   /// Path length of the reference point as of the latest reading (m).
   double distance() const { return published_distance_; }
+  OdometryReading reading() const override {
+    return {published_.x, published_.z, published_.heading, published_distance_};
+  }
   Time last_reading() const { return stamp_; }
 
   /// World side: adds one step's wheel travel (m, positive forward) by the midpoint rule.

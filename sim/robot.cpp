@@ -2,6 +2,8 @@
 
 #include <cmath>
 #include <numbers>
+#include <stdexcept>
+#include <string>
 
 #include "sim/ode_support.h"
 
@@ -57,6 +59,7 @@ std::string validate(const RobotDef& def) {
       !positive(d.max_wheel_torque)) {
     return "drive speed, acceleration and torque limits must be positive";
   }
+  if (!(d.coast_torque >= 0) || !finite(d.coast_torque)) return "coast torque must be >= 0";
   for (const std::string& e : {validate_period("gps", def.gps.fitted, def.gps.period),
                                validate_period("compass", def.compass.fitted, def.compass.period),
                                validate_period("odometry", true, def.odometry.period),
@@ -188,6 +191,7 @@ RobotServices Robot::services() {
   s.drive = &drive_;
   s.gps = def_.gps.fitted ? &gps_ : nullptr;
   s.compass = def_.compass.fitted ? &compass_ : nullptr;
+  s.odometry = &odometry_;
   s.laser = def_.laser.fitted ? &laser_ : nullptr;
   s.bumpers = def_.bumpers.fitted ? &bumpers_ : nullptr;
   return s;
@@ -212,7 +216,7 @@ void Robot::touch_ground(dxWorld* world, dxJointGroup* group, dxGeom* ground,
   // What ODE's sphere-plane collider would report against the plane y = 0: the lowest
   // point of the sphere, the plane's normal, and a contact as soon as the depth is >= 0.
   const auto touch = [&](dBodyID body, const dVector3 center, double radius, double mu,
-                         const dReal* axle) {
+                         const dReal* axle, double slip_speed) {
     const double depth = radius - center[1];
     if (depth < 0) return;
     dContact contact{};
@@ -231,25 +235,47 @@ void Robot::touch_ground(dxWorld* world, dxJointGroup* group, dxGeom* ground,
         contact.surface.mode |= dContactFDir1;
         contact.fdir1[0] = axle[0] / len;
         contact.fdir1[2] = axle[2] / len;
+        if (slip_speed != 0) {
+          // ODE's second friction direction is normal x fdir1: backwards for a wheel whose
+          // axle points left. The contact patch moving back at the slipping share of the
+          // surface speed leaves the robot the gripping share.
+          contact.surface.mode |= dContactMotion2;
+          contact.surface.motion2 = slip_speed;
+        }
       }
     }
     dJointAttach(dJointCreateContact(world, group, &contact), body, nullptr);
   };
   const double wheel_mu = std::sqrt(c.wheel_friction * ground_friction);
-  for (dBodyID w : wheel_) {
+  for (int side = 0; side < 2; ++side) {
+    dBodyID w = wheel_[side];
     const dReal* r = dBodyGetRotation(w);
     const dReal axle[3] = {r[0], r[4], r[8]};  // the wheel's local X, its spin axis
-    touch(w, dBodyGetPosition(w), c.wheel_radius, wheel_mu, axle);
+    const double slip_speed =
+        slip_[side] < 1 ? (1 - slip_[side]) * dJointGetHingeAngleRate(hinge_[side]) * c.wheel_radius
+                        : 0.0;
+    touch(w, dBodyGetPosition(w), c.wheel_radius, wheel_mu, axle, slip_speed);
   }
   // The caster is a frictionless sphere fixed to the chassis: it carries weight but never
   // resists motion in any direction, which is what a free swivel caster does on average.
   dVector3 caster;
   dBodyGetRelPointPos(chassis_, 0, c.caster_radius - c.com_height, c.caster_forward - c.com_forward,
                       caster);
-  touch(chassis_, caster, c.caster_radius, 0.0, nullptr);
+  touch(chassis_, caster, c.caster_radius, 0.0, nullptr, 0.0);
 }
 
 void Robot::apply_drive(double dt) {
+  if (drive_.hung() != coasting_) {
+    // A hung drive's motors are unpowered: what holds the wheels is the gearbox's drag.
+    coasting_ = drive_.hung();
+    const double torque = coasting_ ? def_.drive.coast_torque : def_.drive.max_wheel_torque;
+    for (dJointID j : hinge_) {
+      dJointSetHingeParam(j, dParamFMax, torque);
+      dJointSetHingeParam(j, dParamVel, 0);
+    }
+    applied_ = {};
+  }
+  if (coasting_) return;
   const WheelPair sp = drive_.advance(dt);
   if (sp == applied_) return;  // a cruising robot needs no joint writes
   applied_ = sp;
@@ -281,6 +307,18 @@ void Robot::sample_sensors() {
     if (compass) compass_.sample(p.heading);
   }
   odometry_.sample();
+}
+
+void Robot::set_wheel_slip(int side, double factor) {
+  if (side != 0 && side != 1) {
+    throw std::invalid_argument("Robot::set_wheel_slip: side " + std::to_string(side) +
+                                " (0 is the left wheel, 1 the right)");
+  }
+  if (!(factor > 0 && factor <= 1)) {
+    throw std::invalid_argument("Robot::set_wheel_slip: factor " + std::to_string(factor) +
+                                " (it must lie in (0, 1])");
+  }
+  slip_[static_cast<size_t>(side)] = factor;
 }
 
 void Robot::kill() {

@@ -124,6 +124,12 @@ class Robot {
   void after_step();      // integrates odometry
   void sample_sensors();  // GPS, compass and odometry readings due now
   void kill();
+  /// A slipping wheel (0 left, 1 right): only `factor` in (0, 1] of its surface speed moves
+  /// it over the ground (the rest slips at the contact, within the wheel's friction), so its
+  /// encoder, and the odometry, count more travel than the robot makes. 1 grips again.
+  /// Throws std::invalid_argument for another side or a factor outside (0, 1].
+  void set_wheel_slip(int side, double factor);
+  double wheel_slip(int side) const { return slip_.at(static_cast<size_t>(side)); }
   dxBody* chassis() const { return chassis_; }
   std::array<dxBody*, 3> bodies() const { return {chassis_, wheel_[0], wheel_[1]}; }
   /// Centre of the chassis box (bumper bearings are measured from here).
@@ -144,7 +150,9 @@ class Robot {
   std::array<dxBody*, 2> wheel_{};  // left, right
   std::array<dxJoint*, 2> hinge_{};
   std::array<double, 2> last_angle_{};
-  WheelPair applied_;  // setpoints last written to the motors
+  WheelPair applied_;                     // setpoints last written to the motors
+  std::array<double, 2> slip_{1.0, 1.0};  // share of each wheel's surface speed that grips
+  bool coasting_ = false;                 // motors unpowered: the drive hangs
 };
 
 }  // namespace formica::sim

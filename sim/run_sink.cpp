@@ -68,7 +68,7 @@ json RunSummary::to_json() const {
 
 const std::vector<RunEventKind>& run_event_kinds() {
   static const std::vector<RunEventKind> kinds = {
-      {"world", {"event", "target"}},
+      {"world", {"event", "target", "with", "segment", "wheel", "factor"}},
       {"formation", {"robot", "formation", "from"}},
       {"diagram", {"robot", "message"}},
       {"fault", {"robot", "block", "code", "message"}},

@@ -160,6 +160,7 @@ ScenarioRunner::ScenarioRunner(const ScenarioSpec& spec, const BlockRegistry& re
     state->services.drive = from_world.drive;
     state->services.gps = from_world.gps;
     state->services.compass = from_world.compass;
+    state->services.odometry = from_world.odometry;
     state->services.laser = from_world.laser;
     state->services.bumpers = from_world.bumpers;
     state->services.radio = state.get();
@@ -316,7 +317,40 @@ void ScenarioRunner::publish(int from_robot, const std::string& topic, const Val
   int channel = runtime_->channel(radio_channel(topic));
   for (const auto& r : robots_) {
     if (r->index == from_robot || r->instance == UINT32_MAX) continue;
+    if (!radio_link_up(from_robot, r->index)) continue;
     runtime_->notify(r->instance, channel, runtime_->now().t, v);
+  }
+}
+
+bool ScenarioRunner::radio_link_up(int from, int to) const {
+  const int n = static_cast<int>(robots_.size());
+  if (from < 0 || from >= n || to < 0 || to >= n) {
+    throw std::out_of_range("ScenarioRunner::radio_link_up: robots " + std::to_string(from) +
+                            " and " + std::to_string(to) + " (the scenario has " +
+                            std::to_string(n) + ")");
+  }
+  if (radio_off_.empty()) return true;  // no radio event yet
+  if (radio_off_[static_cast<size_t>(from)] || radio_off_[static_cast<size_t>(to)]) return false;
+  return !links_down_.count({std::min(from, to), std::max(from, to)});
+}
+
+// radio_loss and radio_restore: one link, or the robot's whole radio (restored, every link
+// of it hears again).
+void ScenarioRunner::set_radio(const ScenarioEvent& e, int robot, bool up) {
+  radio_off_.resize(robots_.size(), false);
+  if (e.with.empty()) {
+    radio_off_[static_cast<size_t>(robot)] = !up;
+    if (up)
+      std::erase_if(links_down_,
+                    [robot](const auto& l) { return l.first == robot || l.second == robot; });
+    return;
+  }
+  const int other = find_robot(e.with);
+  const std::pair<int, int> link{std::min(robot, other), std::max(robot, other)};
+  if (up) {
+    links_down_.erase(link);
+  } else {
+    links_down_.insert(link);
   }
 }
 
@@ -358,37 +392,7 @@ void ScenarioRunner::apply_due(Time t) {
   while (next_event_ < spec_.events.size() && spec_.events[next_event_].at <= t) {
     const ScenarioEvent& e = spec_.events[next_event_++];
     json j{{"kind", "world"}, {"event", to_string(e.kind)}, {"target", e.target}};
-    int robot = -1;
-    for (size_t i = 0; i < spec_.robots.size(); ++i) {
-      if (spec_.robots[i].def.name == e.target) robot = static_cast<int>(i);
-    }
-    ObstacleId obstacle;
-    for (size_t i = 0; i < spec_.obstacles.size(); ++i) {
-      if (spec_.obstacles[i].def.name == e.target) obstacle = obstacles_[i];
-    }
-    switch (e.kind) {
-      case EventKind::RemoveObstacle:
-        world_->remove_obstacle(obstacle);
-        break;
-      case EventKind::MoveObstacle:
-        world_->move_obstacle(obstacle, e.pose);
-        break;
-      case EventKind::KillRobot:
-        world_->kill_robot(robot);
-        break;
-      case EventKind::GpsDropoutStart:
-        world_->set_gps_dropout(robot, true);
-        break;
-      case EventKind::GpsDropoutEnd:
-        world_->set_gps_dropout(robot, false);
-        break;
-      case EventKind::LaserFail:
-        world_->set_laser_failed(robot, true);
-        break;
-      case EventKind::LaserRestore:
-        world_->set_laser_failed(robot, false);
-        break;
-    }
+    apply_event(e, j);
     log(t, std::move(j));
   }
   while (next_operator_ < spec_.operator_timeline.size() &&
@@ -405,6 +409,57 @@ void ScenarioRunner::apply_due(Time t) {
     }
   }
   apply_inputs(t);
+}
+
+// One timeline edit of the world; `line` (its events.jsonl line) gains the event's details.
+void ScenarioRunner::apply_event(const ScenarioEvent& e, json& line) {
+  const int robot = find_robot(e.target);
+  ObstacleId obstacle;
+  for (size_t i = 0; i < spec_.obstacles.size(); ++i) {
+    if (spec_.obstacles[i].def.name == e.target) obstacle = obstacles_[i];
+  }
+  switch (e.kind) {
+    case EventKind::RemoveObstacle:
+      world_->remove_obstacle(obstacle);
+      break;
+    case EventKind::MoveObstacle:
+      world_->move_obstacle(obstacle, e.pose);
+      break;
+    case EventKind::KillRobot:
+      world_->kill_robot(robot);
+      break;
+    case EventKind::GpsDropoutStart:
+      world_->set_gps_dropout(robot, true);
+      break;
+    case EventKind::GpsDropoutEnd:
+      world_->set_gps_dropout(robot, false);
+      break;
+    case EventKind::LaserFail:
+      world_->set_laser_failed(robot, true);
+      break;
+    case EventKind::LaserRestore:
+      world_->set_laser_failed(robot, false);
+      break;
+    case EventKind::RadioLoss:
+    case EventKind::RadioRestore:
+      set_radio(e, robot, e.kind == EventKind::RadioRestore);
+      if (!e.with.empty()) line["with"] = e.with;
+      break;
+    case EventKind::BumperStuck:
+    case EventKind::BumperRelease:
+      world_->set_bumper_stuck(robot, e.segment, e.kind == EventKind::BumperStuck);
+      line["segment"] = e.segment;
+      break;
+    case EventKind::WheelSlip:
+      world_->set_wheel_slip(robot, e.wheel, e.factor);
+      line["wheel"] = e.wheel == 0 ? "left" : "right";
+      line["factor"] = e.factor;
+      break;
+    case EventKind::DriveHang:
+    case EventKind::DriveResume:
+      world_->set_drive_hung(robot, e.kind == EventKind::DriveHang);
+      break;
+  }
 }
 
 // The live operator's inputs due at t, after the timeline's: the diagram hears one

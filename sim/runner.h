@@ -26,6 +26,7 @@
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <optional>
+#include <set>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -211,6 +212,10 @@ class ScenarioRunner {
 
   // Used by the per-robot services. Throws std::out_of_range if `from_robot` is no robot.
   void publish(int from_robot, const std::string& topic, const Value& v);
+  /// Whether a message from robot `from` reaches robot `to` (radio_loss, radio_restore):
+  /// neither radio is off and their link is not down. Throws std::out_of_range for a robot
+  /// that does not exist.
+  bool radio_link_up(int from, int to) const;
 
  private:
   struct RobotState;
@@ -249,6 +254,8 @@ class ScenarioRunner {
   bool wave_due() const;
   WaveRun run_one_wave();
   void apply_due(Time t);
+  void apply_event(const ScenarioEvent& e, nlohmann::ordered_json& line);
+  void set_radio(const ScenarioEvent& e, int robot, bool up);
   void apply_inputs(Time t);
   void drain_world();
   void notify_motion(const WorldEvent& e);
@@ -269,6 +276,8 @@ class ScenarioRunner {
   std::vector<WorldEvent> world_events_;
   std::vector<SensorUpdate> updates_;
   size_t next_event_ = 0;
+  std::vector<bool> radio_off_;               // per robot: its whole radio is silent
+  std::set<std::pair<int, int>> links_down_;  // (lower index, higher): that link is silent
   size_t next_operator_ = 0;
   int operator_robot_ = -1;
   std::deque<PendingInput> pending_inputs_;  // by time; a live operator's few at a time

@@ -32,6 +32,13 @@ constexpr EventName kEvents[] = {
     {"gps_dropout_end", EventKind::GpsDropoutEnd, true},
     {"laser_fail", EventKind::LaserFail, true},
     {"laser_restore", EventKind::LaserRestore, true},
+    {"radio_loss", EventKind::RadioLoss, true},
+    {"radio_restore", EventKind::RadioRestore, true},
+    {"bumper_stuck", EventKind::BumperStuck, true},
+    {"bumper_release", EventKind::BumperRelease, true},
+    {"wheel_slip", EventKind::WheelSlip, true},
+    {"drive_hang", EventKind::DriveHang, true},
+    {"drive_resume", EventKind::DriveResume, true},
 };
 
 // Conservative overlap of two footprints: the distance between them is below zero.
@@ -444,7 +451,88 @@ struct ScenarioReader {
       }
       ev.pose = pose(*pose_node, p + "/pose");
     }
+    if (!fault_details(e, p, ev)) return std::nullopt;
     return ev;
+  }
+
+  // The keys a fault event may have beyond its robot: the radio link's other end, the
+  // bumper segment, the slipping wheel and its factor. Each only where it means something.
+  bool fault_details(const JsonNode& e, const std::string& p, ScenarioEvent& ev) {
+    const bool radio = ev.kind == EventKind::RadioLoss || ev.kind == EventKind::RadioRestore;
+    const bool bumper = ev.kind == EventKind::BumperStuck || ev.kind == EventKind::BumperRelease;
+    const bool slip = ev.kind == EventKind::WheelSlip;
+    const std::pair<const char*, bool> keys[] = {
+        {"with", radio}, {"segment", bumper}, {"wheel", slip}, {"factor", slip}};
+    bool ok = true;
+    for (const auto& [key, allowed] : keys) {
+      if (allowed || !e.find(key)) continue;
+      diags.add("E008", at(p + "/" + key),
+                std::string("event '") + to_string(ev.kind) + "' takes no \"" + key + "\"");
+      ok = false;
+    }
+    if (!ok) return false;
+    if (radio && e.find("with")) return radio_link(e, p, ev);
+    if (bumper && e.find("segment")) return bumper_segment(e, p, ev);
+    if (slip) return wheel_slip(e, p, ev);
+    return true;
+  }
+
+  bool radio_link(const JsonNode& e, const std::string& p, ScenarioEvent& ev) {
+    ev.with = r.string(e, p, "with");
+    if (!robot_names.count(ev.with)) {
+      diags.add("E106", at(p + "/with"),
+                std::string("event '") + to_string(ev.kind) + "' names robot '" + ev.with +
+                    "' as the link's other end, which the scenario does not have",
+                did_you_mean(ev.with, names_of(robot_names), "one of"));
+      return false;
+    }
+    if (ev.with == ev.target) {
+      diags.add("E104", at(p + "/with"),
+                "a radio link joins two robots, not '" + ev.with + "' to itself",
+                "leave \"with\" out for the robot's whole radio");
+      return false;
+    }
+    return true;
+  }
+
+  bool bumper_segment(const JsonNode& e, const std::string& p, ScenarioEvent& ev) {
+    const json v = e.find("segment")->to_json();
+    const int count = static_cast<int>(BumperDef{}.segment_angles.size());
+    if (!v.is_number_integer() || v.get<int64_t>() < 0 || v.get<int64_t>() >= count) {
+      diags.add("E104", at(p + "/segment"),
+                "'segment' must be a whole number from 0 to " + std::to_string(count - 1),
+                "0 is the leftmost segment (+54 degrees), 2 the front, 4 the rightmost");
+      return false;
+    }
+    ev.segment = v.get<int>();
+    return true;
+  }
+
+  bool wheel_slip(const JsonNode& e, const std::string& p, ScenarioEvent& ev) {
+    for (const char* key : {"wheel", "factor"}) {
+      if (e.find(key)) continue;
+      diags.add("E008", at(p), std::string("wheel_slip needs \"") + key + "\"",
+                "write {\"do\": \"wheel_slip\", \"robot\": \"f1\", \"wheel\": \"left\", "
+                "\"factor\": 0.5}");
+      return false;
+    }
+    const std::string wheel = r.string(e, p, "wheel");
+    if (wheel != "left" && wheel != "right") {
+      diags.add("E104", at(p + "/wheel"),
+                "'wheel' is '" + wheel + "'; it must be \"left\" or \"right\"");
+      return false;
+    }
+    ev.wheel = wheel == "left" ? 0 : 1;
+    auto factor = number(e, p, "factor", Range::Positive);
+    if (!factor) return false;  // reported
+    if (*factor > 1) {
+      diags.add("E104", at(p + "/factor"),
+                "'factor' is " + Value(*factor).str() + "; it must lie in (0, 1]",
+                "the share of the wheel's surface speed that moves the robot; 1 grips again");
+      return false;
+    }
+    ev.factor = *factor;
+    return true;
   }
 
   // {"robot": "r1", "x": 3, "z": 2, "within": 0.1, "by": 20}
@@ -514,6 +602,41 @@ struct ScenarioReader {
       }
     }
     spec.expect.max_distance_at_end.push_back(std::move(d));
+  }
+
+  // {"after": 10, "by": 15, "robots": ["f1"], "max_speed": 0.05}
+  void window(const JsonNode& e, const std::string& p) {
+    if (!object(e, p, "a during expectation")) return;
+    r.check_keys(e, p, scenario_keys::kDuring, "a during expectation");
+    for (const char* key : {"after", "by"}) {
+      if (e.find(key)) continue;
+      diags.add("E008", at(p), std::string("a during expectation needs \"") + key + "\"",
+                "write {\"after\": 10, \"by\": 15, \"robots\": [\"f1\"], \"max_speed\": 0.05}");
+      return;
+    }
+    WindowExpectation w;
+    auto after = number(e, p, "after", Range::NonNegative);
+    auto by = number(e, p, "by", Range::NonNegative);
+    if (!after || !by) return;  // reported
+    if (*by < *after) {
+      diags.add("E104", at(p + "/by"), "'by' is before 'after'", "a window runs from after to by");
+      return;
+    }
+    w.after = *after;
+    w.by = *by;
+    w.max_formation_error = number(e, p, "max_formation_error", Range::Positive);
+    w.max_speed = number(e, p, "max_speed", Range::NonNegative);
+    w.min_travel = number(e, p, "min_travel", Range::NonNegative);
+    if (auto list = list_member(e, p, "robots", "'robots'")) {
+      for (size_t i = 0; i < list->size(); ++i) {
+        const JsonNode name = (*list)[i];
+        const std::string q = p + "/robots/" + std::to_string(i);
+        if (!r.expect(name, JsonKind::String, q, "a robot name")) return;
+        if (!known_robot(std::string(name.string()), e, q, "robots", "during")) return;
+        w.robots.emplace_back(name.string());
+      }
+    }
+    spec.expect.during.push_back(std::move(w));
   }
 
   // What an event field's value may name: the robots, or for "with" and "target" the
@@ -640,6 +763,7 @@ struct ScenarioReader {
       each(ex, "max_distance_at_end",
            [&](const JsonNode& e, const std::string& q) { end_distance(e, q); });
     }
+    each(ex, "during", [&](const JsonNode& e, const std::string& q) { window(e, q); });
     each(ex, "events_seen", [&](const JsonNode& e, const std::string& q) {
       event_expectation(e, q, "events_seen", x.events_seen);
     });

@@ -44,14 +44,27 @@ inline constexpr std::string_view kDrive[] = {"max_wheel_speed", "max_wheel_acce
                                               "max_wheel_torque"};
 inline constexpr std::string_view kOperator[] = {"robot", "live", "timeline", "doc"};
 inline constexpr std::string_view kTimelineStep[] = {"at", "axes", "buttons", "answer", "doc"};
-inline constexpr std::string_view kEvent[] = {"at", "do", "robot", "obstacle", "pose", "doc"};
-inline constexpr std::string_view kExpect[] = {
-    "max_collisions",  "min_clearance", "max_formation_error", "max_formation_rms",
-    "formations_seen", "steady_after",  "settle_after_switch", "doc",
-    "filter_improves", "reach",         "max_distance_at_end", "events_seen",
-    "events_never",    "max_faults"};
+inline constexpr std::string_view kEvent[] = {"at",   "do",      "robot", "obstacle", "pose",
+                                              "with", "segment", "wheel", "factor",   "doc"};
+inline constexpr std::string_view kExpect[] = {"max_collisions",
+                                               "min_clearance",
+                                               "max_formation_error",
+                                               "max_formation_rms",
+                                               "formations_seen",
+                                               "steady_after",
+                                               "settle_after_switch",
+                                               "doc",
+                                               "filter_improves",
+                                               "reach",
+                                               "max_distance_at_end",
+                                               "events_seen",
+                                               "events_never",
+                                               "max_faults",
+                                               "during"};
 inline constexpr std::string_view kReach[] = {"robot", "x", "z", "within", "by", "doc"};
 inline constexpr std::string_view kEndDistance[] = {"from", "within", "robots", "doc"};
+inline constexpr std::string_view kDuring[] = {
+    "after", "by", "robots", "doc", "max_speed", "min_travel", "max_formation_error"};
 /// An event expectation's own keys; the rest are the fields of its kind (run_event_kinds()).
 inline constexpr std::string_view kEventMatch[] = {"kind", "after", "by", "doc"};
 /// The values of "shape" and "model" the loader knows.
@@ -91,6 +104,13 @@ enum class EventKind {
   GpsDropoutEnd,
   LaserFail,
   LaserRestore,
+  RadioLoss,     // the robot's radio, or its link `with` one robot, goes silent both ways
+  RadioRestore,  // that link, or the whole radio, hears again
+  BumperStuck,   // bumper `segment` reads pressed whatever touches it
+  BumperRelease,
+  WheelSlip,    // a wheel grips with only `factor` of its surface speed (1: grips again)
+  DriveHang,    // the drive stops answering; the robot coasts to a stop
+  DriveResume,  // it answers again
 };
 
 struct ScenarioEvent {
@@ -98,6 +118,10 @@ struct ScenarioEvent {
   EventKind kind = EventKind::RemoveObstacle;
   std::string target;  // robot or obstacle name
   Pose pose;           // move_obstacle
+  std::string with;    // radio_loss, radio_restore: the other end of the link; empty: all
+  int segment = 2;     // bumper_stuck, bumper_release: the front segment unless given
+  int wheel = 0;       // wheel_slip: 0 left, 1 right
+  double factor = 1;   // wheel_slip
   SourceLoc loc;
 };
 
@@ -122,6 +146,20 @@ struct EndDistanceExpectation {
   std::vector<std::string> robots;  // empty: every robot but `from`
 };
 
+/// An entry of "during": bounds on what the robots listed (empty: every robot) do in the
+/// trajectory rows from `after` to `by` s, inclusive: each row's formation_error (rows
+/// without one are left out), the speed between two successive rows of a robot (both in
+/// the window), and the path length a robot covers in the window. A fault's window: a
+/// robot that stops (max_speed), goes on (min_travel), keeps its place.
+struct WindowExpectation {
+  double after = 0;  // s
+  double by = 0;     // s
+  std::vector<std::string> robots;
+  std::optional<double> max_formation_error;  // m
+  std::optional<double> max_speed;            // m/s
+  std::optional<double> min_travel;           // m
+};
+
 /// An entry of "events_seen" or "events_never": events.jsonl lines of `kind` whose fields
 /// equal those given ("message" matches when the event's message contains the text),
 /// between `after` and `by` s, inclusive.
@@ -141,6 +179,7 @@ struct Expectations {
   std::vector<std::string> formations_seen;   // in order, e.g. ["square", "line", "square"]
   std::vector<ReachExpectation> reach;
   std::vector<EndDistanceExpectation> max_distance_at_end;
+  std::vector<WindowExpectation> during;
   std::vector<EventExpectation> events_seen;
   std::vector<EventExpectation> events_never;
   int max_faults = 0;              // unhandled block faults; checked whenever declared

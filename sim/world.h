@@ -149,6 +149,18 @@ class World {
   void set_laser_failed(int index, bool failed) {
     robots_[checked(index, "World::set_laser_failed")]->laser().set_failed(failed);
   }
+  /// A bumper segment jammed pressed (Bumpers::set_stuck), or freed.
+  void set_bumper_stuck(int index, int segment, bool stuck) {
+    robots_[checked(index, "World::set_bumper_stuck")]->bumpers().set_stuck(segment, stuck);
+  }
+  /// A wheel that slips (Robot::set_wheel_slip); factor 1 grips again.
+  void set_wheel_slip(int index, int side, double factor) {
+    robots_[checked(index, "World::set_wheel_slip")]->set_wheel_slip(side, factor);
+  }
+  /// A drive that stops answering (Drive::set_hung), or answers again.
+  void set_drive_hung(int index, bool hung) {
+    robots_[checked(index, "World::set_drive_hung")]->drive().set_hung(hung);
+  }
 
  private:
   // The index as a size_t, or std::out_of_range naming `fn`.

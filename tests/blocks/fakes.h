@@ -87,6 +87,12 @@ class FakeCompass : public CompassService {
   double value = 0.25;
 };
 
+class FakeOdometry : public OdometryService {
+ public:
+  OdometryReading reading() const override { return value; }
+  OdometryReading value{0.5, 2.0, 0.1, 2.1};
+};
+
 class FakeLaser : public RangefinderService {
  public:
   const LaserScan& scan() const override { return latest; }
@@ -138,6 +144,7 @@ struct FakeRobot {
   FakeDrive drive;
   FakeGps gps;
   FakeCompass compass;
+  FakeOdometry odometry;
   FakeLaser laser;
   FakeBumpers bumpers;
   FakeRadio radio;
@@ -148,6 +155,7 @@ struct FakeRobot {
     hub.drive = &drive;
     hub.gps = &gps;
     hub.compass = &compass;
+    hub.odometry = &odometry;
     hub.laser = &laser;
     hub.bumpers = &bumpers;
     hub.radio = &radio;

@@ -53,6 +53,27 @@ TEST(SensorCompass, GivesTheHeading) {
   EXPECT_EQ(h.notify(kChannelCompass, Value(), 0.1)["heading"], Value(0.25));
 }
 
+TEST(SensorOdometry, ReadGivesTheDeadReckonedPoseAndDistance) {
+  FakeRobot robot;
+  BlockHarness h(standard_library(), "sensor.odometry");
+  ASSERT_TRUE(h.ok()) << format_diagnostics(h.diagnostics());
+  h.set_services(&robot.hub);
+  auto out = h.fire({{"read", Value(true)}});
+  ASSERT_TRUE(out.count("pose"));
+  EXPECT_DOUBLE_EQ(out["pose"].field(0).as_number(), 0.5);
+  EXPECT_DOUBLE_EQ(out["pose"].field(1).as_number(), 2.0);
+  EXPECT_DOUBLE_EQ(out["pose"].field(2).as_number(), 0.1);
+  EXPECT_EQ(out["distance"], Value(2.1));
+  robot.odometry.value.x = -1.0;
+  EXPECT_DOUBLE_EQ(h.fire({{"read", Value(true)}})["pose"].field(0).as_number(), -1.0);
+}
+
+TEST(SensorOdometry, NoServiceIsAFault) {
+  BlockHarness h(standard_library(), "sensor.odometry");
+  h.fire({{"read", Value(true)}});
+  EXPECT_TRUE(h.faulted("service.missing"));
+}
+
 LaserScan scan_with(std::vector<double> ranges) {
   LaserScan s;
   s.first_angle = -M_PI / 2;
