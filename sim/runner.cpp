@@ -725,6 +725,9 @@ void ScenarioRunner::drain_world() {
     }
     switch (u.sensor) {
       case SensorKind::Gps:
+        // A dropout that began at this step (a timeline event, applied after the sensors)
+        // took back the fix it would announce.
+        if (world_->robot(u.robot).gps().dropout()) break;
         runtime_->notify(r.instance, channel_gps_, u.t, Value());
         break;
       case SensorKind::Compass:
