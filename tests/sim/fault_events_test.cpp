@@ -39,15 +39,21 @@ TEST(BumperStuck, ReadsPressedWithNothingTouchingUntilFreed) {
   EXPECT_THROW(w.set_bumper_stuck(r, 5, true), std::out_of_range);
 }
 
-// Drives straight at half power for `seconds`, with the left wheel gripping `grip` of its
-// surface speed; returns (true distance, odometry distance).
+// Drives at half power on both wheels for `seconds`, with the left wheel gripping `grip` of
+// its surface speed; returns (true path length, odometry path length).
 std::pair<double, double> straight_run(double grip, double seconds) {
   World w;
   const int r = w.add_robot(pioneer("r", {0, 0, 0}));
   if (grip < 1) w.set_wheel_slip(r, 0, grip);
   w.robot(r).drive().set_power(0.5, 0.5);
-  w.step_until(from_seconds(seconds));
-  return {distance(w.robot(r).pose(), {0, 0, 0}), w.robot(r).odometry().distance()};
+  double path = 0;
+  Pose before = w.robot(r).pose();
+  while (w.now() < from_seconds(seconds)) {
+    w.step();
+    path += distance(w.robot(r).pose(), before);
+    before = w.robot(r).pose();
+  }
+  return {path, w.robot(r).odometry().distance()};
 }
 
 TEST(WheelSlip, OdometryCountsMoreThanTheRobotTravels) {
@@ -57,8 +63,7 @@ TEST(WheelSlip, OdometryCountsMoreThanTheRobotTravels) {
   EXPECT_NEAR(grip_odo, grip_true, 0.02 * grip_true);
   EXPECT_NEAR(slip_odo, grip_odo, 0.05 * grip_odo);
   // Slipping, the left wheel moves the robot half as far as it turns: a quarter less in all.
-  EXPECT_LT(slip_true, 0.85 * slip_odo);
-  EXPECT_GT(slip_true, 0.6 * slip_odo);
+  EXPECT_NEAR(slip_true, 0.75 * slip_odo, 0.05 * slip_odo);
 }
 
 TEST(WheelSlip, TheSlippingSideFallsBehind) {
@@ -122,7 +127,8 @@ std::string three_robots(const std::string& events) {
   return R"({"format": "formica-scenario/1", "name": "radio", "duration": 2,
     "robots": [{"name": "a", "start": {"x": 0, "z": 0}}, {"name": "b", "start": {"x": 2, "z": 0}},
                {"name": "c", "start": {"x": 4, "z": 0}}],
-    "events": )" + events + "}";
+    "events": )" +
+         events + "}";
 }
 
 TEST(RadioLoss, ALinkOrAWholeRadioGoesSilentAndComesBack) {

@@ -80,22 +80,26 @@ std::string joined(const std::vector<std::string>& list) {
   return out;
 }
 
-// Every robot's own_pose with the GPS read straight, as before dead reckoning.
+// Every robot's dead reckoning holding the last fix through a dropout instead of moving it
+// by the odometry: what a robot without odometry would do.
 void without_dead_reckoning(ScenarioRunner& runner) {
-  const fs::path own_pose = parts() / "own_pose.diagram.json";
+  const fs::path part = parts() / "dead_reckoning.diagram.json";
   const std::string text =
-      replaced(read_text(own_pose), R"("type": "dead_reckoning.diagram.json")",
-               R"("type": "sensor.gps", "params": {"notify": false})");
-  for (int r : runner.robots_using(own_pose.string())) {
-    runner.edit_diagram(r, own_pose.string(), text);
+      replaced(read_text(part), "{x: odo.x + state.offset.x, z: odo.z + state.offset.z}",
+               "{x: state.last.fx, z: state.last.fz}");
+  for (int r : runner.robots_using(part.string())) {
+    try {
+      runner.edit_diagram(r, part.string(), text);
+    } catch (const EditRefused& e) {
+      ADD_FAILURE() << e.what() << "\n" << format_diagnostics(e.diagnostics());
+    }
   }
 }
 
 TEST(FaultScenario, GpsDropoutFailsWithoutDeadReckoning) {
   const auto fails = failed("gps-dropout.scenario.json", {}, without_dead_reckoning);
-  EXPECT_TRUE(any_contains(fails, "during 26-31 s max_formation_error of f1") ||
-              any_contains(fails, "max_faults"))
-      << joined(fails);
+  EXPECT_TRUE(any_contains(fails, "during 26-31 s max_formation_error of f1")) << joined(fails);
+  EXPECT_TRUE(any_contains(fails, "during 33-38 s max_formation_error")) << joined(fails);
 }
 
 TEST(FaultScenario, RadioLossFailsWhenTheFollowerNeverHolds) {
@@ -120,7 +124,8 @@ TEST(FaultScenario, RadioLossFailsWhenTheFollowerNeverReLinks) {
 TEST(FaultScenario, LaserFailureFailsWhenTheLeaderDoesNotNotice) {
   const auto fails = failed("laser-failure.scenario.json", {}, [](ScenarioRunner& runner) {
     const fs::path health = parts() / "laser_health.diagram.json";
-    const std::string text = replaced(read_text(health), R"("expression": "true")", R"("expression": "false")");
+    const std::string text =
+        replaced(read_text(health), R"("expression": "true")", R"("expression": "false")");
     for (int r : runner.robots_using(health.string())) {
       runner.edit_diagram(r, health.string(), text);
     }

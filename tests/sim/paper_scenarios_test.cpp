@@ -233,9 +233,13 @@ INSTANTIATE_TEST_SUITE_P(PaperScenarioFiles, PaperScenarioExpect,
 TEST(PaperScenario, EveryScenarioDeclaresExpectations) {
   std::set<std::string> have;
   for (const auto& f : scenarios_with_expectations()) have.insert(f);
-  for (const char* f : {"paper.scenario.json", "method1.scenario.json", "circle.scenario.json",
-                        "failure.scenario.json", "noisy-gps.scenario.json",
-                        "noisy-gps-kalman.scenario.json", "bumper.scenario.json"}) {
+  for (const char* f :
+       {"paper.scenario.json", "method1.scenario.json", "circle.scenario.json",
+        "failure.scenario.json", "noisy-gps.scenario.json", "noisy-gps-kalman.scenario.json",
+        "bumper.scenario.json",
+        // the world's faults (docs/world.md, "Faults")
+        "gps-dropout.scenario.json", "radio-loss.scenario.json", "laser-failure.scenario.json",
+        "bumper-stuck.scenario.json", "wheel-slip.scenario.json", "drive-hang.scenario.json"}) {
     EXPECT_TRUE(have.count(f)) << f;
   }
 }
