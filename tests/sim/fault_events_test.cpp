@@ -3,9 +3,11 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <map>
 #include <string>
 
 #include "blocks/library.h"
+#include "sim/expectations.h"
 #include "sim/runner.h"
 #include "sim/scenario.h"
 #include "sim_test_util.h"
@@ -213,6 +215,62 @@ TEST(FaultEvents, TheLoaderChecksTheirDetails) {
                                    "faults.scenario.json", diags);
     EXPECT_TRUE(diags.contains(c.code)) << c.event << "\n" << format_diagnostics(diags);
   }
+}
+
+TEST(DuringExpectation, TheLoaderChecksItsWindow) {
+  struct Case {
+    const char* during;
+    const char* code;
+  };
+  const Case cases[] = {
+      {R"({"after": 1, "max_speed": 0.1})", "E008"},
+      {R"({"after": 2, "by": 1, "max_speed": 0.1})", "E104"},
+      {R"({"after": 1, "by": 2, "robots": ["z"], "max_speed": 0.1})", "E106"},
+      {R"({"after": 1, "by": 2, "max_speeds": 0.1})", "E009"},
+  };
+  for (const Case& c : cases) {
+    Diagnostics diags;
+    const std::string text = three_robots("[]");
+    load_scenario_text(
+        text.substr(0, text.size() - 1) + R"(, "expect": {"during": [)" + c.during + "]}}",
+        "during.scenario.json", diags);
+    EXPECT_TRUE(diags.contains(c.code)) << c.during << "\n" << format_diagnostics(diags);
+  }
+  Diagnostics diags;
+  const std::string text = three_robots("[]");
+  auto spec = load_scenario_text(
+      text.substr(0, text.size() - 1) +
+          R"(, "expect": {"during": [{"after": 1, "by": 2, "robots": ["b"], "min_travel": 3}]}})",
+      "during.scenario.json", diags);
+  ASSERT_TRUE(spec) << format_diagnostics(diags);
+  ASSERT_EQ(spec->expect.during.size(), 1u);
+  EXPECT_EQ(spec->expect.during[0].robots, std::vector<std::string>{"b"});
+  EXPECT_EQ(spec->expect.during[0].min_travel, 3.0);
+  EXPECT_FALSE(spec->expect.during[0].max_speed);
+}
+
+// Robots standing still for the whole run: every "during" bound on them is measured from
+// their rows, so a window that wants travel fails and one that wants them still passes.
+TEST(DuringExpectation, MeasuresTheRowsOfItsWindow) {
+  Diagnostics diags;
+  const std::string text = three_robots("[]");
+  auto spec = load_scenario_text(text.substr(0, text.size() - 1) + R"(, "expect": {"during": [
+      {"after": 0.5, "by": 1.5, "max_speed": 0.01},
+      {"after": 0.5, "by": 1.5, "robots": ["a"], "min_travel": 0.1}]}})",
+                                 "during.scenario.json", diags);
+  ASSERT_TRUE(spec) << format_diagnostics(diags);
+  ScenarioRunner runner(*spec, standard_library(), diags);
+  ASSERT_TRUE(runner.ok()) << format_diagnostics(diags);
+  ExpectationSink measure(runner.spec());
+  runner.add_sink(measure);
+  runner.run();
+  runner.finish();
+  std::map<std::string, bool> passed;
+  for (const auto& r : check_expectations(runner.spec().expect, measure.measures())) {
+    passed[r.name] = r.passed;
+  }
+  EXPECT_TRUE(passed.at("during 0.5-1.5 s max_speed"));
+  EXPECT_FALSE(passed.at("during 0.5-1.5 s min_travel of a"));
 }
 
 }  // namespace

@@ -145,7 +145,9 @@ describe("the editor", () => {
     await page.waitForTimeout(400); // the new block checked: its ports typed
     await dragWire(page, ed, ["table", "L"], ["add", "a"]);
     await dragWire(page, ed, ["table", "theta"], ["add", "b"]);
-    await waitFor(page, (x) => window.__formica.editor.tabs.find((t) => t.path === x).edges === 66, rel, 5000);
+    // Two wires more than the file has (the follower's wires change with the formation's features).
+    const edges = JSON.parse(before).wires.length + 2;
+    await waitFor(page, ([x, n]) => window.__formica.editor.tabs.find((t) => t.path === x).edges === n, [rel, edges], 5000);
     await page.waitForTimeout(500); // checked again, wired
     await screenshot(page, "21-editor-added-block");
     await page.keyboard.press("Control+s");
