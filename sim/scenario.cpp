@@ -400,7 +400,7 @@ struct ScenarioReader {
       diags.add(
           "E106", at("/operator/robot"),
           "the operator drives '" + spec.operator_robot + "', which is not a robot of the scenario",
-          did_you_mean(spec.operator_robot, names_of(robot_names), "one of"));
+          [&] { return did_you_mean(spec.operator_robot, names_of(robot_names), "one of"); });
     }
     auto tl = list_member(op, "/operator", "timeline", "'timeline'");
     if (!tl) return;
@@ -429,7 +429,7 @@ struct ScenarioReader {
       std::vector<std::string> kinds;
       for (const auto& k : kEvents) kinds.emplace_back(k.name);
       diags.add("E105", at(e.find("do") ? p + "/do" : p), "unknown event '" + what + "'",
-                did_you_mean(what, kinds, "one of"));
+                [&] { return did_you_mean(what, kinds, "one of"); });
       return std::nullopt;
     }
     ev.kind = found->kind;
@@ -440,7 +440,7 @@ struct ScenarioReader {
       diags.add("E106", at(e.find(key) ? p + "/" + key : p),
                 std::string("event '") + what + "' names " + key + " '" + ev.target +
                     "', which the scenario does not have",
-                did_you_mean(ev.target, names_of(names), "one of"));
+                [&] { return did_you_mean(ev.target, names_of(names), "one of"); });
       return std::nullopt;
     }
     if (ev.kind == EventKind::MoveObstacle) {
@@ -567,7 +567,7 @@ struct ScenarioReader {
     diags.add(
         "E106", at(e.find(key) ? p + "/" + key : p),
         std::string("'") + what + "' names robot '" + name + "', which the scenario does not have",
-        did_you_mean(name, names_of(robot_names), "one of"));
+        [&] { return did_you_mean(name, names_of(robot_names), "one of"); });
     return false;
   }
 
@@ -595,7 +595,10 @@ struct ScenarioReader {
           diags.add("E106", at(q),
                     "'max_distance_at_end' names robot '" + std::string(name.string()) +
                         "', which the scenario does not have",
-                    did_you_mean(std::string(name.string()), names_of(robot_names), "one of"));
+                    [&] {
+                      return did_you_mean(std::string(name.string()), names_of(robot_names),
+                                          "one of");
+                    });
           return;
         }
         d.robots.emplace_back(name.string());
@@ -639,6 +642,48 @@ struct ScenarioReader {
     spec.expect.during.push_back(std::move(w));
   }
 
+  // {"while_moving": "leader", "seconds": 10, "speed": 0.02}
+  void max_stopped(const JsonNode& e, const std::string& p) {
+    if (!object(e, p, "a max_stopped expectation")) return;
+    r.check_keys(e, p, scenario_keys::kMaxStopped, "a max_stopped expectation");
+    StoppedExpectation x;
+    x.while_moving = r.string(e, p, "while_moving");
+    if (!known_robot(x.while_moving, e, p, "while_moving", "max_stopped")) return;
+    if (!e.find("seconds")) {
+      diags.add("E008", at(p), "a max_stopped expectation needs \"seconds\"",
+                "write {\"while_moving\": \"leader\", \"seconds\": 10}");
+      return;
+    }
+    auto seconds = number(e, p, "seconds", Range::Positive);
+    auto speed = number(e, p, "speed", Range::Positive);
+    if (!seconds || (e.find("speed") && !speed)) return;  // reported
+    x.seconds = *seconds;
+    x.speed = speed.value_or(x.speed);
+    spec.expect.max_stopped = std::move(x);
+  }
+
+  // {"formation": "square", "within": 0.35, "by": 10}
+  void formation_recovers(const JsonNode& e, const std::string& p) {
+    if (!object(e, p, "a formation_recovers expectation")) return;
+    r.check_keys(e, p, scenario_keys::kRecovers, "a formation_recovers expectation");
+    RecoveryExpectation x;
+    x.formation = r.string(e, p, "formation");
+    for (const char* key : {"formation", "within", "by"}) {
+      if (!e.find(key)) {
+        diags.add("E008", at(p),
+                  std::string("a formation_recovers expectation needs \"") + key + "\"",
+                  "write {\"formation\": \"square\", \"within\": 0.35, \"by\": 10}");
+        return;
+      }
+    }
+    auto within = number(e, p, "within", Range::Positive);
+    auto by = number(e, p, "by", Range::Positive);
+    if (!within || !by) return;  // reported
+    x.within = *within;
+    x.by = *by;
+    spec.expect.formation_recovers = std::move(x);
+  }
+
   // What an event field's value may name: the robots, or for "with" and "target" the
   // obstacles too; nothing for the other fields.
   std::vector<std::string> nameable(const std::string& field) const {
@@ -665,7 +710,7 @@ struct ScenarioReader {
       if (std::find(allowed.begin(), allowed.end(), key) == allowed.end()) {
         diags.add("E009", r.key_at(q),
                   "unknown key '" + key + "' in an expectation on '" + kind.kind + "' events",
-                  did_you_mean(key, allowed, "one of"));
+                  [&] { return did_you_mean(key, allowed, "one of"); });
         ok = false;
       } else if (key == "kind" || key == "after" || key == "by" || key == "doc") {
         continue;
@@ -678,7 +723,7 @@ struct ScenarioReader {
         diags.add(
             "E106", at(q),
             "'" + key + "' is '" + std::string(v.string()) + "', which the scenario does not have",
-            did_you_mean(std::string(v.string()), names, "one of"));
+            [&] { return did_you_mean(std::string(v.string()), names, "one of"); });
         ok = false;
       } else {
         ev.fields[key] = v.to_json();
@@ -700,7 +745,7 @@ struct ScenarioReader {
       diags.add("E105", at(e.find("kind") ? p + "/kind" : p),
                 std::string("'") + section + "' names event kind '" + ev.kind +
                     "', which runs do not log",
-                did_you_mean(ev.kind, kinds, "one of"));
+                [&] { return did_you_mean(ev.kind, kinds, "one of"); });
       return;
     }
     if (!event_fields(e, p, *kind, ev)) return;
@@ -764,6 +809,10 @@ struct ScenarioReader {
            [&](const JsonNode& e, const std::string& q) { end_distance(e, q); });
     }
     each(ex, "during", [&](const JsonNode& e, const std::string& q) { window(e, q); });
+    if (auto m = ex.find("max_stopped")) max_stopped(*m, "/expect/max_stopped");
+    if (auto m = ex.find("formation_recovers")) {
+      formation_recovers(*m, "/expect/formation_recovers");
+    }
     each(ex, "events_seen", [&](const JsonNode& e, const std::string& q) {
       event_expectation(e, q, "events_seen", x.events_seen);
     });

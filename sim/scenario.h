@@ -46,25 +46,18 @@ inline constexpr std::string_view kOperator[] = {"robot", "live", "timeline", "d
 inline constexpr std::string_view kTimelineStep[] = {"at", "axes", "buttons", "answer", "doc"};
 inline constexpr std::string_view kEvent[] = {"at",   "do",      "robot", "obstacle", "pose",
                                               "with", "segment", "wheel", "factor",   "doc"};
-inline constexpr std::string_view kExpect[] = {"max_collisions",
-                                               "min_clearance",
-                                               "max_formation_error",
-                                               "max_formation_rms",
-                                               "formations_seen",
-                                               "steady_after",
-                                               "settle_after_switch",
-                                               "doc",
-                                               "filter_improves",
-                                               "reach",
-                                               "max_distance_at_end",
-                                               "events_seen",
-                                               "events_never",
-                                               "max_faults",
-                                               "during"};
+inline constexpr std::string_view kExpect[] = {
+    "max_collisions",  "min_clearance", "max_formation_error", "max_formation_rms",
+    "formations_seen", "steady_after",  "settle_after_switch", "doc",
+    "filter_improves", "reach",         "max_distance_at_end", "events_seen",
+    "events_never",    "max_faults",    "max_stopped",         "formation_recovers",
+    "during"};
 inline constexpr std::string_view kReach[] = {"robot", "x", "z", "within", "by", "doc"};
 inline constexpr std::string_view kEndDistance[] = {"from", "within", "robots", "doc"};
 inline constexpr std::string_view kDuring[] = {
     "after", "by", "robots", "doc", "max_speed", "min_travel", "max_formation_error"};
+inline constexpr std::string_view kMaxStopped[] = {"while_moving", "seconds", "speed", "doc"};
+inline constexpr std::string_view kRecovers[] = {"formation", "within", "by", "doc"};
 /// An event expectation's own keys; the rest are the fields of its kind (run_event_kinds()).
 inline constexpr std::string_view kEventMatch[] = {"kind", "after", "by", "doc"};
 /// The values of "shape" and "model" the loader knows.
@@ -160,6 +153,25 @@ struct WindowExpectation {
   std::optional<double> min_travel;           // m
 };
 
+/// "max_stopped": no robot but `while_moving` stands still for more than `seconds` in a row
+/// while `while_moving` moves (a robot stands still below `speed` m/s and 0.1 rad/s; speeds
+/// from successive trajectory rows). Killed robots are left out from their death on.
+struct StoppedExpectation {
+  std::string while_moving;
+  double seconds = 0;   // s
+  double speed = 0.02;  // m/s
+};
+
+/// "formation_recovers": each time the leader switches to `formation` (its first
+/// announcement, at the start, is no switch), every robot's formation_error is below
+/// `within` m at every trajectory tick from `by` s after the switch to the next one (or the
+/// end); a window that the next switch or the end cuts shorter than `by` is not judged.
+struct RecoveryExpectation {
+  std::string formation;
+  double within = 0;  // m
+  double by = 0;      // s
+};
+
 /// An entry of "events_seen" or "events_never": events.jsonl lines of `kind` whose fields
 /// equal those given ("message" matches when the event's message contains the text),
 /// between `after` and `by` s, inclusive.
@@ -180,6 +192,8 @@ struct Expectations {
   std::vector<ReachExpectation> reach;
   std::vector<EndDistanceExpectation> max_distance_at_end;
   std::vector<WindowExpectation> during;
+  std::optional<StoppedExpectation> max_stopped;
+  std::optional<RecoveryExpectation> formation_recovers;
   std::vector<EventExpectation> events_seen;
   std::vector<EventExpectation> events_never;
   int max_faults = 0;              // unhandled block faults; checked whenever declared
