@@ -32,6 +32,24 @@ formica_tests(studio formica_cli)
 formica_tests(vpl formica_cli)
 # The VPL fuzz target's entry function, run on its seeds by tests/vpl/fuzz_seeds_test.cpp.
 target_sources(formica_vpl_tests PRIVATE ${PROJECT_SOURCE_DIR}/tests/fuzz/vpl_fuzz.cpp)
+# Every fuzz target's entry function on its seeds and on the crashes fuzz runs found
+# (tests/data/fuzz/<target>/), as an ordinary test of each build (docs/reliability.md).
+function(formica_fuzz_replay name lib)
+  add_executable(${name}_replay ${PROJECT_SOURCE_DIR}/tests/fuzz/${name}.cpp
+                                ${PROJECT_SOURCE_DIR}/tests/fuzz/replay_main.cpp)
+  formica_target(${name}_replay)
+  target_link_libraries(${name}_replay PRIVATE ${lib})
+  list(TRANSFORM ARGN PREPEND ${PROJECT_SOURCE_DIR}/)
+  add_test(NAME FuzzReplay.${name} COMMAND ${name}_replay ${ARGN})
+  set_tests_properties(FuzzReplay.${name} PROPERTIES TIMEOUT 600)
+endfunction()
+formica_fuzz_replay(diagram_fuzz formica_blocks diagrams tests/data/bad tests/data/sub
+                    tests/data/fuzz/diagram_fuzz)
+formica_fuzz_replay(scenario_fuzz formica_sim diagrams/scenarios tests/data/bad-scenarios
+                    tests/data/fuzz/scenario_fuzz)
+formica_fuzz_replay(case_fuzz formica_blocks tests/data/rules tests/data/rules-selftest
+                    tests/data/fuzz/case_fuzz)
+formica_fuzz_replay(expr_fuzz formica_engine tests/data/fuzz/expr_fuzz)
 # The command-line tests also run the program itself (FORMICA_BINARY_DIR/cli/formica).
 add_dependencies(formica_cli_tests formica)
 # The docs and comments against the tree (reads files only, links no library).

@@ -819,7 +819,7 @@ std::vector<std::pair<size_t, Value>> Compiler::edited_params(
     if (at == names.end()) {
       diags_.add(
           "E030", loc, what + " has no parameter '" + name + "'",
-          [&] {
+          [&, &name = name] {  // a structured binding is captured by name (clang 14)
             return names.empty() ? what + " takes no parameters"
                                  : did_you_mean(name, names, "one of its parameters");
           },
@@ -841,7 +841,9 @@ void Compiler::report_unknown_edited_blocks() {
     diags_.add(
         "E030", options_->params_loc,
         "the diagram has no block '" + path + "' whose parameters could be set",
-        [&] { return did_you_mean(path, block_paths_, "a block path (ids joined by \"/\")"); },
+        [&, &path = path] {
+          return did_you_mean(path, block_paths_, "a block path (ids joined by \"/\")");
+        },
         path);
   }
 }
@@ -942,7 +944,7 @@ void Compiler::connect_notifies(const FlattenScope& scope) {
           "E061", nodes_[index].param_locs[0],
           "'" + nodes_[index].path + "' sends to output '" + name +
               "', which the diagram does not declare",
-          [&] {
+          [&, &name = name] {
             return outputs.empty()
                        ? "declare it in the diagram's \"outputs\""
                        : did_you_mean(name, interface_names(outputs), "a declared output");
@@ -1771,7 +1773,7 @@ std::shared_ptr<const Schedule> Compiler::run(const DiagramSpec& root,
     }
     if (!found) {
       diags_.add("E030", options.params_loc,
-                 "diagram '" + root.name + "' has no parameter '" + name + "'", [&] {
+                 "diagram '" + root.name + "' has no parameter '" + name + "'", [&, &name = name] {
                    std::vector<std::string> names;
                    for (const auto& d : root.params) names.push_back(d.name);
                    return did_you_mean(name, names, "one of its parameters");

@@ -130,10 +130,12 @@ bool check_case_text(std::string_view text, const std::string& path, const Block
   return load_case_file(path, &text, registry, diags).schedule != nullptr;
 }
 
-std::vector<CaseResult> run_case_file(const std::string& path, const BlockRegistry& registry,
-                                      Diagnostics& diags) {
+namespace {
+
+std::vector<CaseResult> run_cases(const std::string& path, const std::string_view* text,
+                                  const BlockRegistry& registry, Diagnostics& diags) {
   std::vector<CaseResult> results;
-  CaseFile loaded = load_case_file(path, nullptr, registry, diags);
+  CaseFile loaded = load_case_file(path, text, registry, diags);
   if (!loaded.schedule) return results;
   const std::shared_ptr<const Schedule>& schedule = loaded.schedule;
   const json& root = loaded.doc->root;
@@ -216,6 +218,18 @@ std::vector<CaseResult> run_case_file(const std::string& path, const BlockRegist
     results.push_back(std::move(result));
   }
   return results;
+}
+
+}  // namespace
+
+std::vector<CaseResult> run_case_file(const std::string& path, const BlockRegistry& registry,
+                                      Diagnostics& diags) {
+  return run_cases(path, nullptr, registry, diags);
+}
+
+std::vector<CaseResult> run_case_text(std::string_view text, const std::string& path,
+                                      const BlockRegistry& registry, Diagnostics& diags) {
+  return run_cases(path, &text, registry, diags);
 }
 
 }  // namespace formica

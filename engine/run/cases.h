@@ -52,5 +52,8 @@ bool check_case_text(std::string_view text, const std::string& path, const Block
 /// Runs every case of a case file. Load or compile problems are added to `diags`.
 std::vector<CaseResult> run_case_file(const std::string& path, const BlockRegistry& registry,
                                       Diagnostics& diags);
+/// The same for text read from `path` already (the case-file fuzz target runs it so).
+std::vector<CaseResult> run_case_text(std::string_view text, const std::string& path,
+                                      const BlockRegistry& registry, Diagnostics& diags);
 
 }  // namespace formica
