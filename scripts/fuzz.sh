@@ -11,7 +11,7 @@
 # runs, cov and ft at the start and end, the corpus, and where in the run the last new edge
 # came (a plateau: no new edge in the last tenth). The exit status is 1 when any target
 # found something. Not in CI (docs/reliability.md, "Fuzzing": .ci/run is over 45 minutes);
-# the regression files run there as the FuzzReplay.* tests.
+# the regression files run there as the ctest tests named FuzzReplay (tests/CMakeLists.txt).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 seconds=${1:-900}
@@ -60,7 +60,7 @@ stat = re.compile(r"^#(\d+)\s+(\w+)\s+cov: (\d+) ft: (\d+) corp: (\d+)/(\S+)")
 rows = [m for m in map(stat.match, lines) if m]
 init = next((m for m in rows if m.group(2) == "INITED"), rows[0] if rows else None)
 last = rows[-1] if rows else None
-runs = next((int(x.split(":")[1]) for x in lines if x.startswith("stat::number_of_executed_units")), 0)
+runs = next((int(x.rsplit(":", 1)[1]) for x in lines if x.startswith("stat::number_of_executed_units")), 0)
 last_edge, cov = 0, int(init.group(3)) if init else 0
 for m in rows:
     if int(m.group(3)) > cov:

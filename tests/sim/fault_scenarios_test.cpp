@@ -134,12 +134,29 @@ TEST(FaultScenario, LaserFailureFailsWhenTheLeaderDoesNotNotice) {
   EXPECT_TRUE(any_contains(fails, "laser failed")) << joined(fails);
 }
 
-TEST(FaultScenario, BumperStuckFailsWhenTheBumperNeverFrees) {
+// The leader's bumper test never starts: a jammed bumper stops it for good, as the paper's
+// "stop and wait" alone would.
+TEST(FaultScenario, BumperStuckFailsWithoutTheBumperTest) {
+  const auto fails = failed("bumper-stuck.scenario.json", {}, [](ScenarioRunner& runner) {
+    const fs::path jam = parts() / "bumper_jam.diagram.json";
+    const std::string text =
+        replaced(read_text(jam), R"("jam_time": {"type": "number", "default": 3.0)",
+                 R"("jam_time": {"type": "number", "default": 1000.0)");
+    for (int r : runner.robots_using(jam.string())) runner.edit_diagram(r, jam.string(), text);
+  });
+  EXPECT_TRUE(any_contains(fails, "min_travel")) << joined(fails);
+  EXPECT_TRUE(any_contains(fails, "jammed: going on by the laser")) << joined(fails);
+}
+
+// A bumper that never frees: the leader goes on by its laser all the same; only the line
+// of its freeing is missing.
+TEST(FaultScenario, BumperStuckForGoodStillLetsTheFormationGoOn) {
   const auto fails = failed("bumper-stuck.scenario.json", [](ScenarioSpec& s) {
     std::erase_if(s.events,
                   [](const ScenarioEvent& e) { return e.kind == EventKind::BumperRelease; });
   });
-  EXPECT_TRUE(any_contains(fails, "min_travel")) << joined(fails);
+  ASSERT_EQ(fails.size(), 1u) << joined(fails);
+  EXPECT_TRUE(any_contains(fails, "free again, trusted")) << joined(fails);
 }
 
 TEST(FaultScenario, DriveHangFailsWhenTheDriveStillAnswers) {

@@ -31,10 +31,11 @@ struct Golden {
 // Issue 15 moved all three on purpose: the liveness of docs/paper.md (parts/way_out, the
 // leader pacing itself by its followers' lag and its turn, follow_law backing up only onto a
 // target that stands still, a safety path 0.25 m either side, noisy-gps-kalman's min_share),
-// then the look-out that knows its followers and parts/keep_apart (seed 9 of the layouts).
+// then the look-out that knows its followers and parts/keep_apart (seed 9 of the layouts),
+// then parts/bumper_jam (f1 of the bumper scenario backs off to test its bumper).
 constexpr Golden kGolden[] = {
     {"paper.scenario.json", "fb7d1f8f5ae50e3c", "ed1efbb4e6426c72"},
-    {"bumper.scenario.json", "7c5274632bc499f3", "e23e1ef5fe1074a8"},
+    {"bumper.scenario.json", "f225a53ba629c50f", "20955f63e561cbec"},
     {"noisy-gps-kalman.scenario.json", "765aabc2b4a2a1de", "752eff048d1c708c"},
 };
 
