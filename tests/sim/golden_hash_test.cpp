@@ -7,12 +7,14 @@
 // and the ASan/UBSan one alike).
 #include <gtest/gtest.h>
 
+#include <fstream>
 #include <iterator>
 #include <string>
 #include <thread>
 #include <vector>
 
 #include "blocks/library.h"
+#include "sim/layouts.h"
 #include "sim/runner.h"
 #include "sim/scenario.h"
 #include "support/paths.h"
@@ -44,11 +46,10 @@ struct Hashes {
   std::string world;
 };
 
-Hashes run(const char* name) {
-  const std::string file =
-      (formica::testing::source_dir() / "diagrams" / "scenarios" / name).string();
+// A scenario's text and where it lies (beside the shipped scenarios, whose diagrams it names).
+Hashes run_text(const std::string& text, const std::string& file) {
   Diagnostics diags;
-  auto spec = load_scenario_file(file, diags);
+  auto spec = load_scenario_text(text, file, diags);
   EXPECT_TRUE(spec && !diags.has_errors()) << format_diagnostics(diags);
   if (!spec) return {};
   ScenarioRunner runner(*spec, standard_library(), diags);
@@ -56,6 +57,20 @@ Hashes run(const char* name) {
   runner.run();
   const auto s = runner.summary();
   return {s["trajectory_hash"], s["world_hash"]};
+}
+
+std::string scenario_path(const std::string& name) {
+  return (formica::testing::source_dir() / "diagrams" / "scenarios" / name).string();
+}
+
+std::string read_file(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+
+Hashes run(const char* name) {
+  const std::string file = scenario_path(name);
+  return run_text(read_file(file), file);
 }
 
 void expect_golden(const Golden& g, const Hashes& got, const char* where) {
@@ -102,6 +117,35 @@ TEST(GoldenHash, EightRunsAtOnceGiveTheStoredHashes) {
   for (size_t i = 0; i < kThreads; ++i) {
     const std::string where = "on thread " + std::to_string(i + 1) + " of 8";
     expect_golden(kGolden[i % std::size(kGolden)], got[i], where.c_str());
+  }
+}
+
+// The fault scenarios and two of the property test's layouts (issue 15) have no stored
+// hashes (they change with the diagrams); each must give the same hashes on one thread and
+// eight at once, in every build, the sanitizer one included.
+TEST(GoldenHash, FaultsAndLayoutsGiveTheSameHashesAloneAndEightAtOnce) {
+  std::vector<std::pair<std::string, std::string>> runs;  // text, path
+  for (const char* name :
+       {"gps-dropout.scenario.json", "radio-loss.scenario.json", "laser-failure.scenario.json",
+        "bumper-stuck.scenario.json", "wheel-slip.scenario.json", "drive-hang.scenario.json"}) {
+    runs.emplace_back(read_file(scenario_path(name)), scenario_path(name));
+  }
+  for (uint64_t seed : {3u, 17u}) {
+    runs.emplace_back(random_layout(seed, {}).dump(2),
+                      scenario_path("layout-" + std::to_string(seed) + ".scenario.json"));
+  }
+  std::vector<Hashes> alone;
+  for (const auto& [text, path] : runs) alone.push_back(run_text(text, path));
+  std::vector<Hashes> together(runs.size());
+  std::vector<std::thread> threads;
+  for (size_t i = 0; i < runs.size(); ++i) {
+    threads.emplace_back([&, i] { together[i] = run_text(runs[i].first, runs[i].second); });
+  }
+  for (auto& t : threads) t.join();
+  for (size_t i = 0; i < runs.size(); ++i) {
+    EXPECT_FALSE(alone[i].trajectory.empty()) << runs[i].second;
+    EXPECT_EQ(together[i].trajectory, alone[i].trajectory) << runs[i].second;
+    EXPECT_EQ(together[i].world, alone[i].world) << runs[i].second;
   }
 }
 
