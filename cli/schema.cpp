@@ -68,8 +68,11 @@ json quantity(const std::string& doc, const std::string& unit, Bound bound,
   return s;
 }
 
+// A time of a scenario or case file: at most kMaxFileSeconds, as the loaders check it.
 json seconds(const std::string& doc, Bound bound, std::optional<double> def = std::nullopt) {
-  return quantity(doc, "s", bound, def);
+  json s = quantity(doc, "s", bound, def);
+  s["maximum"] = kMaxFileSeconds;
+  return s;
 }
 
 // An object with exactly the keys of a loader's table, in its order, each described in

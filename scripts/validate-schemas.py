@@ -58,9 +58,14 @@ BROKEN = {
     "tests/data/bad-scenarios/E008-text-that-is-not-text.scenario.json": ["world", "obstacles", 0,
                                                                         "shape"],
     "tests/data/bad/E009-unknown-key-in-a-case.cases.json": ["cases", 0, "steps", 0],
+    "tests/data/bad/E008-case-step-at-a-string.cases.json": ["cases", 0, "steps", 0, "at"],
+    "tests/data/bad/E104-case-step-after-1e6-seconds.cases.json": ["cases", 0, "steps", 0, "at"],
+    "tests/data/bad-scenarios/E104-step-past-the-nanosecond-clock.scenario.json": ["world", "step"],
+    "tests/data/bad-scenarios/E104-event-after-1e6-seconds.scenario.json": ["events", 0, "at"],
 }
 
-NOT_SHIPPED_AS_GOOD = ("tests/data/bad/", "tests/data/bad-scenarios/E", "tests/data/sub/bad_")
+NOT_SHIPPED_AS_GOOD = ("tests/data/bad/", "tests/data/bad-scenarios/E", "tests/data/sub/bad_",
+                       "tests/data/fuzz/")
 
 
 def load(path):

@@ -17,7 +17,11 @@ namespace {
 using json = nlohmann::ordered_json;
 
 // What a number must be beyond finite (E104 otherwise).
-enum class Range { Any, Positive, NonNegative };
+enum class Range { Any, Positive, NonNegative, Seconds, PositiveSeconds };
+
+// Times are kept in whole nanoseconds (engine/core/time.h): a time past kMaxFileSeconds is
+// refused (E104) rather than overflowing, and a positive time must be a nanosecond or more.
+constexpr double kMaxSeconds = kMaxFileSeconds;
 
 struct EventName {
   const char* name;
@@ -88,19 +92,35 @@ struct ScenarioReader {
                                Range range = Range::Any) {
     auto v = r.number(obj, p, key);
     if (!v) return std::nullopt;
-    const bool positive = range == Range::Positive;
-    if ((positive && !(*v > 0)) || (range == Range::NonNegative && !(*v >= 0)) ||
-        !std::isfinite(*v)) {
+    if (const char* must = out_of(range, *v)) {
       diags.add("E104", at(p + "/" + key),
-                std::string("'") + key + "' is " + Value(*v).str() + "; it must be " +
-                    (positive ? "positive" : "zero or more"));
+                std::string("'") + key + "' is " + Value(*v).str() + "; it must be " + must);
       return std::nullopt;
     }
     return v;
   }
+  // What `v` must be when it is not in `range`, else null.
+  static const char* out_of(Range range, double v) {
+    if (!std::isfinite(v)) return "a finite number";
+    switch (range) {
+      case Range::Positive:
+        return v > 0 ? nullptr : "positive";
+      case Range::NonNegative:
+        return v >= 0 ? nullptr : "zero or more";
+      case Range::Seconds:
+        return v >= 0 && v <= kMaxSeconds ? nullptr : "zero or more, and at most 1e6 s";
+      case Range::PositiveSeconds:
+        return from_seconds(std::min(v, kMaxSeconds)) >= 1 && v <= kMaxSeconds
+                   ? nullptr
+                   : "a nanosecond or more, and at most 1e6 s";
+      case Range::Any:
+        break;
+    }
+    return nullptr;
+  }
   Time seconds(const JsonNode& obj, const std::string& p, const char* key, Time fallback,
                bool positive) {
-    auto v = number(obj, p, key, positive ? Range::Positive : Range::NonNegative);
+    auto v = number(obj, p, key, positive ? Range::PositiveSeconds : Range::Seconds);
     return v ? from_seconds(*v) : fallback;
   }
   // {"x": .., "z": .., "heading": rad} or {"heading_deg": deg}.
@@ -248,7 +268,7 @@ struct ScenarioReader {
 
   void world(const JsonNode& w) {
     r.check_keys(w, "/world", scenario_keys::kWorld, "'world'");
-    if (auto step = number(w, "/world", "step", Range::Positive)) spec.world.step = *step;
+    if (auto step = number(w, "/world", "step", Range::PositiveSeconds)) spec.world.step = *step;
     if (auto f = number(w, "/world", "ground_friction", Range::NonNegative)) {
       spec.world.ground_friction = *f;
     }
@@ -556,7 +576,7 @@ struct ScenarioReader {
     reach.x = *x;
     reach.z = *z;
     reach.within = *within;
-    reach.by = number(e, p, "by", Range::NonNegative).value_or(0);
+    reach.by = number(e, p, "by", Range::Seconds).value_or(0);
     spec.expect.reach.push_back(std::move(reach));
   }
 
@@ -618,8 +638,8 @@ struct ScenarioReader {
       return;
     }
     WindowExpectation w;
-    auto after = number(e, p, "after", Range::NonNegative);
-    auto by = number(e, p, "by", Range::NonNegative);
+    auto after = number(e, p, "after", Range::Seconds);
+    auto by = number(e, p, "by", Range::Seconds);
     if (!after || !by) return;  // reported
     if (*by < *after) {
       diags.add("E104", at(p + "/by"), "'by' is before 'after'", "a window runs from after to by");
@@ -654,7 +674,7 @@ struct ScenarioReader {
                 "write {\"while_moving\": \"leader\", \"seconds\": 10}");
       return;
     }
-    auto seconds = number(e, p, "seconds", Range::Positive);
+    auto seconds = number(e, p, "seconds", Range::PositiveSeconds);
     auto speed = number(e, p, "speed", Range::Positive);
     if (!seconds || (e.find("speed") && !speed)) return;  // reported
     x.seconds = *seconds;
@@ -677,7 +697,7 @@ struct ScenarioReader {
       }
     }
     auto within = number(e, p, "within", Range::Positive);
-    auto by = number(e, p, "by", Range::Positive);
+    auto by = number(e, p, "by", Range::PositiveSeconds);
     if (!within || !by) return;  // reported
     x.within = *within;
     x.by = *by;
@@ -749,8 +769,8 @@ struct ScenarioReader {
       return;
     }
     if (!event_fields(e, p, *kind, ev)) return;
-    ev.after = number(e, p, "after", Range::NonNegative);
-    ev.by = number(e, p, "by", Range::NonNegative);
+    ev.after = number(e, p, "after", Range::Seconds);
+    ev.by = number(e, p, "by", Range::Seconds);
     into.push_back(std::move(ev));
   }
 
@@ -796,9 +816,9 @@ struct ScenarioReader {
     x.min_clearance = number(ex, "/expect", "min_clearance", Range::NonNegative);
     x.max_formation_error = number(ex, "/expect", "max_formation_error", Range::Positive);
     x.max_formation_rms = number(ex, "/expect", "max_formation_rms", Range::Positive);
-    x.steady_after = number(ex, "/expect", "steady_after", Range::NonNegative).value_or(0);
+    x.steady_after = number(ex, "/expect", "steady_after", Range::Seconds).value_or(0);
     x.settle_after_switch =
-        number(ex, "/expect", "settle_after_switch", Range::NonNegative).value_or(0);
+        number(ex, "/expect", "settle_after_switch", Range::Seconds).value_or(0);
     if (ex.find("filter_improves")) x.filter_improves = r.string(ex, "/expect", "filter_improves");
     formations_seen(ex);
     each(ex, "reach", [&](const JsonNode& e, const std::string& q) { reach(e, q); });
@@ -832,6 +852,9 @@ struct ScenarioReader {
     }
     if (spec.robots.empty() && !diags.has_errors()) {
       diags.add("E008", at(""), "a scenario needs at least one robot in \"robots\"");
+    }
+    if (const std::string problem = validate(spec.world); !problem.empty()) {
+      diags.add("E104", at("/world"), problem);
     }
     if (!diags.has_errors()) placement();
     if (auto op = object_member(root, "", "operator", "'operator'")) operator_timeline(*op);

@@ -60,7 +60,8 @@ std::vector<DiagnosticCode> scenario_codes() {
       {"E103", Severity::Error, "robot diagram not found",
        "The file named by a robot's \"diagram\" does not exist."},
       {"E104", Severity::Error, "invalid world setting",
-       "A physics step, duration or rate that is not positive, or a setting outside its range."},
+       "A physics step, duration or rate that is not positive, a time past 1e6 s (in a "
+       "scenario or a case file's step), or a setting outside its range."},
       {"E105", Severity::Error, "unknown scenario event",
        "A timeline event whose \"do\" is not one the world knows, or an \"events_seen\" or "
        "\"events_never\" expectation on a kind of event that runs do not log."},

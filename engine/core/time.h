@@ -11,6 +11,10 @@ constexpr Time kNanosecond = 1;
 constexpr Time kMillisecond = 1'000'000;
 constexpr Time kSecond = 1'000'000'000;
 
+/// The longest time a scenario or case file may name (about 11.6 days): the loaders refuse a
+/// time past it with a coded diagnostic instead of overflowing the nanosecond clock.
+inline constexpr double kMaxFileSeconds = 1e6;
+
 inline Time from_seconds(double s) {
   return static_cast<Time>(std::llround(s * 1e9));
 }

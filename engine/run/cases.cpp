@@ -51,23 +51,49 @@ bool values_match(const Value& got, const Value& want, double tolerance) {
 
 // E009 for every key of the file, its cases and their steps that the tables do not name (a
 // misspelt "expect" would otherwise expect nothing, and pass).
-void check_case_keys(const JsonDocument& doc, Diagnostics& diags) {
+// A step's members: known keys (E009) and the kind of each (E008).
+void check_step(JsonReader& r, const JsonNode& step, const std::string& at) {
+  if (!r.expect(step, JsonKind::Object, at, "a step")) return;
+  const auto [time, send, expect, expect_all, tolerance, doc] =
+      r.check_keys(step, at, kCaseStepKeys, "a step");
+  if (auto t = r.number(time, at, "at"); t && !(*t >= 0 && *t <= kMaxFileSeconds)) {
+    r.diags().add("E104", r.at(at + "/at"),
+                  "'at' is " + Value(*t).str() + "; it must be zero or more, and at most 1e6 s");
+  }
+  r.number(tolerance, at, "tolerance");
+  r.string(doc, at, "doc");
+  if (send) r.expect(*send, JsonKind::Object, at + "/send", "'send'");
+  if (expect) r.expect(*expect, JsonKind::Object, at + "/expect", "'expect'");
+  if (expect_all && r.expect(*expect_all, JsonKind::Object, at + "/expect_all", "'expect_all'")) {
+    for (size_t i = 0; i < expect_all->size(); ++i) {
+      const JsonNode each = (*expect_all)[i];
+      r.expect(each, JsonKind::List, at + "/expect_all/" + std::string(each.key()),
+               "an output's messages");
+    }
+  }
+}
+
+// The file's shape: known keys (E009) and the kind of every member the runner reads (E008),
+// so that running the cases never meets a value of another kind.
+void check_case_shape(const JsonDocument& doc, Diagnostics& diags) {
   JsonReader r(doc, diags);
   const JsonNode root = doc.node();
-  r.check_keys(root, "", kCaseFileKeys, "a case file");
-  auto cases = root.find("cases");
-  if (!cases || !cases->is_array()) return;
+  const auto [format, file_doc, diagram, params, cases] =
+      r.check_keys(root, "", kCaseFileKeys, "a case file");
+  r.string(file_doc, "", "doc");
+  if (params) r.expect(*params, JsonKind::Object, "/params", "'params'");
+  if (!cases) return;
+  if (!r.expect(*cases, JsonKind::List, "/cases", "'cases'")) return;
   for (size_t i = 0; i < cases->size(); ++i) {
     const JsonNode c = (*cases)[i];
     const std::string at = "/cases/" + std::to_string(i);
-    if (!c.is_object()) continue;
-    r.check_keys(c, at, kCaseKeys, "a case");
-    auto steps = c.find("steps");
-    if (!steps || !steps->is_array()) continue;
+    if (!r.expect(c, JsonKind::Object, at, "a case")) continue;
+    const auto [name, case_doc, steps] = r.check_keys(c, at, kCaseKeys, "a case");
+    r.string(name, at, "name");
+    r.string(case_doc, at, "doc");
+    if (!steps || !r.expect(*steps, JsonKind::List, at + "/steps", "'steps'")) continue;
     for (size_t k = 0; k < steps->size(); ++k) {
-      const JsonNode step = (*steps)[k];
-      if (step.is_object())
-        r.check_keys(step, at + "/steps/" + std::to_string(k), kCaseStepKeys, "a step");
+      check_step(r, (*steps)[k], at + "/steps/" + std::to_string(k));
     }
   }
 }
@@ -86,7 +112,8 @@ CaseFile load_case_file(const std::string& path, const std::string_view* text,
   if (!loaded.doc) return loaded;
   const JsonDocument* doc = &*loaded.doc;
   const json& root = doc->root;
-  if (!root.is_object() || root.value("format", "") != "formica-cases/1") {
+  const bool tagged = root.is_object() && root.contains("format") && root["format"].is_string();
+  if (!tagged || root["format"].get<std::string>() != "formica-cases/1") {
     if (root.is_object() && root.contains("format") && root["format"].is_string()) {
       FormatProblem why = format_problem(root["format"].get<std::string>(), "formica-cases/1");
       diags.add("E003", doc->loc("/format"), why.message, why.hint);
@@ -96,7 +123,9 @@ CaseFile load_case_file(const std::string& path, const std::string_view* text,
     }
     return loaded;
   }
-  check_case_keys(*doc, diags);
+  const size_t errors = diags.error_count();
+  check_case_shape(*doc, diags);
+  if (diags.error_count() > errors) return loaded;  // the runner reads these members
   std::optional<DiagramSpec> spec;
   if (root.contains("diagram") && root["diagram"].is_string()) {
     auto file = std::filesystem::path(path).parent_path() / root["diagram"].get<std::string>();
