@@ -8,6 +8,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <map>
 #include <memory>
 #include <set>
@@ -239,7 +240,9 @@ TEST(PaperScenario, EveryScenarioDeclaresExpectations) {
         "bumper.scenario.json",
         // the world's faults (docs/world.md, "Faults")
         "gps-dropout.scenario.json", "radio-loss.scenario.json", "laser-failure.scenario.json",
-        "bumper-stuck.scenario.json", "wheel-slip.scenario.json", "drive-hang.scenario.json"}) {
+        "bumper-stuck.scenario.json", "wheel-slip.scenario.json", "drive-hang.scenario.json",
+        // the paper's follower as printed (diagrams/paper-literal/) beside the robust ones
+        "literal-vs-robust.scenario.json"}) {
     EXPECT_TRUE(have.count(f)) << f;
   }
 }
@@ -495,6 +498,64 @@ TEST(PaperScenario, Method1KeepsTheSquareClearOfThePillar) {
   // Every robot got past the pillar (z = 10).
   for (const char* name : {"leader", "f1", "f2", "f3"}) {
     EXPECT_GT(run->rows_of(run->robot(name)).back()->pose.z, 14.0) << name;
+  }
+}
+
+// The paper's follower as printed (diagrams/paper-literal/) ------------------------------
+
+// One robot's formation error over the rows from `after` to before `by` (s).
+ErrorStats error_between(const Run& run, const std::string& robot, double after, double by) {
+  ErrorStats s;
+  double sum = 0;
+  for (const auto* r : run.rows_of(run.robot(robot))) {
+    double t = to_seconds(r->t);
+    if (t < after || t >= by || std::isnan(r->formation_error)) continue;
+    sum += r->formation_error * r->formation_error;
+    s.max = std::max(s.max, r->formation_error);
+    ++s.samples;
+  }
+  if (s.samples) s.rms = std::sqrt(sum / double(s.samples));
+  return s;
+}
+
+// literal-vs-robust is paper.scenario.json with f3 on the literal diagram. On the straight
+// (5 to 14 s, before the leader sees the passage) the same slot behind the same master keeps
+// its place with the robust law and lags with the literal one: eq. 5 as printed makes every
+// command half power, so it goes stop and go at the edge of its tolerance. Measured: RMS
+// 0.040 m literal, 0.002 m robust (20 times). Turned into the robust law, this fails.
+TEST(PaperScenario, LiteralFollowerLagsWhereTheRobustOneKeepsItsPlace) {
+  auto literal = run_scenario("literal-vs-robust.scenario.json");
+  auto robust = run_scenario("paper.scenario.json");
+  ASSERT_TRUE(literal->ok) << literal->diagnostics;
+  ASSERT_TRUE(robust->ok) << robust->diagnostics;
+  ErrorStats l = error_between(*literal, "f3", 5, 14);
+  ErrorStats r = error_between(*robust, "f3", 5, 14);
+  ASSERT_GT(l.samples, 80u);
+  ASSERT_EQ(l.samples, r.samples);
+  std::printf("straight 5-14 s, f3: literal RMS %.4f max %.4f m, robust RMS %.4f max %.4f m\n",
+              l.rms, l.max, r.rms, r.max);
+  EXPECT_GT(l.rms, 0.02);
+  EXPECT_LT(r.rms, 0.01);
+  EXPECT_GT(l.rms, 8 * r.rms);
+  // Eq. 5 as printed: every command the literal f3 sends is zero or has |left| + |right| = 1,
+  // and both occur on the straight (stop and go).
+  int stops = 0, goes = 0;
+  for (const auto* row : literal->rows_of(literal->robot("f3"))) {
+    double sum = std::abs(row->powers.left) + std::abs(row->powers.right);
+    ASSERT_TRUE(sum == 0 || std::abs(sum - 1) < 1e-9) << to_seconds(row->t) << " s: " << sum;
+    double t = to_seconds(row->t);
+    if (t < 5 || t >= 14) continue;
+    if (sum == 0) {
+      ++stops;
+    } else {
+      ++goes;
+    }
+  }
+  EXPECT_GT(stops, 10);
+  EXPECT_GT(goes, 10);
+  // The robust robots beside it keep their places on the straight as in paper.scenario.json.
+  for (const char* name : {"f1", "f2"}) {
+    EXPECT_LT(error_between(*literal, name, 5, 14).max, 0.03) << name;
   }
 }
 
