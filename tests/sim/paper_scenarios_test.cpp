@@ -553,6 +553,12 @@ TEST(PaperScenario, LiteralFollowerLagsWhereTheRobustOneKeepsItsPlace) {
   }
   EXPECT_GT(stops, 10);
   EXPECT_GT(goes, 10);
+  // At a standstill eq. 5 is 0/0: while the leader stands (until 1 s) f3 is in its place
+  // and the literal diagram sends zero power.
+  for (const auto* row : literal->rows_of(literal->robot("f3"))) {
+    if (to_seconds(row->t) >= 1.0) break;
+    EXPECT_EQ(row->powers, (WheelPair{0, 0})) << to_seconds(row->t) << " s";
+  }
   // The robust robots beside it keep their places on the straight as in paper.scenario.json.
   for (const char* name : {"f1", "f2"}) {
     EXPECT_LT(error_between(*literal, name, 5, 14).max, 0.03) << name;
