@@ -63,6 +63,14 @@ std::vector<CanonicalRule> cases_rules() {
   return rules;
 }
 
+// A tutorial's changes file (docs/tutorials.md): one change a line.
+std::vector<CanonicalRule> changes_rules() {
+  return {
+      {"", Layout::Expanded, {"format", "name", "doc", "scenario", "changes"}},
+      {"/changes", Layout::Expanded},
+  };
+}
+
 // Whether a pattern ("/blocks/*") names the path ({"blocks", "3"}).
 bool matches(std::string_view pattern, const std::vector<std::string>& path) {
   for (const std::string& segment : path) {
@@ -340,6 +348,7 @@ const std::vector<CanonicalForm>& canonical_forms() {
       {"formica-diagram/1", diagram_rules()},
       {"formica-scenario/1", scenario_rules()},
       {"formica-cases/1", cases_rules()},
+      {"formica-changes/1", changes_rules()},
   };
   return forms;
 }

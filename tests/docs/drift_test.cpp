@@ -504,7 +504,8 @@ std::vector<std::pair<fs::path, Syntax>> scanned_files() {
     if (fs::exists(p))
       out.push_back({p, p.extension() == ".md" ? Syntax::Markdown : Syntax::HashComments});
   }
-  for (const char* dir : {"docs", "engine", "blocks", "sim", "cli", "tests", "bench", "scripts"}) {
+  for (const char* dir :
+       {"docs", "diagrams", "engine", "blocks", "sim", "cli", "tests", "bench", "scripts"}) {
     for (const auto& p : files_under(kRoot / dir)) {
       std::string ext = p.extension().string();
       if (ext == ".md") {
