@@ -97,10 +97,20 @@ def where(error):
     return "/" + "/".join(str(p) for p in error.absolute_path)
 
 
+# Formats without a schema of their own: a tutorial's changes file is checked by its test
+# (TutorialStep.ChangesFileSaysWhatToChangeMeasureAndExpect, docs/tutorials.md).
+NO_SCHEMA = ("formica-changes/1",)
+
+
+def has_schema(path):
+    doc = load(path)
+    return not (isinstance(doc, dict) and doc.get("format") in NO_SCHEMA)
+
+
 def shipped_files():
     files = glob.glob("diagrams/**/*.json", recursive=True)
     files += glob.glob("tests/data/**/*.json", recursive=True)
-    return sorted(f for f in files if not f.startswith(NOT_SHIPPED_AS_GOOD))
+    return sorted(f for f in files if not f.startswith(NOT_SHIPPED_AS_GOOD) and has_schema(f))
 
 
 def check_good(vals, files):

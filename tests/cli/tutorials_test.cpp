@@ -150,12 +150,10 @@ Outcome run_step(const std::string& step, const json& change) {
   fs::copy(tutorials_dir() / step, dir / step, fs::copy_options::recursive);
   if (!apply_edits(dir / step, change.value("edits", json::array()), o.why)) return o;
   const fs::path out = dir / "out";
-  std::vector<std::string> args = {"run",
-                                   (dir / step / changes_of(step).at("scenario")).string(),
-                                   "--out",
-                                   out.string(),
-                                   "--quiet",
-                                   "--no-report"};
+  std::vector<std::string> args = {
+      "run",     (dir / step / changes_of(step).at("scenario")).string(),
+      "--out",   out.string(),
+      "--quiet", "--no-report"};
   for (const auto& [name, value] : change.value("params", json::object()).items()) {
     args.push_back("--param");
     args.push_back(name + "=" + value.dump());
@@ -222,8 +220,9 @@ std::optional<double> measure(const json& m, const Outcome& o, std::string& why)
   if (what == "distance") {
     const Row* r = rows.back();
     if (m.contains("at")) {
-      auto at = std::find_if(rows.begin(), rows.end(),
-                             [&](const Row* row) { return row->t >= m.at("at").get<double>() - 1e-9; });
+      auto at = std::find_if(rows.begin(), rows.end(), [&](const Row* row) {
+        return row->t >= m.at("at").get<double>() - 1e-9;
+      });
       if (at != rows.end()) r = *at;
     }
     return std::hypot(r->x - m.at("x").get<double>(), r->z - m.at("z").get<double>());
@@ -279,7 +278,8 @@ TEST(Tutorials, AreNumberedStepsEachWithItsFiles) {
   ASSERT_GE(all.size(), 5u) << tutorials_dir();
   for (size_t i = 0; i < all.size(); ++i) {
     const std::string& s = all[i];
-    EXPECT_EQ(std::stoi(s.substr(0, 2)), static_cast<int>(i + 1)) << s << ": the steps count 01, 02, ...";
+    EXPECT_EQ(std::stoi(s.substr(0, 2)), static_cast<int>(i + 1))
+        << s << ": the steps count 01, 02, ...";
     EXPECT_TRUE(fs::exists(tutorials_dir() / s / "README.md")) << s;
     EXPECT_FALSE(files_of(s, ".diagram.json").empty()) << s;
     ASSERT_TRUE(fs::exists(tutorials_dir() / s / "changes.json")) << s;
@@ -308,9 +308,12 @@ TEST(Tutorials, AnEditWhoseTextIsNotThereIsRefused) {
   const fs::path dir = testing::scratch_dir("tutorial-edit");
   std::ofstream(dir / "a.diagram.json") << "one two two";
   std::string why;
-  EXPECT_FALSE(apply_edits(dir, json::parse(R"([{"file": "a.diagram.json", "replace": "three", "with": "x"}])"), why));
-  EXPECT_FALSE(apply_edits(dir, json::parse(R"([{"file": "a.diagram.json", "replace": "two", "with": "x"}])"), why));
-  EXPECT_TRUE(apply_edits(dir, json::parse(R"([{"file": "a.diagram.json", "replace": "one", "with": "1"}])"), why));
+  EXPECT_FALSE(apply_edits(
+      dir, json::parse(R"([{"file": "a.diagram.json", "replace": "three", "with": "x"}])"), why));
+  EXPECT_FALSE(apply_edits(
+      dir, json::parse(R"([{"file": "a.diagram.json", "replace": "two", "with": "x"}])"), why));
+  EXPECT_TRUE(apply_edits(
+      dir, json::parse(R"([{"file": "a.diagram.json", "replace": "one", "with": "1"}])"), why));
   EXPECT_EQ(read_text(dir / "a.diagram.json"), "1 two two");
   fs::remove_all(dir);
 }
@@ -396,7 +399,8 @@ TEST_P(TutorialStep, ReadmeProposesTheChangesAndLinksTheBlocksAndPictures) {
   const std::string link = "](../../../docs/blocks.md#";
   size_t links = 0;
   for (size_t at = readme.find(link); at != std::string::npos; at = readme.find(link, at + 1)) {
-    const std::string type = readme.substr(readme.rfind('[', at) + 1, at - readme.rfind('[', at) - 1);
+    const std::string type =
+        readme.substr(readme.rfind('[', at) + 1, at - readme.rfind('[', at) - 1);
     const size_t b = at + link.size();
     const std::string anchor = readme.substr(b, readme.find(')', b) - b);
     EXPECT_TRUE(anchors.count(anchor)) << "docs/blocks.md has no #" << anchor;
@@ -441,7 +445,8 @@ TEST_P(TutorialStep, PicturesAreWhatTheScriptWrites) {
   ASSERT_TRUE(run.ok) << run.why;
   const std::string stale = ": stale, run scripts/tutorial-pictures.sh";
   const std::string scenario = changes_of(GetParam()).at("scenario");
-  const std::string trajectory = scenario.substr(0, scenario.find(".scenario.json")) + ".trajectory.svg";
+  const std::string trajectory =
+      scenario.substr(0, scenario.find(".scenario.json")) + ".trajectory.svg";
   EXPECT_TRUE(read_text(testing::source_dir() / folder / trajectory) == run.trajectory_svg)
       << folder << trajectory << stale;
   for (const auto& d : files_of(GetParam(), ".diagram.json")) {
@@ -449,7 +454,8 @@ TEST_P(TutorialStep, PicturesAreWhatTheScriptWrites) {
     // The DOT is Formica's own text: compared everywhere.
     const auto dot = run_formica({"graph", folder + d, "--format", "dot"});
     ASSERT_EQ(dot.code, 0) << dot.err;
-    EXPECT_TRUE(read_text(testing::source_dir() / (stem + ".dot")) == dot.out) << stem << ".dot" << stale;
+    EXPECT_TRUE(read_text(testing::source_dir() / (stem + ".dot")) == dot.out)
+        << stem << ".dot" << stale;
     // The SVG is Graphviz's drawing of it: compared where Graphviz is the version that drew it.
     const std::string committed = read_text(testing::source_dir() / (stem + ".svg"));
     const auto svg = run_formica({"graph", folder + d, "--format", "svg"});
