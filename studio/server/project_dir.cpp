@@ -54,7 +54,10 @@ std::optional<nlohmann::json> formica_header(const fs::path& path) {
   if (!doc.is_object() || !doc.contains("format") || !doc["format"].is_string()) {
     return std::nullopt;
   }
-  if (!doc["format"].get<std::string>().starts_with("formica-")) return std::nullopt;
+  const std::string format = doc["format"].get<std::string>();
+  if (!format.starts_with("formica-")) return std::nullopt;
+  // A tutorial's changes file is the tests' data (docs/tutorials.md), not a file to open.
+  if (format.starts_with("formica-changes/")) return std::nullopt;
   return doc;
 }
 

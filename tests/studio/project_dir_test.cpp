@@ -43,6 +43,8 @@ TEST(StudioProjectDir, ListsFormicaFilesWithTheCheckersDiagnostics) {
   for (auto& f : listing["files"]) by_path[f["path"]] = f;
   EXPECT_FALSE(by_path.contains("package.json"));
   EXPECT_FALSE(by_path.contains("out/old/leader.diagram.json"));
+  // Every file the studio lists is one the checker knows; a tutorial's changes file is not.
+  for (const auto& [path, file] : by_path) EXPECT_FALSE(path.ends_with("changes.json")) << path;
   ASSERT_TRUE(by_path.contains("diagrams/scenarios/paper.scenario.json"));
   EXPECT_EQ(by_path["diagrams/scenarios/paper.scenario.json"]["kind"], "scenario");
   EXPECT_EQ(by_path["diagrams/scenarios/paper.scenario.json"]["errors"], 0);
