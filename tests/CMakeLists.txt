@@ -79,7 +79,7 @@ if(TARGET formica_studio_web)
   add_test(NAME StudioWeb.Units COMMAND ${NODE_EXECUTABLE} --test tests/units.test.mjs tests/editor-doc.test.mjs
            WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}/studio/web)
   if(CHROMIUM_EXECUTABLE)
-    add_test(NAME StudioWeb.Browser COMMAND ${NODE_EXECUTABLE} --test tests/studio.test.mjs tests/editor.test.mjs tests/walkthrough.test.mjs
+    add_test(NAME StudioWeb.Browser COMMAND ${NODE_EXECUTABLE} --test tests/studio.test.mjs tests/editor.test.mjs tests/walkthrough.test.mjs tests/tutorial.test.mjs
                      tests/vpl-import.test.mjs
              WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}/studio/web)
     set_tests_properties(StudioWeb.Browser PROPERTIES
