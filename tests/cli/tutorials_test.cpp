@@ -60,7 +60,8 @@ json changes_of(const std::string& step) {
 std::vector<std::string> all_changes() {
   std::vector<std::string> out;
   for (const auto& s : steps()) {
-    for (const auto& c : changes_of(s).value("changes", json::array()))
+    const json file = changes_of(s);
+    for (const auto& c : file.value("changes", json::array()))
       out.push_back(s + "/" + c.value("id", ""));
   }
   return out;
@@ -154,7 +155,8 @@ Outcome run_step(const std::string& step, const json& change) {
       "run",     (dir / step / changes_of(step).at("scenario")).string(),
       "--out",   out.string(),
       "--quiet", "--no-report"};
-  for (const auto& [name, value] : change.value("params", json::object()).items()) {
+  const json params = change.value("params", json::object());
+  for (const auto& [name, value] : params.items()) {
     args.push_back("--param");
     args.push_back(name + "=" + value.dump());
   }
@@ -381,8 +383,8 @@ std::set<std::string> block_anchors() {
 std::set<std::string> block_types_of(const std::string& step) {
   std::set<std::string> out;
   for (const auto& f : files_of(step, ".diagram.json")) {
-    for (const auto& b : json::parse(read_text(tutorials_dir() / step / f))["blocks"])
-      out.insert(b.value("type", ""));
+    const json diagram = json::parse(read_text(tutorials_dir() / step / f));
+    for (const auto& b : diagram.value("blocks", json::array())) out.insert(b.value("type", ""));
   }
   return out;
 }
@@ -390,7 +392,8 @@ std::set<std::string> block_types_of(const std::string& step) {
 TEST_P(TutorialStep, ReadmeProposesTheChangesAndLinksTheBlocksAndPictures) {
   const std::string readme = read_text(tutorials_dir() / GetParam() / "README.md");
   std::set<std::string> listed;
-  for (const auto& c : changes_of(GetParam())["changes"]) listed.insert(c.value("id", ""));
+  const json changes = changes_of(GetParam());
+  for (const auto& c : changes.value("changes", json::array())) listed.insert(c.value("id", ""));
   EXPECT_EQ(readme_change_ids(readme), listed) << "README.md's <!-- change: ID --> marks";
   // [type](../../../docs/blocks.md#anchor): the anchor is the type's heading there, and the
   // step's diagrams use the type.
@@ -480,7 +483,8 @@ TEST_P(TutorialChange, MovesTheOutcomeAsTheReadmeSays) {
   const std::string step = GetParam().substr(0, GetParam().find('/'));
   const std::string id = GetParam().substr(step.size() + 1);
   json change;
-  for (const auto& c : changes_of(step)["changes"]) {
+  const json changes = changes_of(step);
+  for (const auto& c : changes.value("changes", json::array())) {
     if (c.value("id", "") == id) change = c;
   }
   const Outcome& before = unchanged(step);
