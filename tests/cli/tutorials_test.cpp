@@ -395,8 +395,8 @@ TEST_P(TutorialStep, ReadmeProposesTheChangesAndLinksTheBlocksAndPictures) {
   const json changes = changes_of(GetParam());
   for (const auto& c : changes.value("changes", json::array())) listed.insert(c.value("id", ""));
   EXPECT_EQ(readme_change_ids(readme), listed) << "README.md's <!-- change: ID --> marks";
-  // [type](../../../docs/blocks.md#anchor): the anchor is the type's heading there, and the
-  // step's diagrams use the type.
+  // [type](...docs/blocks.md#anchor), the path from the step's folder: the anchor is the
+  // type's heading there, and the step's diagrams use the type.
   const auto anchors = block_anchors();
   const auto used = block_types_of(GetParam());
   const std::string link = "](../../../docs/blocks.md#";
