@@ -1,7 +1,8 @@
 #!/bin/sh
 # Writes the pictures of the tutorials (docs/tutorials.md), never drawn by hand. In each
 # step's folder diagrams/tutorials/NN-name/:
-#   X.diagram.json  -> X.diagram.dot and X.diagram.svg  (formica graph, left to right)
+#   X.diagram.json  -> X.diagram.dot and X.diagram.svg  (formica graph, left to right),
+#                      also for a diagram outside the folder that the scenario names
 #   Y.scenario.json -> Y.trajectory.svg                 (the trajectory.svg of formica run)
 # Run it from the repository root after changing a step; with folders, only those steps:
 #   scripts/tutorial-pictures.sh [diagrams/tutorials/NN-name ...]
@@ -15,9 +16,13 @@ scratch=$(mktemp -d)
 trap 'rm -rf "$scratch"' EXIT
 for step in "$@"; do
   step=${step%/}
-  for diagram in "$step"/*.diagram.json; do
+  # Its own diagrams, and the shipped ones its scenario names (../../follower.diagram.json),
+  # whose pictures go into the step's folder under their file's name.
+  named=$(sed -n 's/.*"diagram": "\([^"]*\)".*/\1/p' "$step"/*.scenario.json | grep / | sort -u || true)
+  for diagram in "$step"/*.diagram.json $(for d in $named; do echo "$step/$d"; done); do
     [ -e "$diagram" ] || continue
-    stem=${diagram%.json}
+    name=$(basename "$diagram")
+    stem=$step/${name%.json}
     "$formica" graph "$diagram" --format dot --out "$stem.dot"
     "$formica" graph "$diagram" --format svg --out "$stem.svg"
     echo "wrote $stem.dot $stem.svg"

@@ -82,6 +82,26 @@ std::vector<std::string> files_of(const std::string& step, const std::string& su
   return out;
 }
 
+// A step's diagrams, as paths from its folder: those in the folder, and those its
+// scenario's robots name outside it (a shipped diagram that the step shows as it is).
+std::vector<std::string> diagrams_of(const std::string& step) {
+  auto out = files_of(step, ".diagram.json");
+  for (const auto& s : files_of(step, ".scenario.json")) {
+    const json scenario = json::parse(read_text(tutorials_dir() / step / s));
+    for (const auto& r : scenario.value("robots", json::array())) {
+      const std::string d = r.value("diagram", "");
+      if (!d.empty() && std::find(out.begin(), out.end(), d) == out.end()) out.push_back(d);
+    }
+  }
+  return out;
+}
+
+// A diagram's pictures are in the step's folder, named after its file: "leader.diagram".
+std::string picture_stem(const std::string& diagram) {
+  const std::string name = fs::path(diagram).filename().string();
+  return name.substr(0, name.size() - 5);
+}
+
 // ------------------------------------------------------------------------------------------
 // A run of a step's scenario, and what the changes measure on it.
 
@@ -142,17 +162,32 @@ bool apply_edits(const fs::path& dir, const json& edits, std::string& why) {
   return true;
 }
 
+// The step's folder copied to DIR/diagrams/tutorials/STEP, beside a copy of the shipped
+// diagrams (diagrams/ but the tutorials), so that a scenario that names
+// ../../follower.diagram.json runs in the copy, and an edit may change that diagram too.
+fs::path copy_of_step(const std::string& step, const fs::path& dir) {
+  const fs::path diagrams = tutorials_dir().parent_path();
+  fs::create_directories(dir / "diagrams" / "tutorials");
+  for (const auto& e : fs::directory_iterator(diagrams)) {
+    if (e.path().filename() != "tutorials")
+      fs::copy(e.path(), dir / "diagrams" / e.path().filename(), fs::copy_options::recursive);
+  }
+  const fs::path copy = dir / "diagrams" / "tutorials" / step;
+  fs::copy(tutorials_dir() / step, copy, fs::copy_options::recursive);
+  return copy;
+}
+
 // The step's scenario run by `formica run`, as a student runs it, from a copy of its folder
 // with the change's edits and parameters (none for the unchanged run).
 Outcome run_step(const std::string& step, const json& change) {
   Outcome o;
   const std::string key = step + "-" + change.value("id", std::string("unchanged"));
   const fs::path dir = testing::scratch_dir("tutorial-" + key);
-  fs::copy(tutorials_dir() / step, dir / step, fs::copy_options::recursive);
-  if (!apply_edits(dir / step, change.value("edits", json::array()), o.why)) return o;
+  const fs::path copy = copy_of_step(step, dir);
+  if (!apply_edits(copy, change.value("edits", json::array()), o.why)) return o;
   const fs::path out = dir / "out";
   std::vector<std::string> args = {
-      "run",     (dir / step / changes_of(step).at("scenario")).string(),
+      "run",     (copy / changes_of(step).at("scenario")).string(),
       "--out",   out.string(),
       "--quiet", "--no-report"};
   const json params = change.value("params", json::object());
@@ -283,7 +318,7 @@ TEST(Tutorials, AreNumberedStepsEachWithItsFiles) {
     EXPECT_EQ(std::stoi(s.substr(0, 2)), static_cast<int>(i + 1))
         << s << ": the steps count 01, 02, ...";
     EXPECT_TRUE(fs::exists(tutorials_dir() / s / "README.md")) << s;
-    EXPECT_FALSE(files_of(s, ".diagram.json").empty()) << s;
+    EXPECT_FALSE(diagrams_of(s).empty()) << s;
     ASSERT_TRUE(fs::exists(tutorials_dir() / s / "changes.json")) << s;
     const json c = changes_of(s);
     EXPECT_EQ(c.value("format", ""), "formica-changes/1") << s;
@@ -382,7 +417,7 @@ std::set<std::string> block_anchors() {
 
 std::set<std::string> block_types_of(const std::string& step) {
   std::set<std::string> out;
-  for (const auto& f : files_of(step, ".diagram.json")) {
+  for (const auto& f : diagrams_of(step)) {
     const json diagram = json::parse(read_text(tutorials_dir() / step / f));
     for (const auto& b : diagram.value("blocks", json::array())) out.insert(b.value("type", ""));
   }
@@ -412,8 +447,8 @@ TEST_P(TutorialStep, ReadmeProposesTheChangesAndLinksTheBlocksAndPictures) {
     ++links;
   }
   EXPECT_GT(links, 0u) << "the README links the blocks it introduces";
-  for (const auto& d : files_of(GetParam(), ".diagram.json")) {
-    const std::string svg = d.substr(0, d.size() - 5) + ".svg";
+  for (const auto& d : diagrams_of(GetParam())) {
+    const std::string svg = picture_stem(d) + ".svg";
     EXPECT_NE(readme.find("(" + svg + ")"), std::string::npos) << "README shows " << svg;
   }
   for (const auto& s : files_of(GetParam(), ".scenario.json")) {
@@ -423,7 +458,7 @@ TEST_P(TutorialStep, ReadmeProposesTheChangesAndLinksTheBlocksAndPictures) {
 }
 
 TEST_P(TutorialStep, EveryBlockHasADocAndAPlaceInTheView) {
-  for (const auto& f : files_of(GetParam(), ".diagram.json")) {
+  for (const auto& f : diagrams_of(GetParam())) {
     const json d = json::parse(read_text(tutorials_dir() / GetParam() / f));
     EXPECT_FALSE(d.value("doc", "").empty()) << f;
     for (const auto& b : d["blocks"]) {
@@ -452,8 +487,8 @@ TEST_P(TutorialStep, PicturesAreWhatTheScriptWrites) {
       scenario.substr(0, scenario.find(".scenario.json")) + ".trajectory.svg";
   EXPECT_TRUE(read_text(testing::source_dir() / folder / trajectory) == run.trajectory_svg)
       << folder << trajectory << stale;
-  for (const auto& d : files_of(GetParam(), ".diagram.json")) {
-    const std::string stem = folder + d.substr(0, d.size() - 5);
+  for (const auto& d : diagrams_of(GetParam())) {
+    const std::string stem = folder + picture_stem(d);
     // The DOT is Formica's own text: compared everywhere.
     const auto dot = run_formica({"graph", folder + d, "--format", "dot"});
     ASSERT_EQ(dot.code, 0) << dot.err;
