@@ -186,10 +186,9 @@ Outcome run_step(const std::string& step, const json& change) {
   const fs::path copy = copy_of_step(step, dir);
   if (!apply_edits(copy, change.value("edits", json::array()), o.why)) return o;
   const fs::path out = dir / "out";
-  std::vector<std::string> args = {
-      "run",     (copy / changes_of(step).at("scenario")).string(),
-      "--out",   out.string(),
-      "--quiet", "--no-report"};
+  std::vector<std::string> args = {"run",     (copy / changes_of(step).at("scenario")).string(),
+                                   "--out",   out.string(),
+                                   "--quiet", "--no-report"};
   const json params = change.value("params", json::object());
   for (const auto& [name, value] : params.items()) {
     args.push_back("--param");
