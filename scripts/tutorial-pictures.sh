@@ -16,7 +16,7 @@ scratch=$(mktemp -d)
 trap 'rm -rf "$scratch"' EXIT
 for step in "$@"; do
   step=${step%/}
-  # Its own diagrams, and the shipped ones its scenario names (../../follower.diagram.json),
+  # Its own diagrams, and the shipped ones its scenario names (two folders up),
   # whose pictures go into the step's folder under their file's name.
   named=$(sed -n 's/.*"diagram": "\([^"]*\)".*/\1/p' "$step"/*.scenario.json | grep / | sort -u || true)
   for diagram in "$step"/*.diagram.json $(for d in $named; do echo "$step/$d"; done); do

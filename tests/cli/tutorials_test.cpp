@@ -163,8 +163,8 @@ bool apply_edits(const fs::path& dir, const json& edits, std::string& why) {
 }
 
 // The step's folder copied to DIR/diagrams/tutorials/STEP, beside a copy of the shipped
-// diagrams (diagrams/ but the tutorials), so that a scenario that names
-// ../../follower.diagram.json runs in the copy, and an edit may change that diagram too.
+// diagrams (diagrams/ but the tutorials), so that a scenario naming a shipped diagram two
+// folders up runs in the copy, and an edit may change that diagram too.
 fs::path copy_of_step(const std::string& step, const fs::path& dir) {
   const fs::path diagrams = tutorials_dir().parent_path();
   fs::create_directories(dir / "diagrams" / "tutorials");
