@@ -3,6 +3,7 @@
 # step's folder diagrams/tutorials/NN-name/:
 #   X.diagram.json  -> X.diagram.dot and X.diagram.svg  (formica graph, left to right),
 #                      also for a diagram outside the folder that the scenario names
+#                      (named after its path: paper-literal-follower.diagram.svg)
 #   Y.scenario.json -> Y.trajectory.svg                 (the trajectory.svg of formica run)
 # Run it from the repository root after changing a step; with folders, only those steps:
 #   scripts/tutorial-pictures.sh [diagrams/tutorials/NN-name ...]
@@ -21,7 +22,11 @@ for step in "$@"; do
   named=$(sed -n 's/.*"diagram": "\([^"]*\)".*/\1/p' "$step"/*.scenario.json | grep / | sort -u || true)
   for diagram in "$step"/*.diagram.json $(for d in $named; do echo "$step/$d"; done); do
     [ -e "$diagram" ] || continue
-    name=$(basename "$diagram")
+    # Named after the path from the step's folder, "../" left out and folders joined by
+    # '-': the paper's literal follower gives paper-literal-follower.diagram.
+    name=${diagram#"$step"/}
+    while [ "${name#../}" != "$name" ]; do name=${name#../}; done
+    name=$(printf '%s' "$name" | tr / -)
     stem=$step/${name%.json}
     "$formica" graph "$diagram" --format dot --out "$stem.dot"
     "$formica" graph "$diagram" --format svg --out "$stem.svg"

@@ -96,9 +96,14 @@ std::vector<std::string> diagrams_of(const std::string& step) {
   return out;
 }
 
-// A diagram's pictures are in the step's folder, named after its file: "leader.diagram".
+// A diagram's pictures are in the step's folder, named after its path from the step's
+// folder without the leading "../" and the ".json", folders joined by '-': the shipped
+// leader gives "leader.diagram", the paper's literal follower
+// "paper-literal-follower.diagram" (scripts/tutorial-pictures.sh names them so).
 std::string picture_stem(const std::string& diagram) {
-  const std::string name = fs::path(diagram).filename().string();
+  std::string name = diagram;
+  while (name.starts_with("../")) name.erase(0, 3);
+  std::replace(name.begin(), name.end(), '/', '-');
   return name.substr(0, name.size() - 5);
 }
 
