@@ -636,6 +636,14 @@ json expect_schema() {
       {"by", seconds("from this time on to the end", Bound::NonNegative, 0)},
       {"doc", text("for people")},
   };
+  const json obstacle_at = {
+      {"obstacle", text("a movable obstacle (E106)")},
+      {"x", quantity("its place", "m", Bound::Any)},
+      {"z", quantity("its place", "m", Bound::Any)},
+      {"within",
+       quantity("how near its centre, at its last obstacles.csv row", "m", Bound::Positive)},
+      {"doc", text("for people")},
+  };
   const json described = {
       {"max_collisions",
        quantity("collision episodes at most", "", Bound::NonNegative, {}, "integer")},
@@ -659,6 +667,11 @@ json expect_schema() {
        {{"oneOf", json::array({end_distance_schema(),
                                list_of(end_distance_schema(), "one bound per entry")})},
         {"description", "nobody further than `within` from `from` at the end"}}},
+      {"obstacle_at_end",
+       list_of(with_required(closed(sk::kObstacleAt, obstacle_at, "an obstacle_at_end expectation",
+                                    "a movable obstacle within `within` of (x, z) at the end"),
+                             {"obstacle", "x", "z", "within"}),
+               "where movable obstacles must be at the end: put back")},
       {"events_seen",
        list_of(event_expectation_schema(), "events the run must log, each at least once")},
       {"events_never", list_of(event_expectation_schema(), "events the run must never log")},

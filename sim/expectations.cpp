@@ -185,6 +185,27 @@ ExpectationResult end_distance(const EndDistanceExpectation& e, const RunMeasure
   return r;
 }
 
+ExpectationResult obstacle_end(const ObstacleEndExpectation& e, const RunMeasures& m) {
+  std::string name =
+      "obstacle_at_end " + e.obstacle + " (" + report_number(e.x) + ", " + report_number(e.z) + ")";
+  auto it = std::find(m.obstacles.begin(), m.obstacles.end(), e.obstacle);
+  const size_t i = static_cast<size_t>(it - m.obstacles.begin());
+  if (it == m.obstacles.end() || i >= m.obstacle_last.size() || !m.obstacle_last[i]) {
+    ExpectationResult r;
+    r.name = std::move(name);
+    r.measured = "no rows";
+    r.message = "the run has no obstacles.csv row of " + e.obstacle +
+                " (a static obstacle has none, a removed one none after its removal)";
+    return r;
+  }
+  const Pose& at = *m.obstacle_last[i];
+  ExpectationResult r =
+      bound(std::move(name), std::hypot(at.x - e.x, at.z - e.z), e.within, true, " m");
+  r.message = "the distance of " + e.obstacle + "'s centre from the point at its last row, (" +
+              report_number(at.x) + ", " + report_number(at.z) + ")";
+  return r;
+}
+
 ExpectationResult stopped(const StoppedExpectation& e, const RunMeasures::Stopped& m) {
   ExpectationResult r =
       bound("max_stopped while " + e.while_moving + " moves", m.longest, e.seconds, true, " s");
@@ -312,6 +333,9 @@ void ExpectationSink::begin(const RunHeader& header) {
   for (const auto& r : header.robots) measures_.robots.push_back(r.name);
   measures_.last.assign(measures_.robots.size(), std::nullopt);
   measures_.last_t.assign(measures_.robots.size(), 0);
+  measures_.obstacles.clear();
+  for (const auto& o : header.obstacles) measures_.obstacles.push_back(o.name);
+  measures_.obstacle_last.assign(measures_.obstacles.size(), std::nullopt);
   const size_t n = measures_.robots.size();
   measures_.during.assign(
       expect_.during.size(),
@@ -427,6 +451,13 @@ void ExpectationSink::row(const TrajectoryRow& row) {
   }
 }
 
+void ExpectationSink::obstacle(const ObstacleRow& row) {
+  if (row.obstacle < 0 || static_cast<size_t>(row.obstacle) >= measures_.obstacle_last.size()) {
+    return;
+  }
+  measures_.obstacle_last[static_cast<size_t>(row.obstacle)] = row.pose;
+}
+
 void ExpectationSink::event(const RunEvent& event) {
   if (event.kind() == "formation" && event.json.value("robot", "") == measures_.leader) {
     measures_.leader_formations.push_back(event.json.value("formation", ""));
@@ -477,6 +508,7 @@ std::vector<ExpectationResult> check_expectations(const Expectations& x, const R
     out.push_back(reach(x.reach[i], m.reach[i], m));
   }
   for (const auto& e : x.max_distance_at_end) out.push_back(end_distance(e, m));
+  for (const auto& e : x.obstacle_at_end) out.push_back(obstacle_end(e, m));
   windows(x, m, out);
   if (x.max_stopped) out.push_back(stopped(*x.max_stopped, m.stopped));
   if (x.formation_recovers) out.push_back(recovers(*x.formation_recovers, m));

@@ -36,9 +36,11 @@ struct RunMeasures {
     double farthest = 0;  // m from the point, over the rows from `by` on
     size_t rows = 0;
   };
-  std::vector<Reach> reach;               // parallel to Expectations::reach
-  std::vector<std::optional<Pose>> last;  // each robot's pose at its last row
-  std::vector<Time> last_t;               // and that row's time
+  std::vector<Reach> reach;                        // parallel to Expectations::reach
+  std::vector<std::optional<Pose>> last;           // each robot's pose at its last row
+  std::vector<Time> last_t;                        // and that row's time
+  std::vector<std::string> obstacles;              // by index, as RunHeader::obstacles
+  std::vector<std::optional<Pose>> obstacle_last;  // each movable one's last obstacles.csv row
   /// One "during" window, per robot (by index): what its rows in the window showed.
   struct Window {
     std::vector<double> max_error;  // m; NaN: no row with an error
@@ -73,6 +75,7 @@ class ExpectationSink : public RunSink {
   explicit ExpectationSink(const ScenarioSpec& spec);
   void begin(const RunHeader& header) override;
   void row(const TrajectoryRow& row) override;
+  void obstacle(const ObstacleRow& row) override;
   void event(const RunEvent& event) override;
   void summary(const RunSummary& summary) override;
 

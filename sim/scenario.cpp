@@ -627,6 +627,35 @@ struct ScenarioReader {
     spec.expect.max_distance_at_end.push_back(std::move(d));
   }
 
+  // {"obstacle": "crate", "x": 1.2, "z": 14, "within": 0.3}
+  void obstacle_end(const JsonNode& e, const std::string& p) {
+    if (!object(e, p, "an obstacle_at_end expectation")) return;
+    r.check_keys(e, p, scenario_keys::kObstacleAt, "an obstacle_at_end expectation");
+    ObstacleEndExpectation o;
+    o.obstacle = r.string(e, p, "obstacle");
+    if (!obstacle_names.count(o.obstacle)) {
+      diags.add(
+          "E106", at(e.find("obstacle") ? p + "/obstacle" : p),
+          "'obstacle_at_end' names obstacle '" + o.obstacle + "', which the scenario does not have",
+          [&] { return did_you_mean(o.obstacle, names_of(obstacle_names), "one of"); });
+      return;
+    }
+    for (const char* key : {"x", "z", "within"}) {
+      if (e.find(key)) continue;
+      diags.add("E008", at(p), std::string("an obstacle_at_end expectation needs \"") + key + "\"",
+                "write {\"obstacle\": \"crate\", \"x\": 1.2, \"z\": 14, \"within\": 0.3}");
+      return;
+    }
+    auto x = number(e, p, "x");
+    auto z = number(e, p, "z");
+    auto within = number(e, p, "within", Range::Positive);
+    if (!x || !z || !within) return;  // reported
+    o.x = *x;
+    o.z = *z;
+    o.within = *within;
+    spec.expect.obstacle_at_end.push_back(std::move(o));
+  }
+
   // {"after": 10, "by": 15, "robots": ["f1"], "max_speed": 0.05}
   void window(const JsonNode& e, const std::string& p) {
     if (!object(e, p, "a during expectation")) return;
@@ -828,6 +857,8 @@ struct ScenarioReader {
       each(ex, "max_distance_at_end",
            [&](const JsonNode& e, const std::string& q) { end_distance(e, q); });
     }
+    each(ex, "obstacle_at_end",
+         [&](const JsonNode& e, const std::string& q) { obstacle_end(e, q); });
     each(ex, "during", [&](const JsonNode& e, const std::string& q) { window(e, q); });
     if (auto m = ex.find("max_stopped")) max_stopped(*m, "/expect/max_stopped");
     if (auto m = ex.find("formation_recovers")) {

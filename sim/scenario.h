@@ -47,12 +47,13 @@ inline constexpr std::string_view kTimelineStep[] = {"at", "axes", "buttons", "a
 inline constexpr std::string_view kEvent[] = {"at",   "do",      "robot", "obstacle", "pose",
                                               "with", "segment", "wheel", "factor",   "doc"};
 inline constexpr std::string_view kExpect[] = {
-    "max_collisions",  "min_clearance", "max_formation_error", "max_formation_rms",
-    "formations_seen", "steady_after",  "settle_after_switch", "doc",
-    "filter_improves", "reach",         "max_distance_at_end", "events_seen",
-    "events_never",    "max_faults",    "max_stopped",         "formation_recovers",
-    "during"};
+    "max_collisions",  "min_clearance",  "max_formation_error", "max_formation_rms",
+    "formations_seen", "steady_after",   "settle_after_switch", "doc",
+    "filter_improves", "reach",          "max_distance_at_end", "events_seen",
+    "events_never",    "max_faults",     "max_stopped",         "formation_recovers",
+    "during",          "obstacle_at_end"};
 inline constexpr std::string_view kReach[] = {"robot", "x", "z", "within", "by", "doc"};
+inline constexpr std::string_view kObstacleAt[] = {"obstacle", "x", "z", "within", "doc"};
 inline constexpr std::string_view kEndDistance[] = {"from", "within", "robots", "doc"};
 inline constexpr std::string_view kDuring[] = {
     "after", "by", "robots", "doc", "max_speed", "min_travel", "max_formation_error"};
@@ -139,6 +140,15 @@ struct EndDistanceExpectation {
   std::vector<std::string> robots;  // empty: every robot but `from`
 };
 
+/// "obstacle_at_end": at its last obstacles.csv row, the movable obstacle `obstacle` is
+/// within `within` m of (x, z), centre to centre: a robot that moved it put it back.
+struct ObstacleEndExpectation {
+  std::string obstacle;
+  double x = 0;
+  double z = 0;
+  double within = 0;  // m
+};
+
 /// An entry of "during": bounds on what the robots listed (empty: every robot) do in the
 /// trajectory rows from `after` to `by` s, inclusive: each row's formation_error (rows
 /// without one are left out), the speed between two successive rows of a robot (both in
@@ -191,6 +201,7 @@ struct Expectations {
   std::vector<std::string> formations_seen;   // in order, e.g. ["square", "line", "square"]
   std::vector<ReachExpectation> reach;
   std::vector<EndDistanceExpectation> max_distance_at_end;
+  std::vector<ObstacleEndExpectation> obstacle_at_end;
   std::vector<WindowExpectation> during;
   std::optional<StoppedExpectation> max_stopped;
   std::optional<RecoveryExpectation> formation_recovers;

@@ -95,6 +95,7 @@ struct Outcome {
   std::string why;  // when not ok
   json summary;
   std::vector<Row> rows;
+  std::vector<Row> obstacle_rows;  // obstacles.csv, the obstacle's name in Row::robot
   std::vector<json> events;
   std::string trajectory_svg;
 };
@@ -107,7 +108,8 @@ std::vector<std::string> split(const std::string& line, char sep) {
   return out;
 }
 
-std::vector<Row> read_rows(const fs::path& csv) {
+// trajectory.csv's rows, or obstacles.csv's with `who` = "obstacle".
+std::vector<Row> read_rows(const fs::path& csv, const std::string& who = "robot") {
   std::stringstream in(read_text(csv));
   std::string line;
   std::getline(in, line);
@@ -119,7 +121,7 @@ std::vector<Row> read_rows(const fs::path& csv) {
     auto c = split(line, ',');
     if (c.size() < head.size() - 3) continue;
     rows.push_back(Row{std::stod(c[col["t"]]), std::stod(c[col["x"]]), std::stod(c[col["z"]]),
-                       std::stod(c[col["heading"]]), c[col["robot"]]});
+                       std::stod(c[col["heading"]]), c[col[who]]});
   }
   return rows;
 }
@@ -167,6 +169,7 @@ Outcome run_step(const std::string& step, const json& change) {
   }
   o.summary = json::parse(read_text(out / "summary.json"));
   o.rows = read_rows(out / "trajectory.csv");
+  o.obstacle_rows = read_rows(out / "obstacles.csv", "obstacle");
   std::stringstream events(read_text(out / "events.jsonl"));
   for (std::string line; std::getline(events, line);) {
     if (!line.empty()) o.events.push_back(json::parse(line));
@@ -213,6 +216,16 @@ std::optional<double> measure(const json& m, const Outcome& o, std::string& why)
       return e.value("kind", "") == m.at("kind") &&
              (!m.contains("robot") || e.value("robot", "") == m.at("robot"));
     }));
+  }
+  if (what == "obstacle_distance") {
+    const std::string name = m.at("obstacle");
+    auto last = std::find_if(o.obstacle_rows.rbegin(), o.obstacle_rows.rend(),
+                             [&](const Row& r) { return r.robot == name; });
+    if (last == o.obstacle_rows.rend()) {
+      why = "no obstacles.csv rows of " + name;
+      return std::nullopt;
+    }
+    return std::hypot(last->x - m.at("x").get<double>(), last->z - m.at("z").get<double>());
   }
   const auto rows = rows_of(o, m.at("robot"));
   if (rows.empty()) {

@@ -236,6 +236,67 @@ TEST(Expectations, MaxDistanceAtEndReadsEachRobotsLastRowAndNamesTheFarthest) {
   EXPECT_EQ(l[1], "ok max_distance_at_end from r1: 2 m (r2) <= 2.5 m");
 }
 
+// "obstacle_at_end" reads the obstacle's last obstacles.csv row only: pushed away and put
+// back passes, left away fails, and a run without a row of it says so.
+TEST(Expectations, ObstacleAtEndReadsTheObstaclesLastRow) {
+  const ScenarioSpec spec = scenario_expecting(R"({ "obstacle_at_end": [
+      { "obstacle": "crate", "x": 0, "z": 20, "within": 0.3 },
+      { "obstacle": "crate", "x": 0, "z": 20, "within": 0.1 } ] })");
+  ExpectationSink sink(spec);
+  RunHeader h;
+  h.robots.push_back({"r1", "red"});
+  ObstacleDef crate;
+  crate.name = "crate";
+  h.obstacles.push_back(crate);
+  sink.begin(h);
+  sink.summary(RunSummary{});
+  auto none = lines(check_expectations(spec.expect, sink.measures()));
+  ASSERT_EQ(none.size(), 3u);
+  EXPECT_EQ(none[0], "FAIL obstacle_at_end crate (0, 20): no rows");
+  auto at = [&](double t, double x, double z) {
+    ObstacleRow r;
+    r.t = from_seconds(t);
+    r.obstacle = 0;
+    r.pose = Pose{x, z, 0};
+    sink.obstacle(r);
+  };
+  at(1, 0, 20);
+  at(2, 3, 20);        // pushed aside
+  at(3, 0.12, 20.16);  // and back, 0.2 m off
+  auto l = lines(check_expectations(spec.expect, sink.measures()));
+  ASSERT_EQ(l.size(), 3u);
+  EXPECT_EQ(l[0], "ok obstacle_at_end crate (0, 20): 0.2 m <= 0.3 m");
+  EXPECT_EQ(l[1], "FAIL obstacle_at_end crate (0, 20): 0.2 m > 0.1 m");
+  at(4, 1, 20);  // pushed away again at the end
+  EXPECT_EQ(lines(check_expectations(spec.expect, sink.measures()))[0],
+            "FAIL obstacle_at_end crate (0, 20): 1 m > 0.3 m");
+}
+
+TEST(ScenarioExpect, ObstacleAtEndLoadsAndItsMistakesAreNamed) {
+  auto spec = scenario_expecting(
+      R"({ "obstacle_at_end": [ { "obstacle": "crate", "x": 1.5, "z": -2, "within": 0.3 } ] })");
+  ASSERT_EQ(spec.expect.obstacle_at_end.size(), 1u);
+  EXPECT_EQ(spec.expect.obstacle_at_end[0].obstacle, "crate");
+  EXPECT_EQ(spec.expect.obstacle_at_end[0].x, 1.5);
+  EXPECT_EQ(spec.expect.obstacle_at_end[0].z, -2);
+  EXPECT_EQ(spec.expect.obstacle_at_end[0].within, 0.3);
+  Diagnostics diags;
+  scenario_expecting(R"({ "obstacle_at_end": [ { "obstacle": "crat", "x": 0, "z": 0, "within": 1 },
+      { "obstacle": "crate", "x": 0, "z": 0 }, { "obstacle": "crate", "x": 0, "z": 0,
+      "within": -1 }, { "obstacle": "crate", "x": 0, "z": 0, "within": 1, "by": 3 } ] })",
+                     diags);
+  std::vector<std::string> got;
+  for (const auto& d : diags.items()) got.push_back(d.code + " " + d.loc.pointer);
+  EXPECT_EQ(got, (std::vector<std::string>{
+                     "E106 /expect/obstacle_at_end/0/obstacle",
+                     "E008 /expect/obstacle_at_end/1",
+                     "E104 /expect/obstacle_at_end/2/within",
+                     "E009 /expect/obstacle_at_end/3/by",
+                 }))
+      << format_diagnostics(diags);
+  EXPECT_EQ(diags.items().front().hint, "did you mean 'crate'?");
+}
+
 TEST(Expectations, EventsSeenAndNeverMatchKindFieldsAndTimeWindow) {
   MadeUpRun run(scenario_expecting(R"({
       "events_seen": [ { "kind": "diagram", "robot": "r1", "message": "recognised" },
