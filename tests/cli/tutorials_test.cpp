@@ -144,19 +144,36 @@ bool apply_edits(const fs::path& dir, const json& edits, std::string& why) {
   return true;
 }
 
+// A copy of the step's folder at diagrams/tutorials/ of a scratch tree, beside links to the
+// rest of diagrams/: a step may use the shipped diagrams (../../leader.diagram.json).
+fs::path copy_step(const std::string& step, const fs::path& dir) {
+  const fs::path tutorials = dir / "diagrams" / "tutorials";
+  fs::create_directories(tutorials);
+  for (const auto& e : fs::directory_iterator(tutorials_dir().parent_path())) {
+    if (e.path().filename() == "tutorials") continue;
+    const fs::path link = dir / "diagrams" / e.path().filename();
+    if (e.is_directory()) {
+      fs::create_directory_symlink(e.path(), link);
+    } else {
+      fs::create_symlink(e.path(), link);
+    }
+  }
+  fs::copy(tutorials_dir() / step, tutorials / step, fs::copy_options::recursive);
+  return tutorials / step;
+}
+
 // The step's scenario run by `formica run`, as a student runs it, from a copy of its folder
 // with the change's edits and parameters (none for the unchanged run).
 Outcome run_step(const std::string& step, const json& change) {
   Outcome o;
   const std::string key = step + "-" + change.value("id", std::string("unchanged"));
   const fs::path dir = testing::scratch_dir("tutorial-" + key);
-  fs::copy(tutorials_dir() / step, dir / step, fs::copy_options::recursive);
-  if (!apply_edits(dir / step, change.value("edits", json::array()), o.why)) return o;
+  const fs::path copy = copy_step(step, dir);
+  if (!apply_edits(copy, change.value("edits", json::array()), o.why)) return o;
   const fs::path out = dir / "out";
-  std::vector<std::string> args = {
-      "run",     (dir / step / changes_of(step).at("scenario")).string(),
-      "--out",   out.string(),
-      "--quiet", "--no-report"};
+  std::vector<std::string> args = {"run",     (copy / changes_of(step).at("scenario")).string(),
+                                   "--out",   out.string(),
+                                   "--quiet", "--no-report"};
   const json params = change.value("params", json::object());
   for (const auto& [name, value] : params.items()) {
     args.push_back("--param");
