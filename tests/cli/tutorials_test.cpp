@@ -145,7 +145,7 @@ bool apply_edits(const fs::path& dir, const json& edits, std::string& why) {
 }
 
 // A copy of the step's folder at diagrams/tutorials/ of a scratch tree, beside links to the
-// rest of diagrams/: a step may use the shipped diagrams (../../leader.diagram.json).
+// rest of diagrams/: a step may use the shipped diagrams, two folders up (the leader's).
 fs::path copy_step(const std::string& step, const fs::path& dir) {
   const fs::path tutorials = dir / "diagrams" / "tutorials";
   fs::create_directories(tutorials);
