@@ -110,9 +110,8 @@ struct ScenarioReader {
       case Range::Seconds:
         return v >= 0 && v <= kMaxSeconds ? nullptr : "zero or more, and at most 1e6 s";
       case Range::PositiveSeconds:
-        return from_seconds(std::min(v, kMaxSeconds)) >= 1 && v <= kMaxSeconds
-                   ? nullptr
-                   : "a nanosecond or more, and at most 1e6 s";
+        return v <= kMaxSeconds && from_seconds(v) >= 1 ? nullptr
+                                                        : "a nanosecond or more, and at most 1e6 s";
       case Range::Any:
         break;
     }
