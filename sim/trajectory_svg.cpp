@@ -418,18 +418,20 @@ std::string TrajectorySvgSink::svg() const {
                     "\" height=\"" + num(height) + "\" viewBox=\"0 0 " + num(width) + " " +
                     num(height) + "\" font-family=\"sans-serif\" font-size=\"12\">\n";
   svg += "<rect width=\"100%\" height=\"100%\" fill=\"#fff\"/>\n";
-  std::string title =
-      xml_escaped(header_.scenario) + ": " + std::to_string(header_.robots.size()) + " robots";
+  const bool one = header_.robots.size() == 1;
+  std::string title = xml_escaped(header_.scenario) + ": " + std::to_string(header_.robots.size()) +
+                      (one ? " robot" : " robots");
   if (ended_at_) {
     title += ", " + metres(std::round(*ended_at_ * 10) / 10) + " s" +
              (stopped_early_ ? " (stopped early)" : "");
   }
   const size_t thin = (header_.robots.size() + kRobotsDrawnInFull - 1) / kRobotsDrawnInFull;
-  title += "; robots drawn every " +
+  title += std::string(one ? "; the robot" : "; robots") + " drawn every " +
            metres(every_ * static_cast<double>(std::max<size_t>(1, thin))) +
-           " s and where they ended";
+           (one ? " s and where it ended" : " s and where they ended");
   if (markers_left_out_ > 0) title += "; " + std::to_string(markers_left_out_) + " marks left out";
-  svg += "<text x=\"" + num(kLeft) + "\" y=\"18\" font-size=\"13\">" + title + "</text>\n";
+  svg += "<text class=\"title\" x=\"" + num(kLeft) + "\" y=\"18\" font-size=\"13\">" + title +
+         "</text>\n";
   svg += "<g transform=\"translate(" + num(kLeft) + " " + num(kTop) + ")\">\n";
   svg += "<rect width=\"" + num(f.width()) + "\" height=\"" + num(f.height()) +
          "\" fill=\"#f7f7f2\"/>\n";

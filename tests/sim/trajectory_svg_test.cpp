@@ -47,10 +47,11 @@ struct Recorded {
   TrajectorySvgSink picture;
 };
 
-void run_scenario(const char* name, Recorded& run) {
+// `name` is a scenario of diagrams/scenarios/, or a path from diagrams/ when `folder` is "".
+void run_scenario(const char* name, Recorded& run, const char* folder = "scenarios") {
   Diagnostics diags;
   auto spec = load_scenario_file(
-      (formica::testing::source_dir() / "diagrams" / "scenarios" / name).string(), diags);
+      (formica::testing::source_dir() / "diagrams" / folder / name).string(), diags);
   ASSERT_TRUE(spec && !diags.has_errors()) << format_diagnostics(diags);
   ScenarioRunner runner(*spec, standard_library(), diags);
   ASSERT_TRUE(runner.ok()) << format_diagnostics(diags);
@@ -87,6 +88,29 @@ TEST(TrajectorySvg, ThePaperRunHasAxesInMetresALegendAndAMarkerPerFormationSwitc
   EXPECT_GT(switches, 4u);  // square, then line and back: every robot switches
   EXPECT_EQ(p.count("mark-switch"), switches);
   EXPECT_EQ(p.count("mark-collision"), static_cast<size_t>(run.memory.final_summary->collisions));
+}
+
+TEST(TrajectorySvg, TheTitleCountsTheRobotsInGoodEnglish) {
+  Recorded four;
+  run_scenario("paper.scenario.json", four);
+  Picture p4;
+  parse(four.picture.svg(), p4);
+  ASSERT_EQ(p4.texts("title").size(), 1u);
+  const std::string many = p4.texts("title")[0];
+  EXPECT_NE(many.find(": 4 robots, "), std::string::npos) << many;
+  EXPECT_NE(many.find("; robots drawn every "), std::string::npos) << many;
+  EXPECT_NE(many.find(" and where they ended"), std::string::npos) << many;
+
+  Recorded one;
+  run_scenario("tutorials/01-drive-straight/drive-straight.scenario.json", one, "");
+  ASSERT_EQ(one.memory.header.robots.size(), 1u);
+  Picture p1;
+  parse(one.picture.svg(), p1);
+  ASSERT_EQ(p1.texts("title").size(), 1u);
+  const std::string single = p1.texts("title")[0];
+  EXPECT_NE(single.find(": 1 robot, "), std::string::npos) << single;
+  EXPECT_NE(single.find("; the robot drawn every "), std::string::npos) << single;
+  EXPECT_NE(single.find(" and where it ended"), std::string::npos) << single;
 }
 
 TEST(TrajectorySvg, AKilledRobotIsMarkedWhereItStopped) {
