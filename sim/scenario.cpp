@@ -639,6 +639,14 @@ struct ScenarioReader {
           [&] { return did_you_mean(o.obstacle, names_of(obstacle_names), "one of"); });
       return;
     }
+    if (!spec.obstacles[obstacle_names.at(o.obstacle)].def.movable) {
+      // A static obstacle never moves and has no obstacles.csv row: the check could only fail.
+      diags.add("E106", at(p + "/obstacle"),
+                "'obstacle_at_end' names obstacle '" + o.obstacle +
+                    "', which is static: only a movable obstacle can be moved and put back",
+                "give it \"movable\": true and a \"mass\", or name a movable one");
+      return;
+    }
     for (const char* key : {"x", "z", "within"}) {
       if (e.find(key)) continue;
       diags.add("E008", at(p), std::string("an obstacle_at_end expectation needs \"") + key + "\"",

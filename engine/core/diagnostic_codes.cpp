@@ -66,7 +66,9 @@ std::vector<DiagnosticCode> scenario_codes() {
        "A timeline event whose \"do\" is not one the world knows, or an \"events_seen\" or "
        "\"events_never\" expectation on a kind of event that runs do not log."},
       {"E106", Severity::Error, "unknown robot or obstacle",
-       "A timeline entry or expectation names a robot or obstacle the scenario does not have."},
+       "A timeline entry or expectation names a robot or obstacle the scenario does not have, "
+       "or an \"obstacle_at_end\" names a static obstacle (only a movable one can be put "
+       "back)."},
       {"E107", Severity::Error, "duplicate name", "Two robots, or two obstacles, share a name."},
       {"E108", Severity::Error, "invalid obstacle",
        "An obstacle with an unknown shape or a non-positive size or mass."},

@@ -17,13 +17,14 @@ namespace {
 
 namespace fs = std::filesystem;
 
-// A scenario with robots r1, r2, r3 (no diagrams: the loader does not need them), an
-// obstacle "crate" and this "expect" section.
+// A scenario with robots r1, r2, r3 (no diagrams: the loader does not need them), a movable
+// obstacle "crate", a static one "wall" and this "expect" section.
 ScenarioSpec scenario_expecting(const std::string& expect, Diagnostics& diags) {
   const auto file = fs::temp_directory_path() /
                     ("formica-expect-" + std::to_string(::getpid()) + ".scenario.json");
   std::ofstream(file) << R"({ "format": "formica-scenario/1", "name": "made up", "duration": 10,
-  "world": { "obstacles": [ { "name": "crate", "pose": { "x": 0, "z": 20 } } ] },
+  "world": { "obstacles": [ { "name": "crate", "movable": true, "pose": { "x": 0, "z": 20 } },
+                            { "name": "wall", "pose": { "x": 10, "z": 20 } } ] },
   "robots": [ { "name": "r1", "start": { "x": 0, "z": 0 } },
               { "name": "r2", "start": { "x": 2, "z": 0 } },
               { "name": "r3", "start": { "x": 4, "z": 0 } } ],
@@ -283,7 +284,8 @@ TEST(ScenarioExpect, ObstacleAtEndLoadsAndItsMistakesAreNamed) {
   Diagnostics diags;
   scenario_expecting(R"({ "obstacle_at_end": [ { "obstacle": "crat", "x": 0, "z": 0, "within": 1 },
       { "obstacle": "crate", "x": 0, "z": 0 }, { "obstacle": "crate", "x": 0, "z": 0,
-      "within": -1 }, { "obstacle": "crate", "x": 0, "z": 0, "within": 1, "by": 3 } ] })",
+      "within": -1 }, { "obstacle": "crate", "x": 0, "z": 0, "within": 1, "by": 3 },
+      { "obstacle": "wall", "x": 10, "z": 20, "within": 1 } ] })",
                      diags);
   std::vector<std::string> got;
   for (const auto& d : diags.items()) got.push_back(d.code + " " + d.loc.pointer);
@@ -292,9 +294,13 @@ TEST(ScenarioExpect, ObstacleAtEndLoadsAndItsMistakesAreNamed) {
                      "E008 /expect/obstacle_at_end/1",
                      "E104 /expect/obstacle_at_end/2/within",
                      "E009 /expect/obstacle_at_end/3/by",
+                     "E106 /expect/obstacle_at_end/4/obstacle",
                  }))
       << format_diagnostics(diags);
   EXPECT_EQ(diags.items().front().hint, "did you mean 'crate'?");
+  // A static obstacle never moves, so it has no rows: refused at load, not failed at the end.
+  EXPECT_NE(diags.items().back().message.find("'wall', which is static"), std::string::npos)
+      << format_diagnostics(diags);
 }
 
 TEST(Expectations, EventsSeenAndNeverMatchKindFieldsAndTimeWindow) {
