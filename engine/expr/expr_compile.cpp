@@ -407,6 +407,14 @@ class Checker {
       for (const auto& var : variables) visible.push_back("state." + var);
       for (const auto& p : scope_.params) visible.push_back("param." + p.name);
       hint = did_you_mean(n.text, visible, "one of");
+      // A field of the message is visible by name only when the message's type is known:
+      // an untyped one (an imported VPL service with no Formica equivalent) hides them all.
+      if (vt.is_any()) {
+        hint = "if '" + n.text +
+               "' is a field of the incoming message, it cannot be read: the message has no "
+               "known type (any); connect an input whose type is known; " +
+               hint;
+      }
     }
     bad(i, "E051", "unknown name '" + n.text + "'", hint);
   }
@@ -625,6 +633,11 @@ class Checker {
     const Type& lt = l.type;
     const Type& rt = r.type;
     auto mismatch = [&](std::string hint = {}) {
+      // An operand of no known type fits nothing: say that, not what the operator takes.
+      if (lt.is_any() || rt.is_any()) {
+        hint = std::string(lt.is_any() ? "the left" : "the right") +
+               " operand has no known type (any): connect an input whose type is known";
+      }
       bad(i, "E052",
           "operator '" + spell(n) + "' cannot be applied to " + show(lt) + " and " + show(rt),
           std::move(hint));

@@ -626,6 +626,35 @@ TEST(ExprDiagnostics, CodesAndColumns) {
   }
 }
 
+// A message of no known type (an imported VPL service with no Formica equivalent): the hint
+// says the type is what is missing, not which names are close.
+TEST(ExprDiagnostics, AnUntypedMessageSaysSoInTheHint) {
+  Scope untyped;  // value: any
+  untyped.state = {{"LeftSpeed", Type::number()}};
+  auto first = [&](const char* text) {
+    Diagnostics diags;
+    EXPECT_FALSE(compile(text, untyped, diags, kLoc, "calc")) << text;
+    return diags.items().empty() ? Diagnostic{} : diags.items().front();
+  };
+  const Diagnostic field = first("Confidence > 0.7");
+  EXPECT_EQ(field.code, "E051");
+  EXPECT_NE(field.hint.find("'Confidence' is a field of the incoming message"), std::string::npos)
+      << field.hint;
+  EXPECT_NE(field.hint.find("no known type (any)"), std::string::npos) << field.hint;
+  EXPECT_NE(field.hint.find("state.LeftSpeed"), std::string::npos) << field.hint;
+  const Diagnostic compared = first("value > 0.7");
+  EXPECT_EQ(compared.code, "E052");
+  EXPECT_NE(compared.hint.find("the left operand has no known type (any)"), std::string::npos)
+      << compared.hint;
+  EXPECT_NE(first("1 + value").hint.find("the right operand"), std::string::npos);
+  // A close name is still the better hint, and a typed message keeps the old one.
+  EXPECT_EQ(first("LeftSped > 1").hint, "did you mean 'state.LeftSpeed'?");
+  Env env = make_env();
+  Diagnostics typed;
+  EXPECT_FALSE(compile("bogus", env.scope, typed, kLoc, "calc"));
+  EXPECT_EQ(typed.items().front().hint.find("no known type"), std::string::npos);
+}
+
 TEST(ExprDiagnostics, CollectsEveryUnknownName) {
   Env env = make_env();
   Diagnostics diags;
