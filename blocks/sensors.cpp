@@ -291,19 +291,23 @@ struct Bumpers {
   static constexpr Out<Value> pressed{1};
   static constexpr Out<int64_t> press{2};
   static constexpr Out<int64_t> release{3};
+  static constexpr Out<int64_t> mask{4};
 
   static void emit_state(FireContext& c, const Value* event) {
     auto* bumpers = need(c, &RobotServices::bumpers, "bumper");
     if (!bumpers) return;
     bool some = false;
+    int64_t bits = 0;
     ValueList each;
     for (int i = 0; i < bumpers->segment_count(); ++i) {
       bool p = bumpers->pressed(i);
       some = some || p;
+      if (p) bits |= int64_t{1} << i;
       each.push_back(p);
     }
     c.emit(any, some);
     c.emit(pressed, Value::list(std::move(each)));
+    c.emit(mask, bits);
     if (!event) return;
     if (auto e = BumperEvent::from(*event)) c.emit(e->pressed ? press : release, e->segment);
   }
@@ -317,6 +321,9 @@ struct Bumpers {
         .output(pressed, "pressed", Type::list(Type::boolean()), "pressed state per segment")
         .output(press, "press", Type::integer(), "the segment just pressed (notification)")
         .output(release, "release", Type::integer(), "the segment just released (notification)")
+        .output(mask, "mask", Type::integer(),
+                "the pressed segments as bits: segment i adds 2^i (1 is +54 deg, 16 is -54 deg); "
+                "`(mask | m) ^ m` leaves out the segments of m")
         .on_start([](FireContext& c) { c.subscribe(kChannelBumper); })
         .on_event([](FireContext& c, const Value& payload, uint64_t) { emit_state(c, &payload); })
         .on_fire([](FireContext& c) { emit_state(c, nullptr); });

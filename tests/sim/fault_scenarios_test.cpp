@@ -12,6 +12,7 @@
 #include "blocks/library.h"
 #include "engine/json/json_source.h"
 #include "sim/expectations.h"
+#include "sim/run_sink.h"
 #include "sim/runner.h"
 #include "sim/scenario.h"
 #include "support/paths.h"
@@ -157,6 +158,50 @@ TEST(FaultScenario, BumperStuckForGoodStillLetsTheFormationGoOn) {
   });
   ASSERT_EQ(fails.size(), 1u) << joined(fails);
   EXPECT_TRUE(any_contains(fails, "free again, trusted")) << joined(fails);
+}
+
+// While its front segment is jammed, the leader drives on by its laser into a crate too low
+// for the laser (0.1 m; the laser is at 0.2 m) that meets the ring's left side: that segment
+// is still felt, so the leader stops at the contact, as it would with a sound ring. With the
+// ring read as one switch the jam would deafen it, and it would push on into the crate.
+TEST(FaultScenario, AJammedSegmentLeavesTheOtherSegmentsFelt) {
+  const fs::path file = scenarios() / "bumper-stuck.scenario.json";
+  const std::string text = replaced(read_text(file), R"("obstacles": [])",
+                                    R"("obstacles": [{"name": "low crate", "length": 0.4,
+      "width": 0.4, "height": 0.1, "pose": {"x": 0.3, "z": 9.0}}])");
+  Diagnostics diags;
+  auto spec = load_scenario_text(text, file.string(), diags);
+  ASSERT_TRUE(spec && !diags.has_errors()) << format_diagnostics(diags);
+  ScenarioRunner runner(*spec, standard_library(), diags);
+  ASSERT_TRUE(runner.ok()) << format_diagnostics(diags);
+  MemorySink run;
+  runner.add_sink(run);
+  runner.run();
+  runner.finish();
+  auto first = [&](auto&& matches) -> const RunEvent* {
+    for (const auto& e : run.events) {
+      if (e.json.value("robot", "") == "leader" && matches(e.json)) return &e;
+    }
+    return nullptr;
+  };
+  const RunEvent* jammed = first([](const nlohmann::ordered_json& j) {
+    return j.value("message", "").find("jammed: going on by the laser") != std::string::npos;
+  });
+  ASSERT_TRUE(jammed) << run.events_jsonl();
+  const Time since = jammed->t;
+  const RunEvent* side = first([&](const nlohmann::ordered_json& j) {
+    return j.value("kind", "") == "bumper_pressed" && j.value("segment", -1) != 2 &&
+           from_seconds(j.value("t", 0.0)) >= since;
+  });
+  ASSERT_TRUE(side) << "the leader never met the crate\n" << run.events_jsonl();
+  const RunEvent* stopped = first([&](const nlohmann::ordered_json& j) {
+    return j.value("message", "") == "safety: stopped by the bumper" &&
+           from_seconds(j.value("t", 0.0)) >= side->t;
+  });
+  ASSERT_TRUE(stopped) << "the contact on segment " << side->json.value("segment", -1)
+                       << " was not felt\n"
+                       << run.events_jsonl();
+  EXPECT_LE(to_seconds(stopped->t - side->t), 0.2) << run.events_jsonl();
 }
 
 TEST(FaultScenario, DriveHangFailsWhenTheDriveStillAnswers) {
