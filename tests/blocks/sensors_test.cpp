@@ -157,6 +157,21 @@ TEST(SensorBumpers, PressAndReleaseNotifications) {
   out = h.notify(kChannelBumper, Value::record(event, {Value(int64_t{2}), Value(false)}), 2.0);
   EXPECT_EQ(out["any"], Value(false));
   EXPECT_EQ(out["release"], Value(int64_t{2}));
+  EXPECT_EQ(out["mask"], Value(int64_t{0}));
+}
+
+// The mask has bit i for segment i: what parts/bumper_jam masks a jammed segment out of.
+TEST(SensorBumpers, MaskHasABitASegment) {
+  FakeRobot robot;
+  BlockHarness h(standard_library(), "sensor.bumpers");
+  h.set_services(&robot.hub);
+  robot.bumpers.state[0] = true;  // +54 deg
+  robot.bumpers.state[3] = true;  // -27 deg
+  auto out = h.fire({{"read", Value(true)}});
+  EXPECT_EQ(out["mask"], Value(int64_t{1 + 8}));
+  EXPECT_EQ(out["any"], Value(true));
+  robot.bumpers.state = std::vector<bool>(5, false);
+  EXPECT_EQ(h.fire({{"read", Value(true)}})["mask"], Value(int64_t{0}));
 }
 
 TEST(SensorOperator, AxesAndButtonsByName) {
@@ -193,6 +208,39 @@ TEST(ActuatorSetPower, OutOfRangeIsAFaultAndTheDriveHoldsStill) {
   EXPECT_TRUE(h.faulted("drive.out_of_range"));
   EXPECT_EQ(robot.drive.left, 0.0);
   EXPECT_EQ(robot.drive.right, 0.0);
+}
+
+// One wheel changes, the other keeps the power it was last given (a LEGO NXT motor).
+TEST(ActuatorSetWheelPower, OneWheelChangesAndTheOtherKeepsItsPower) {
+  FakeRobot robot;
+  robot.drive.set_power(0.3, -0.2);
+  BlockHarness left(standard_library(), "actuator.set_wheel_power", json{{"wheel", "left"}});
+  ASSERT_TRUE(left.ok()) << format_diagnostics(left.diagnostics());
+  left.set_services(&robot.hub);
+  EXPECT_EQ(left.fire({{"power", Value(0.6)}})["done"], Value(true));
+  EXPECT_EQ(robot.drive.left, 0.6);
+  EXPECT_EQ(robot.drive.right, -0.2);
+  BlockHarness right(standard_library(), "actuator.set_wheel_power", json{{"wheel", "right"}});
+  right.set_services(&robot.hub);
+  EXPECT_EQ(right.fire({{"power", Value(-1.0)}})["done"], Value(true));
+  EXPECT_EQ(robot.drive.left, 0.6);
+  EXPECT_EQ(robot.drive.right, -1.0);
+}
+
+TEST(ActuatorSetWheelPower, RefusedAsSetPowerAndAWheelNotNamedIsE031) {
+  FakeRobot robot;
+  BlockHarness h(standard_library(), "actuator.set_wheel_power", json{{"wheel", "right"}});
+  h.set_services(&robot.hub);
+  auto out = h.fire({{"power", Value(1.5)}});
+  EXPECT_FALSE(out.count("done"));
+  EXPECT_TRUE(h.faulted("drive.out_of_range"));
+  robot.drive.set_enabled(false);
+  h.fire({{"power", Value(0.5)}});
+  EXPECT_TRUE(h.faulted("drive.disabled"));
+  BlockHarness wrong(standard_library(), "actuator.set_wheel_power", json{{"wheel", "middle"}});
+  EXPECT_FALSE(wrong.ok());
+  ASSERT_FALSE(wrong.diagnostics().items().empty());
+  EXPECT_EQ(wrong.diagnostics().items().front().code, "E031");
 }
 
 TEST(ActuatorSetPower, DisabledDriveIsAFault) {
