@@ -79,6 +79,27 @@ describe("the paper scenario, live", () => {
     await screenshot(page, "1-project");
   });
 
+  test("the files are grouped by folder, fold, and the filter finds a tutorial", async () => {
+    const scenarios = page.locator("section", { has: page.locator("h3", { hasText: "Scenarios" }) });
+    const folder = (name) => scenarios.locator(`.folder[data-folder="${name}"]`);
+    await folder("diagrams/scenarios").waitFor();
+    assert.ok(await folder("diagrams/tutorials/05-go-to-a-point").locator(".file-name", { hasText: "go-to-point" }).count());
+    // Folding hides the folder's files, unfolding shows them again.
+    await folder("diagrams/scenarios").locator(".folder-name").click();
+    assert.equal(await folder("diagrams/scenarios").locator(".file").count(), 0);
+    await folder("diagrams/scenarios").locator(".folder-name").click();
+    assert.ok((await folder("diagrams/scenarios").locator(".file").count()) > 10);
+    // Every word of the filter, in a name, a folder or a doc.
+    await page.getByLabel("filter the files").fill("tutorials/05");
+    const kept = await page.locator(".file.scenario .file-name").allTextContents();
+    assert.deepEqual(kept, ["▶ go-to-point"]);
+    await screenshot(page, "1-project-filter");
+    await page.getByLabel("filter the files").fill("no such file at all");
+    await page.locator(".project .hint", { hasText: "no file matches" }).waitFor();
+    await page.getByLabel("filter the files").fill("");
+    assert.ok((await page.locator(".file.scenario").count()) > 30);
+  });
+
   test("run at full speed: the robots' drawn positions change", async () => {
     await runScenario(page, "paper");
     const s0 = await state(page);

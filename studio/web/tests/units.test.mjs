@@ -15,7 +15,7 @@ before(async () => {
   const out = path.join(fs.mkdtempSync(path.join(os.tmpdir(), "formica-units-")), "units.mjs");
   await build({
     stdin: {
-      contents: `export * from "./replay"; export * from "./operator"; export * from "./diagram/values"; export { joinPath, portsOf, fromView, isSubDiagramType, subDiagramFile } from "./diagram/load"; export { ReplayRun } from "./model"; export { align } from "./plot/align";`,
+      contents: `export * from "./replay"; export * from "./operator"; export * from "./diagram/values"; export { joinPath, portsOf, fromView, isSubDiagramType, subDiagramFile } from "./diagram/load"; export { ReplayRun } from "./model"; export { align } from "./plot/align"; export * from "./panels/folders";`,
       resolveDir: src,
       loader: "ts",
     },
@@ -168,4 +168,39 @@ test("the ports of a diagram come from its wires, its own inputs and outputs", (
 test("plotted series are aligned on the union of their times", () => {
   const d = m.align([{ t: [0, 1], v: [5, 6] }, { t: [1, 2], v: [7, 8] }]);
   assert.deepEqual(d, [[0, 1, 2], [5, 6, null], [null, 7, 8]]);
+});
+
+test("the project panel groups files by folder, test data folded, the filter matching every word", () => {
+  const f = (path, doc = "") => ({ path, name: path.split("/").pop().split(".")[0], doc });
+  const files = [
+    f("diagrams/scenarios/paper.scenario.json", "the paper's formation"),
+    f("diagrams/tutorials/02-drive-a-square/square.scenario.json", "Tutorial 2: a square"),
+    f("diagrams/scenarios/drive.scenario.json"),
+    f("tests/data/bad-scenarios/E003.scenario.json", "a newer format"),
+    f("top.scenario.json"),
+  ];
+  const groups = m.groupByFolder(files);
+  assert.deepEqual(
+    groups.map((g) => [g.folder, g.files.map((x) => x.name), g.open]),
+    [
+      ["diagrams/scenarios", ["paper", "drive"], true],
+      ["diagrams/tutorials/02-drive-a-square", ["square"], true],
+      ["tests/data/bad-scenarios", ["E003"], false],
+      [".", ["top"], true],
+    ],
+  );
+  // The user's choice wins, but a filter or the active file opens a folder.
+  const toggled = { "diagrams/scenarios": false, "tests/data/bad-scenarios": true };
+  const byUser = m.groupByFolder(files, { toggled });
+  assert.equal(byUser[0].open, false);
+  assert.equal(byUser[2].open, true);
+  assert.equal(m.groupByFolder(files, { toggled, filtering: true })[0].open, true);
+  assert.equal(m.groupByFolder(files, { active: "tests/data/bad-scenarios/E003.scenario.json" })[2].open, true);
+  // Every word, in the name, the path or the doc, any case.
+  const kept = (q) => files.filter((x) => m.matchesFilter(x, q)).map((x) => x.name);
+  assert.deepEqual(kept(""), ["paper", "square", "drive", "E003", "top"]);
+  assert.deepEqual(kept("tutorial square"), ["square"]);
+  assert.deepEqual(kept("PAPER"), ["paper"]);
+  assert.deepEqual(kept("scenarios"), ["paper", "drive", "E003"]);
+  assert.deepEqual(kept("tutorial paper"), []);
 });

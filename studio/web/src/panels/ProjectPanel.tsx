@@ -2,6 +2,7 @@
 import { useState } from "react";
 import type { RunFolder } from "../api";
 import type { Diagnostic, Project, ProjectFile } from "../types";
+import { groupByFolder, matchesFilter } from "./folders";
 
 interface Props {
   project: Project | null;
@@ -66,21 +67,43 @@ function FileItem({ f, active, onOpen }: { f: ProjectFile; active: boolean; onOp
 }
 
 export function ProjectPanel(p: Props) {
-  const files = p.project?.files ?? [];
-  const group = (kind: string) => files.filter((f) => f.kind === kind);
+  const [filter, setFilter] = useState("");
+  // Folders the user folded or unfolded, by section and folder: "scenario:diagrams/parts".
+  const [toggled, setToggled] = useState<Record<string, boolean>>({});
+  const files = (p.project?.files ?? []).filter((f) => matchesFilter(f, filter));
   const section = (title: string, kind: string, hint: string, open: (f: ProjectFile) => void) => {
-    const list = group(kind);
+    const list = files.filter((f) => f.kind === kind);
     if (!list.length) return null;
+    const mine: Record<string, boolean> = {};
+    for (const [k, v] of Object.entries(toggled)) {
+      if (k.startsWith(`${kind}:`)) mine[k.slice(kind.length + 1)] = v;
+    }
+    const groups = groupByFolder(list, { active: p.active, filtering: filter.trim() !== "", toggled: mine });
     return (
       <section>
         <h3>
           {title} <span className="hint">{hint}</span>
         </h3>
-        <ul className="files">
-          {list.map((f) => (
-            <FileItem key={f.path} f={f} active={p.active === f.path} onOpen={() => open(f)} />
-          ))}
-        </ul>
+        {groups.map((g) => {
+          const errors = g.files.reduce((n, f) => n + f.errors, 0);
+          const flip = () => setToggled({ ...toggled, [`${kind}:${g.folder}`]: !g.open });
+          return (
+            <div key={g.folder} className={`folder${g.open ? " open" : ""}`} data-folder={g.folder}>
+              <div className="folder-name" onClick={flip} title={g.open ? "click to fold" : "click to unfold"}>
+                {g.open ? "▾" : "▸"} {g.folder === "." ? "(top)" : `${g.folder}/`}
+                <span className="hint"> {g.files.length}</span>
+                {errors > 0 && <span className="badge error">{errors}</span>}
+              </div>
+              {g.open && (
+                <ul className="files">
+                  {g.files.map((f) => (
+                    <FileItem key={f.path} f={f} active={p.active === f.path} onOpen={() => open(f)} />
+                  ))}
+                </ul>
+              )}
+            </div>
+          );
+        })}
       </section>
     );
   };
@@ -92,6 +115,15 @@ export function ProjectPanel(p: Props) {
           ⟳
         </button>
       </div>
+      <input
+        className="file-filter"
+        type="search"
+        placeholder="filter: name, folder or doc"
+        aria-label="filter the files"
+        value={filter}
+        onChange={(e) => setFilter(e.target.value)}
+      />
+      {filter.trim() !== "" && files.length === 0 && <div className="hint">no file matches “{filter}”</div>}
       {p.error && <div className="error">{p.error}</div>}
       {section("Scenarios", "scenario", "click to run", p.onScenario)}
       {section("Diagrams", "diagram", "click to view", p.onDiagram)}

@@ -1,0 +1,56 @@
+// The project panel's files grouped by folder, and its filter: pure, so that the unit tests
+// (tests/units.test.mjs) check the rules without a browser.
+
+export interface Listed {
+  path: string;
+  name: string;
+  doc: string;
+}
+
+export interface FolderGroup<T extends Listed> {
+  folder: string; // the folder's path in the project, "." for its top
+  files: T[];
+  open: boolean; // shown unfolded unless the user folded it
+}
+
+/** "diagrams/tutorials/02-drive-a-square/square.diagram.json" -> its folder. */
+export function folderOf(path: string): string {
+  const at = path.lastIndexOf("/");
+  return at < 0 ? "." : path.slice(0, at);
+}
+
+/** Test data (the tests/ folder: broken files, fixtures) starts folded: a student opening the
+ *  repository sees the diagrams first. */
+export function foldedAtFirst(folder: string): boolean {
+  return folder === "tests" || folder.startsWith("tests/");
+}
+
+/** A file the filter keeps: every word of it is in the file's name, path or doc (any case). */
+export function matchesFilter(f: Listed, filter: string): boolean {
+  const words = filter.toLowerCase().split(/\s+/).filter(Boolean);
+  if (!words.length) return true;
+  const text = `${f.name}\n${f.path}\n${f.doc}`.toLowerCase();
+  return words.every((w) => text.includes(w));
+}
+
+/** The files (in the order given) grouped by folder, folders in the order of their first
+ *  file. A folder is open when the user unfolded it (`toggled` true), or by default unless it
+ *  is test data; while a filter is on, or when it holds the active file, it is always open. */
+export function groupByFolder<T extends Listed>(
+  files: T[],
+  opts: { active?: string | null; filtering?: boolean; toggled?: Record<string, boolean> } = {},
+): FolderGroup<T>[] {
+  const groups = new Map<string, T[]>();
+  for (const f of files) {
+    const folder = folderOf(f.path);
+    const list = groups.get(folder);
+    if (list) list.push(f);
+    else groups.set(folder, [f]);
+  }
+  return [...groups].map(([folder, list]) => {
+    const byUser = opts.toggled?.[folder];
+    const holdsActive = !!opts.active && list.some((f) => f.path === opts.active);
+    const open = !!opts.filtering || holdsActive || (byUser ?? !foldedAtFirst(folder));
+    return { folder, files: list, open };
+  });
+}
