@@ -90,24 +90,25 @@ TEST(TrajectorySvg, ThePaperRunHasAxesInMetresALegendAndAMarkerPerFormationSwitc
   EXPECT_EQ(p.count("mark-collision"), static_cast<size_t>(run.memory.final_summary->collisions));
 }
 
+// The picture's one title line, for a run of the scenario at `path` from diagrams/.
+std::string title_of(const char* path, size_t robots) {
+  Recorded run;
+  run_scenario(path, run, "");
+  EXPECT_EQ(run.memory.header.robots.size(), robots) << path;
+  Picture p;
+  parse(run.picture.svg(), p);
+  const auto titles = p.texts("title");
+  EXPECT_EQ(titles.size(), 1u) << path;
+  return titles.empty() ? std::string() : titles[0];
+}
+
 TEST(TrajectorySvg, TheTitleCountsTheRobotsInGoodEnglish) {
-  Recorded four;
-  run_scenario("paper.scenario.json", four);
-  Picture p4;
-  parse(four.picture.svg(), p4);
-  ASSERT_EQ(p4.texts("title").size(), 1u);
-  const std::string many = p4.texts("title")[0];
+  const std::string many = title_of("scenarios/paper.scenario.json", 4);
   EXPECT_NE(many.find(": 4 robots, "), std::string::npos) << many;
   EXPECT_NE(many.find("; robots drawn every "), std::string::npos) << many;
   EXPECT_NE(many.find(" and where they ended"), std::string::npos) << many;
-
-  Recorded one;
-  run_scenario("tutorials/01-drive-straight/drive-straight.scenario.json", one, "");
-  ASSERT_EQ(one.memory.header.robots.size(), 1u);
-  Picture p1;
-  parse(one.picture.svg(), p1);
-  ASSERT_EQ(p1.texts("title").size(), 1u);
-  const std::string single = p1.texts("title")[0];
+  const std::string single =
+      title_of("tutorials/01-drive-straight/drive-straight.scenario.json", 1);
   EXPECT_NE(single.find(": 1 robot, "), std::string::npos) << single;
   EXPECT_NE(single.find("; the robot drawn every "), std::string::npos) << single;
   EXPECT_NE(single.find(" and where it ended"), std::string::npos) << single;
