@@ -180,6 +180,27 @@ Counts count(const std::vector<FileResult>& results) {
   return n;
 }
 
+// After many files, the failures again, a line each, so that a batch's report ends with what
+// to look at: "failed in 3 of 500 files:", then "  FILE: REPORT LINE" for every check that
+// failed.
+void print_failures(const std::vector<FileResult>& results, std::ostream& out) {
+  if (results.size() < 2) return;
+  std::vector<std::string> lines;
+  size_t files = 0;
+  for (const auto& r : results) {
+    bool any = false;
+    for (const Check& c : r.checks) {
+      if (c.verdict != Verdict::Fail && c.verdict != Verdict::Error) continue;
+      lines.push_back("  " + r.file + ": " + c.text);
+      any = true;
+    }
+    files += any;
+  }
+  if (lines.empty()) return;
+  out << "failed in " << files << " of " << results.size() << " files:\n";
+  for (const auto& l : lines) out << l << "\n";
+}
+
 // Runs every file, `jobs` at a time, and prints each result as soon as it and every file
 // before it are done: the report is in the order given, whatever order they finish in.
 std::vector<FileResult> test_files(const TestOptions& options, std::ostream& out) {
@@ -280,6 +301,7 @@ std::string junit_xml(const std::vector<FileResult>& results) {
 int test(const TestOptions& options, std::ostream& out, std::ostream& err) {
   const auto results = test_files(options, out);
   const Counts n = count(results);
+  print_failures(results, out);
   out << n.passed << " passed, " << n.failed << " failed";
   if (n.skipped > 0) out << ", " << n.skipped << " skipped";
   out << "\n";

@@ -129,6 +129,25 @@ TEST(CliTest, ADiagramOrAFileThatDoesNotLoadIsAFailureNotASkip) {
   EXPECT_EQ(lines_of(r.out).back(), "0 passed, 2 failed");
 }
 
+// A batch ends with what failed, a line each, before the counts: what to look at after 500.
+TEST(CliTest, ManyFilesEndWithTheFailuresAgainBeforeTheCounts) {
+  const WaypointRuns& w = waypoint_runs();
+  const auto lines = lines_of(w.ran.out);
+  ASSERT_GE(lines.size(), 3u) << w.ran.out;
+  EXPECT_EQ(lines[lines.size() - 3], "failed in 1 of 2 files:") << w.ran.out;
+  EXPECT_TRUE(lines[lines.size() - 2].starts_with("  " + w.broken.string() +
+                                                  ": reach r1 (3, 4) within 0.0001 m by 20 s: "))
+      << w.ran.out;
+  EXPECT_TRUE(lines[lines.size() - 2].ends_with(" m > 0.0001 m")) << w.ran.out;
+  // One file, or no failure: nothing is repeated.
+  Ran one = testing::run_formica({"test", "diagrams/scenarios/wander.scenario.json"});
+  EXPECT_EQ(one.out.find("failed in"), std::string::npos) << one.out;
+  Ran good = testing::run_formica(
+      {"test", "tests/data/rules/join.cases.json", "tests/data/rules/join.cases.json"});
+  EXPECT_EQ(good.code, 0) << good.out;
+  EXPECT_EQ(good.out.find("failed in"), std::string::npos) << good.out;
+}
+
 TEST(CliTest, JunitHasASuitePerFileAndACasePerCheckWithItsFailure) {
   const WaypointRuns& w = waypoint_runs();
   ASSERT_TRUE(fs::exists(w.junit));
