@@ -13,6 +13,20 @@
 
 namespace formica::cli {
 
+namespace {
+
+// A table cell's text: a '|' in it (a doc quoting an expression) would end the cell.
+std::string cell(const std::string& text) {
+  std::string out;
+  for (char c : text) {
+    if (c == '|') out += '\\';
+    out += c;
+  }
+  return out;
+}
+
+}  // namespace
+
 std::string blocks_markdown() {
   std::ostringstream s;
   s << "# Block catalog\n\n"
@@ -36,7 +50,7 @@ std::string blocks_markdown() {
       s << "\n| " << title << " | type | |\n| --- | --- | --- |\n";
       for (const auto& p : list) {
         if (p.is_fault) continue;
-        s << "| `" << p.name << "` | " << p.type.short_str() << " | " << p.doc
+        s << "| `" << p.name << "` | " << cell(p.type.short_str()) << " | " << cell(p.doc)
           << (p.deferred   ? " *(read at the end of the wave)*"
               : p.optional ? " *(optional)*"
                            : "")
@@ -49,9 +63,10 @@ std::string blocks_markdown() {
       s << "\n| parameter | type | default | unit | range | |\n| --- | --- | --- | --- | --- | --- "
            "|\n";
       for (const auto& p : b.params) {
-        s << "| `" << p.name << "` | " << p.type.short_str() << " | "
-          << (p.required() ? "*required*" : "`" + p.default_value.str() + "`") << " | " << p.unit
-          << " | " << (p.has_range() ? p.range_str() : "") << " | " << p.doc << " |\n";
+        s << "| `" << p.name << "` | " << cell(p.type.short_str()) << " | "
+          << (p.required() ? "*required*" : "`" + cell(p.default_value.str()) + "`") << " | "
+          << p.unit << " | " << (p.has_range() ? p.range_str() : "") << " | " << cell(p.doc)
+          << " |\n";
       }
     }
     if (b.ports) s << "\nSome ports depend on the parameters (see above).\n";

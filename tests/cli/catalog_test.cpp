@@ -33,6 +33,30 @@ TEST(Catalog, BlocksDocIsUpToDate) {
       << "docs/blocks.md is stale: run build/cli/formica blocks --markdown > docs/blocks.md";
 }
 
+// Every row of the catalog's tables has its table's columns: a '|' in a doc or a type
+// (an expression quoted, a record type) is escaped, never a cell border.
+TEST(Catalog, EveryTableRowHasItsColumns) {
+  std::stringstream in(cli::blocks_markdown());
+  size_t columns = 0;
+  int rows = 0;
+  for (std::string line; std::getline(in, line);) {
+    if (!line.starts_with("|")) {
+      columns = 0;
+      continue;
+    }
+    size_t borders = 0;
+    for (size_t i = 0; i < line.size(); ++i)
+      borders += line[i] == '|' && (i == 0 || line[i - 1] != '\\');
+    if (columns == 0) {
+      columns = borders;  // the header row
+      continue;
+    }
+    EXPECT_EQ(borders, columns) << line;
+    ++rows;
+  }
+  EXPECT_GT(rows, 500);
+}
+
 TEST(Catalog, DiagnosticsDocIsUpToDate) {
   EXPECT_EQ(read(formica::testing::source_dir() / "docs" / "diagnostics.md"),
             cli::diagnostics_markdown())
