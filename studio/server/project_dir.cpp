@@ -18,9 +18,15 @@ bool skipped_folder(const fs::path& name) {
   return n.starts_with(".") || n.starts_with("build") || n == "out" || n == "node_modules";
 }
 
-// Every .json under root, in path order, with the folders above left out.
-std::vector<fs::path> json_files(const fs::path& root) {
-  std::vector<fs::path> files;
+// Every .json under root, and every README.md (a folder's text for people: a tutorial's
+// step), in path order, with the folders above left out.
+struct Found {
+  std::vector<fs::path> json;
+  std::vector<fs::path> readmes;
+};
+
+Found found_files(const fs::path& root) {
+  Found found;
   std::error_code ec;
   for (auto it = fs::recursive_directory_iterator(root, ec); !ec && it != fs::end(it);
        it.increment(ec)) {
@@ -28,10 +34,17 @@ std::vector<fs::path> json_files(const fs::path& root) {
       it.disable_recursion_pending();
       continue;
     }
-    if (it->is_regular_file(ec) && it->path().extension() == ".json") files.push_back(it->path());
+    if (!it->is_regular_file(ec)) continue;
+    if (it->path().extension() == ".json") found.json.push_back(it->path());
+    if (it->path().filename() == "README.md") found.readmes.push_back(it->path());
   }
-  std::sort(files.begin(), files.end());
-  return files;
+  std::sort(found.json.begin(), found.json.end());
+  std::sort(found.readmes.begin(), found.readmes.end());
+  return found;
+}
+
+std::vector<fs::path> json_files(const fs::path& root) {
+  return found_files(root).json;
 }
 
 std::string read_text(const fs::path& path) {
@@ -104,9 +117,11 @@ std::vector<fs::path> ProjectDir::files(std::string_view suffix) const {
 }
 
 nlohmann::ordered_json ProjectDir::listing() {
-  std::vector<fs::path> files = json_files(root_);
+  Found found = found_files(root_);
+  const std::vector<fs::path>& files = found.json;
   std::string stamp;
   std::error_code ec;
+  for (const auto& f : found.readmes) stamp += f.string() + "\n";
   for (const auto& f : files) {
     stamp += f.string() + ":" +
              std::to_string(fs::last_write_time(f, ec).time_since_epoch().count()) + ":" +
@@ -133,7 +148,9 @@ nlohmann::ordered_json ProjectDir::listing() {
                     {"warnings", diags.warning_count()},
                     {"diagnostics", std::move(items)}});
   }
-  cached_ = {{"dir", root_.string()}, {"files", std::move(list)}};
+  nlohmann::ordered_json readmes = nlohmann::ordered_json::array();
+  for (const auto& f : found.readmes) readmes.push_back(relative(f));
+  cached_ = {{"dir", root_.string()}, {"files", std::move(list)}, {"readmes", std::move(readmes)}};
   stamp_ = std::move(stamp);
   return cached_;
 }

@@ -30,10 +30,11 @@ class ProjectDir {
   /// order, with the folders listing() leaves out left out.
   std::vector<std::filesystem::path> files(std::string_view suffix) const;
 
-  /// {"dir", "files": [{path, kind, name, doc, errors, warnings, diagnostics}]}: every
-  /// Formica file (a .json whose "format" is formica-*) under the folder, by path, checked
-  /// by sim::check_file. Folders named build*, out, node_modules and hidden ones are left
-  /// out. The checks are kept until a file under the folder changes.
+  /// {"dir", "files": [{path, kind, name, doc, errors, warnings, diagnostics}], "readmes":
+  /// [path]}: every Formica file (a .json whose "format" is formica-*) under the folder, by
+  /// path, checked by sim::check_file, and every README.md (the studio shows a folder's). Folders
+  /// named build*, out, node_modules and hidden ones are left out. The checks are kept until a file
+  /// under the folder changes.
   nlohmann::ordered_json listing();
 
   /// Folders under out/ that hold a run (a trajectory.csv), newest first:

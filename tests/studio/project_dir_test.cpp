@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <fstream>
 
 #include "studio_test_util.h"
@@ -45,6 +46,15 @@ TEST(StudioProjectDir, ListsFormicaFilesWithTheCheckersDiagnostics) {
   EXPECT_FALSE(by_path.contains("out/old/leader.diagram.json"));
   // Every file the studio lists is one the checker knows; a tutorial's changes file is not.
   for (const auto& [path, file] : by_path) EXPECT_FALSE(path.ends_with("changes.json")) << path;
+  // The READMEs, for the folders' text (a tutorial's step), by path; none from out/.
+  std::ofstream(dir / "out" / "old" / "README.md") << "# a run's notes";
+  auto readmes = ProjectDir(dir).listing()["readmes"];
+  ASSERT_TRUE(readmes.is_array());
+  std::vector<std::string> paths(readmes.begin(), readmes.end());
+  EXPECT_TRUE(std::is_sorted(paths.begin(), paths.end()));
+  EXPECT_NE(std::find(paths.begin(), paths.end(), "diagrams/tutorials/05-go-to-a-point/README.md"),
+            paths.end());
+  for (const auto& p : paths) EXPECT_FALSE(p.starts_with("out/")) << p;
   ASSERT_TRUE(by_path.contains("diagrams/scenarios/paper.scenario.json"));
   EXPECT_EQ(by_path["diagrams/scenarios/paper.scenario.json"]["kind"], "scenario");
   EXPECT_EQ(by_path["diagrams/scenarios/paper.scenario.json"]["errors"], 0);

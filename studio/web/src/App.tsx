@@ -5,6 +5,7 @@ import * as api from "./api";
 import { dirname, fromView, joinPath, loadRobotDiagram, registerDiagram, type DiagramFile } from "./diagram/load";
 import { Editor } from "./editor/Editor";
 import { NewDiagram, TabBar } from "./editor/Tabs";
+import { Readme } from "./panels/Readme";
 import { LiveRun, ReplayRun, type WireSeries } from "./model";
 import { LiveControls, ReplayControls, ViewButtons } from "./panels/Controls";
 import { EventsLog } from "./panels/EventsLog";
@@ -262,6 +263,7 @@ export function App({ inlined }: { inlined?: RunTexts }) {
             active={active}
             onScenario={startRun}
             onDiagram={(f) => openTab(f.path)}
+            onReadme={openTab}
             onRunFolder={(d) => void openReplay(d)}
             onRefresh={refresh}
           />
@@ -274,7 +276,7 @@ export function App({ inlined }: { inlined?: RunTexts }) {
         }} />}
         {tabs.map((t) => (
           <div key={t} className="editor-tab" style={{ display: tab === t ? "flex" : "none" }}>
-            <Editor path={t} active={tab === t} onOpen={openTab} onDirty={onDirty} live={live && live.finished === null ? { runId: live.id, uses: runFiles.has(t) || [...runFiles].some((f) => dirname(f) && t.startsWith(dirname(f) + "/")) } : null} />
+            {t.endsWith(".md") ? <Readme path={t} onOpen={openTab} /> : <Editor path={t} active={tab === t} onOpen={openTab} onDirty={onDirty} live={live && live.finished === null ? { runId: live.id, uses: runFiles.has(t) || [...runFiles].some((f) => dirname(f) && t.startsWith(dirname(f) + "/")) } : null} />}
           </div>
         ))}
         {creating && <NewDiagram onCancel={() => setCreating(false)} onDone={(p) => {

@@ -72,6 +72,13 @@ export function setInlinedFiles(files: Record<string, string>) {
   inlined = files;
 }
 
+/** A project file's address for an <img> or a link (the token as the stream's, for a server
+ *  that set no cookie). */
+export function fileUrl(path: string): string {
+  const t = token();
+  return `api/file?path=${q(path)}${t ? `&token=${q(t)}` : ""}`;
+}
+
 export async function getFile(path: string): Promise<string> {
   if (inlined) {
     if (path in inlined) return inlined[path];

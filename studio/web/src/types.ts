@@ -28,6 +28,7 @@ export interface ProjectFile {
 export interface Project {
   dir: string;
   files: ProjectFile[];
+  readmes?: string[]; // every README.md, by path: a folder's text (a tutorial's step)
 }
 
 export interface RobotInfo {

@@ -7,7 +7,7 @@ import assert from "node:assert/strict";
 import fs from "node:fs";
 import path from "node:path";
 import { after, before, describe, test } from "node:test";
-import { openBrowser, openStudioPage, projectCopy, runScenario, screenshot, speedMaxAndPlay, startStudio, waitFor } from "./lib.mjs";
+import { openBrowser, openStudioPage, projectCopy, repo, runScenario, screenshot, speedMaxAndPlay, startStudio, waitFor } from "./lib.mjs";
 
 let dir;
 let studio;
@@ -15,6 +15,9 @@ let browser;
 
 before(async () => {
   dir = projectCopy();
+  // The READMEs link their blocks to docs/blocks.md, as in the repository.
+  fs.mkdirSync(path.join(dir, "docs"));
+  fs.copyFileSync(path.join(repo, "docs", "blocks.md"), path.join(dir, "docs", "blocks.md"));
   studio = await startStudio(dir);
   browser = await openBrowser();
 });
@@ -55,6 +58,34 @@ async function runToTheEnd(page, seen) {
 }
 
 describe("tutorial 5 in the studio", () => {
+  test("its README opens beside the world, with its pictures, and its block links go to the catalog", async () => {
+    const { page, errors } = await openStudioPage(browser, studio.url);
+    const folder = page.locator('.folder[data-folder="diagrams/tutorials/05-go-to-a-point"]').first();
+    await folder.locator(".readme-link").click();
+    const readme = page.locator('[data-testid=readme][data-path="diagrams/tutorials/05-go-to-a-point/README.md"]');
+    await readme.locator("h1", { hasText: "Tutorial 5: go to a point" }).waitFor();
+    // Its two pictures, the diagram and the trajectory, come from the project folder.
+    const images = readme.locator("img");
+    assert.equal(await images.count(), 2);
+    for (let i = 0; i < 2; ++i) {
+      await waitFor(page, ([sel, n]) => document.querySelectorAll(sel)[n]?.naturalWidth > 0, ['[data-testid=readme] img', i]);
+    }
+    await screenshot(page, "49-tutorial5-readme");
+    // A block's link opens the catalog at the block's heading.
+    await readme.locator("a", { hasText: "control.pid" }).click();
+    const catalog = page.locator('[data-testid=readme][data-path="docs/blocks.md"]');
+    await catalog.locator("#controlpid").waitFor();
+    await waitFor(page, () => {
+      const h = document.querySelector('[data-path="docs/blocks.md"] #controlpid');
+      const r = h?.getBoundingClientRect();
+      return !!r && r.top >= 0 && r.top < window.innerHeight;
+    });
+    assert.equal(await page.locator('.tab[data-tab="docs/blocks.md"]').count(), 1);
+    await screenshot(page, "49-tutorial5-catalog");
+    assert.deepEqual(errors, []);
+    await page.close();
+  });
+
   test("the gain raised in the inspector: the robot overshoots more", async () => {
     const { page, errors } = await openStudioPage(browser, studio.url);
     await page.locator(".file.scenario").first().waitFor();

@@ -204,3 +204,16 @@ test("the project panel groups files by folder, test data folded, the filter mat
   assert.deepEqual(kept("scenarios"), ["paper", "drive", "E003"]);
   assert.deepEqual(kept("tutorial paper"), []);
 });
+
+test("a README's links: project files from its folder, headings as GitHub anchors them", () => {
+  const at = "diagrams/tutorials/05-go-to-a-point/README.md";
+  assert.deepEqual(m.readmeTarget(at, "../../../docs/blocks.md#controlpid"), { project: "docs/blocks.md", anchor: "controlpid" });
+  assert.deepEqual(m.readmeTarget(at, "go-to-point.diagram.svg"), { project: "diagrams/tutorials/05-go-to-a-point/go-to-point.diagram.svg", anchor: "" });
+  assert.deepEqual(m.readmeTarget(at, "../06-follow-a-leader/README.md"), { project: "diagrams/tutorials/06-follow-a-leader/README.md", anchor: "" });
+  assert.deepEqual(m.readmeTarget(at, "https://example.org/x"), { outside: "https://example.org/x" });
+  assert.equal(m.readmeTarget(at, "#the-idea"), null); // in the page
+  assert.equal(m.readmeTarget(at, "javascript:alert(1)"), null);
+  assert.equal(m.anchorOf("control.pid"), "controlpid");
+  assert.equal(m.anchorOf("Changes to try"), "changes-to-try");
+  assert.equal(m.anchorOf("Eq. 8 and 9: distance & bearing"), "eq-8-and-9-distance--bearing");
+});

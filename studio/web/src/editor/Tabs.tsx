@@ -11,7 +11,7 @@ export function TabBar({ tabs, active, dirty, onActive, onClose, onNew }: { tabs
       </span>
       {tabs.map((t) => (
         <span key={t} className={`tab${active === t ? " on" : ""}`} onClick={() => onActive(t)} data-tab={t} title={t}>
-          ✎ {t.split("/").pop()!.replace(/\.diagram\.json$/, "")}
+          {t.endsWith(".md") ? `${t.split("/").slice(-2, -1)[0] ?? "."}/${t.split("/").pop()}` : `✎ ${t.split("/").pop()!.replace(/\.diagram\.json$/, "")}`}
           {dirty[t] && (
             <b className="dirty" data-testid="dirty" title="changed since saved">
               {" "}

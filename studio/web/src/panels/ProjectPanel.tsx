@@ -11,6 +11,7 @@ interface Props {
   active: string | null;
   onScenario(f: ProjectFile): void;
   onDiagram(f: ProjectFile): void;
+  onReadme(path: string): void; // a folder's README.md, in a tab
   onRunFolder(dir: string): void;
   onRefresh(): void;
 }
@@ -71,6 +72,11 @@ export function ProjectPanel(p: Props) {
   // Folders the user folded or unfolded, by section and folder: "scenario:diagrams/parts".
   const [toggled, setToggled] = useState<Record<string, boolean>>({});
   const files = (p.project?.files ?? []).filter((f) => matchesFilter(f, filter));
+  const readmes = new Set(p.project?.readmes ?? []);
+  const readmeOf = (folder: string) => {
+    const path = folder === "." ? "README.md" : `${folder}/README.md`;
+    return readmes.has(path) ? path : null;
+  };
   const section = (title: string, kind: string, hint: string, open: (f: ProjectFile) => void) => {
     const list = files.filter((f) => f.kind === kind);
     if (!list.length) return null;
@@ -93,6 +99,18 @@ export function ProjectPanel(p: Props) {
                 {g.open ? "▾" : "▸"} {g.folder === "." ? "(top)" : `${g.folder}/`}
                 <span className="hint"> {g.files.length}</span>
                 {errors > 0 && <span className="badge error">{errors}</span>}
+                {readmeOf(g.folder) && (
+                  <a
+                    className="readme-link"
+                    title={`open ${readmeOf(g.folder)}`}
+                    onClick={(e) => {
+                      e.stopPropagation();
+                      p.onReadme(readmeOf(g.folder)!);
+                    }}
+                  >
+                    README
+                  </a>
+                )}
               </div>
               {g.open && (
                 <ul className="files">

@@ -1,5 +1,6 @@
-// The project panel's files grouped by folder, and its filter: pure, so that the unit tests
-// (tests/units.test.mjs) check the rules without a browser.
+// The project panel's files grouped by folder, its filter, and where a README's links go:
+// pure, so that the unit tests (tests/units.test.mjs) check the rules without a browser.
+import { joinPath } from "../diagram/load";
 
 export interface Listed {
   path: string;
@@ -54,3 +55,27 @@ export function groupByFolder<T extends Listed>(
     return { folder, files: list, open };
   });
 }
+
+/** Where a link of the README at `path` goes: another file of the project (and the heading
+ *  it names, "sensorgps" of "../docs/blocks.md#sensorgps"), or outside. */
+export function readmeTarget(
+  path: string,
+  href: string,
+): { project: string; anchor: string } | { outside: string } | null {
+  if (!href || href.startsWith("#")) return null;
+  if (/^[a-z][a-z0-9+.-]*:/i.test(href)) return /^https?:/i.test(href) ? { outside: href } : null;
+  const [file, anchor = ""] = href.split("#");
+  const bare = file.split("?")[0];
+  if (!bare) return null;
+  return { project: joinPath(folderOf(path), decodeURIComponent(bare)), anchor };
+}
+
+/** A heading's anchor as GitHub makes it: lower case, punctuation dropped, blanks as dashes
+ *  (tests/cli/tutorials_test.cpp checks the READMEs' links against the same rule). */
+export function anchorOf(heading: string): string {
+  return heading
+    .toLowerCase()
+    .replace(/[^\p{L}\p{N} _-]/gu, "")
+    .replace(/ /g, "-");
+}
+
