@@ -276,7 +276,7 @@ export function App({ inlined }: { inlined?: RunTexts }) {
         }} />}
         {tabs.map((t) => (
           <div key={t} className="editor-tab" style={{ display: tab === t ? "flex" : "none" }}>
-            {t.endsWith(".md") ? <Readme path={t} onOpen={openTab} /> : <Editor path={t} active={tab === t} onOpen={openTab} onDirty={onDirty} live={live && live.finished === null ? { runId: live.id, uses: runFiles.has(t) || [...runFiles].some((f) => dirname(f) && t.startsWith(dirname(f) + "/")) } : null} />}
+            {t.endsWith(".md") ? <Readme path={t} onOpen={openTab} diagrams={project?.files.filter((f) => f.kind === "diagram").map((f) => f.path) ?? []} /> : <Editor path={t} active={tab === t} onOpen={openTab} onDirty={onDirty} live={live && live.finished === null ? { runId: live.id, uses: runFiles.has(t) || [...runFiles].some((f) => dirname(f) && t.startsWith(dirname(f) + "/")) } : null} />}
           </div>
         ))}
         {creating && <NewDiagram onCancel={() => setCreating(false)} onDone={(p) => {

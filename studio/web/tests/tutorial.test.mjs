@@ -71,6 +71,10 @@ describe("tutorial 5 in the studio", () => {
       await waitFor(page, ([sel, n]) => document.querySelectorAll(sel)[n]?.naturalWidth > 0, ['[data-testid=readme] img', i]);
     }
     await screenshot(page, "49-tutorial5-readme");
+    // The diagram's picture opens the diagram in the editor.
+    await images.first().click();
+    await waitFor(page, (x) => window.__formica.editor.tabs.some((t) => t.path === x && t.nodes > 0), rel);
+    await page.locator('.tab[data-tab="diagrams/tutorials/05-go-to-a-point/README.md"]').click();
     // A block's link opens the catalog at the block's heading.
     await readme.locator("a", { hasText: "control.pid" }).click();
     const catalog = page.locator('[data-testid=readme][data-path="docs/blocks.md"]');

@@ -17,9 +17,10 @@ const pending = new Map<string, string>();
 interface Props {
   path: string;
   onOpen(path: string): void; // a diagram or another README, in its tab
+  diagrams: string[]; // the project's diagram files: a picture of one (X.diagram.svg) opens it
 }
 
-export function Readme({ path, onOpen }: Props) {
+export function Readme({ path, onOpen, diagrams }: Props) {
   const [html, setHtml] = useState<string | null>(null);
   const [error, setError] = useState<string | null>(null);
   const box = useRef<HTMLDivElement>(null);
@@ -45,7 +46,15 @@ export function Readme({ path, onOpen }: Props) {
     for (const h of el.querySelectorAll("h1, h2, h3, h4, h5, h6")) h.id = anchorOf(h.textContent ?? "");
     for (const img of el.querySelectorAll("img")) {
       const t = readmeTarget(path, img.getAttribute("src") ?? "");
-      if (t && "project" in t) img.src = fileUrl(t.project);
+      if (!t || !("project" in t)) continue;
+      img.src = fileUrl(t.project);
+      // The picture formica graph drew of a diagram: a click opens the diagram in the editor.
+      const diagram = t.project.replace(/\.diagram\.svg$/, ".diagram.json");
+      if (diagram !== t.project && diagrams.includes(diagram)) {
+        img.dataset.open = diagram;
+        img.title = `click to open ${diagram} in the editor`;
+        img.classList.add("opens");
+      }
     }
     for (const a of el.querySelectorAll("a")) {
       const t = readmeTarget(path, a.getAttribute("href") ?? "");
@@ -60,7 +69,7 @@ export function Readme({ path, onOpen }: Props) {
     }
     scrollTo(pending.get(path));
     pending.delete(path);
-  }, [html, path]);
+  }, [html, path, diagrams.join("\n")]);
 
   const scrollTo = (anchor: string | undefined) => {
     if (!anchor) return;
@@ -76,6 +85,11 @@ export function Readme({ path, onOpen }: Props) {
   }, [path]);
 
   const click = (e: React.MouseEvent) => {
+    const picture = (e.target as HTMLElement).closest("img")?.dataset.open;
+    if (picture && !(e.target as HTMLElement).closest("a")) {
+      onOpen(picture);
+      return;
+    }
     const a = (e.target as HTMLElement).closest("a");
     if (!a) return;
     if ((a.getAttribute("href") ?? "").startsWith("#")) {
