@@ -471,6 +471,8 @@ TEST_P(TutorialStep, ReadmeProposesTheChangesAndLinksTheBlocksAndPictures) {
   for (const auto& s : files_of(GetParam(), ".scenario.json")) {
     const std::string svg = s.substr(0, s.find(".scenario.json")) + ".trajectory.svg";
     EXPECT_NE(readme.find("(" + svg + ")"), std::string::npos) << "README shows " << svg;
+    // A link to the scenario: in the studio's README tab, a click runs it.
+    EXPECT_NE(readme.find("](" + s + ")"), std::string::npos) << "README links " << s;
   }
 }
 

@@ -136,6 +136,13 @@ export function App({ inlined }: { inlined?: RunTexts }) {
     setMode("fit");
   };
 
+  // A README's link to a scenario: the world tab, and a run of it (paused, as from the list).
+  const runFromReadme = (path: string) => {
+    setTab("");
+    const f = project?.files.find((x) => x.path === path);
+    void startRun(f ?? { path, kind: "scenario", name: path, doc: "", errors: 0, warnings: 0, diagnostics: [] });
+  };
+
   const startRun = async (f: ProjectFile) => {
     reset(null, f.path);
     setScenarioPath(f.path);
@@ -276,7 +283,7 @@ export function App({ inlined }: { inlined?: RunTexts }) {
         }} />}
         {tabs.map((t) => (
           <div key={t} className="editor-tab" style={{ display: tab === t ? "flex" : "none" }}>
-            {t.endsWith(".md") ? <Readme path={t} onOpen={openTab} diagrams={project?.files.filter((f) => f.kind === "diagram").map((f) => f.path) ?? []} /> : <Editor path={t} active={tab === t} onOpen={openTab} onDirty={onDirty} live={live && live.finished === null ? { runId: live.id, uses: runFiles.has(t) || [...runFiles].some((f) => dirname(f) && t.startsWith(dirname(f) + "/")) } : null} />}
+            {t.endsWith(".md") ? <Readme path={t} onOpen={openTab} diagrams={project?.files.filter((f) => f.kind === "diagram").map((f) => f.path) ?? []} onRun={runFromReadme} /> : <Editor path={t} active={tab === t} onOpen={openTab} onDirty={onDirty} live={live && live.finished === null ? { runId: live.id, uses: runFiles.has(t) || [...runFiles].some((f) => dirname(f) && t.startsWith(dirname(f) + "/")) } : null} />}
           </div>
         ))}
         {creating && <NewDiagram onCancel={() => setCreating(false)} onDone={(p) => {

@@ -86,6 +86,11 @@ describe("tutorial 5 in the studio", () => {
     });
     assert.equal(await page.locator('.tab[data-tab="docs/blocks.md"]').count(), 1);
     await screenshot(page, "49-tutorial5-catalog");
+    // The README's scenario link runs it in the world tab.
+    await page.locator('.tab[data-tab="diagrams/tutorials/05-go-to-a-point/README.md"]').click();
+    await readme.locator("a", { hasText: "go-to-point.scenario.json" }).click();
+    await waitFor(page, () => window.__formica.mode === "live" && window.__formica.robots.length === 1);
+    assert.ok(await page.locator(".world-tab").isVisible());
     assert.deepEqual(errors, []);
     await page.close();
   });
@@ -93,7 +98,9 @@ describe("tutorial 5 in the studio", () => {
   test("the gain raised in the inspector: the robot overshoots more", async () => {
     const { page, errors } = await openStudioPage(browser, studio.url);
     await page.locator(".file.scenario").first().waitFor();
-    const seen = new Set();
+    // The run folders already there (the README test ran the scenario too).
+    const runs = path.join(dir, "out", "studio");
+    const seen = new Set(fs.existsSync(runs) ? fs.readdirSync(runs) : []);
     const before = overshoot(await runToTheEnd(page, seen));
     // The diagram opens with its view, the PID block selected, kp from "$kp" to 3.2.
     await page.locator(`.file.diagram .file-name[data-path="${rel}"]`).click();

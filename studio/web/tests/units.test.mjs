@@ -217,3 +217,17 @@ test("a README's links: project files from its folder, headings as GitHub anchor
   assert.equal(m.anchorOf("Changes to try"), "changes-to-try");
   assert.equal(m.anchorOf("Eq. 8 and 9: distance & bearing"), "eq-8-and-9-distance--bearing");
 });
+
+test("a README's picture of a diagram names it by its path from the README's folder", () => {
+  const diagrams = [
+    "diagrams/leader.diagram.json",
+    "diagrams/paper-literal/follower.diagram.json",
+    "diagrams/tutorials/05-go-to-a-point/go-to-point.diagram.json",
+  ];
+  const at = (step) => `diagrams/tutorials/${step}/README.md`;
+  assert.equal(m.pictureDiagram(at("05-go-to-a-point"), "diagrams/tutorials/05-go-to-a-point/go-to-point.diagram.svg", diagrams), diagrams[2]);
+  assert.equal(m.pictureDiagram(at("09-x"), "diagrams/tutorials/09-x/leader.diagram.svg", diagrams), diagrams[0]);
+  assert.equal(m.pictureDiagram(at("11-y"), "diagrams/tutorials/11-y/paper-literal-follower.diagram.svg", diagrams), diagrams[1]);
+  assert.equal(m.pictureDiagram(at("11-y"), "diagrams/tutorials/11-y/literal.trajectory.svg", diagrams), null);
+  assert.equal(m.pictureDiagram(at("11-y"), "diagrams/tutorials/11-y/nobody.diagram.svg", diagrams), null);
+});

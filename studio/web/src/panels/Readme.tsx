@@ -6,7 +6,7 @@ import DOMPurify from "dompurify";
 import { marked } from "marked";
 import { useEffect, useRef, useState } from "react";
 import { fileUrl, getFile } from "../api";
-import { anchorOf, readmeTarget } from "./folders";
+import { anchorOf, pictureDiagram, readmeTarget } from "./folders";
 
 // A link to a heading of another README: the tab, opened or already open, scrolls there.
 const kAnchorEvent = "formica-readme-anchor";
@@ -18,9 +18,10 @@ interface Props {
   path: string;
   onOpen(path: string): void; // a diagram or another README, in its tab
   diagrams: string[]; // the project's diagram files: a picture of one (X.diagram.svg) opens it
+  onRun(scenario: string): void; // a link to a scenario runs it in the world
 }
 
-export function Readme({ path, onOpen, diagrams }: Props) {
+export function Readme({ path, onOpen, diagrams, onRun }: Props) {
   const [html, setHtml] = useState<string | null>(null);
   const [error, setError] = useState<string | null>(null);
   const box = useRef<HTMLDivElement>(null);
@@ -49,8 +50,8 @@ export function Readme({ path, onOpen, diagrams }: Props) {
       if (!t || !("project" in t)) continue;
       img.src = fileUrl(t.project);
       // The picture formica graph drew of a diagram: a click opens the diagram in the editor.
-      const diagram = t.project.replace(/\.diagram\.svg$/, ".diagram.json");
-      if (diagram !== t.project && diagrams.includes(diagram)) {
+      const diagram = pictureDiagram(path, t.project, diagrams);
+      if (diagram) {
         img.dataset.open = diagram;
         img.title = `click to open ${diagram} in the editor`;
         img.classList.add("opens");
@@ -107,6 +108,8 @@ export function Readme({ path, onOpen, diagrams }: Props) {
       window.dispatchEvent(new CustomEvent(kAnchorEvent, { detail: { path: target, anchor } }));
     } else if (target.endsWith(".diagram.json")) {
       onOpen(target);
+    } else if (target.endsWith(".scenario.json")) {
+      onRun(target);
     } else {
       window.open(fileUrl(target), "_blank", "noopener");
     }

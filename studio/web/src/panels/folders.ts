@@ -79,3 +79,22 @@ export function anchorOf(heading: string): string {
     .replace(/ /g, "-");
 }
 
+
+/** The diagram a README's picture was drawn from: scripts/tutorial-pictures.sh names the
+ *  picture of a diagram after its path from the README's folder, "../" left out and folders
+ *  joined by '-' ("paper-literal-follower.diagram.svg" for ../../paper-literal/follower.diagram.json).
+ *  `picture` is the picture's project path; null when no diagram of `diagrams` has that name. */
+export function pictureDiagram(readme: string, picture: string, diagrams: string[]): string | null {
+  if (!picture.endsWith(".diagram.svg")) return null;
+  const folder = folderOf(readme);
+  if (folderOf(picture) !== folder) return null;
+  const want = picture.slice(folder === "." ? 0 : folder.length + 1).replace(/\.svg$/, ".json");
+  const from = folder === "." ? [] : folder.split("/");
+  for (const d of diagrams) {
+    const parts = d.split("/");
+    let common = 0;
+    while (common < from.length && common < parts.length - 1 && from[common] === parts[common]) ++common;
+    if (parts.slice(common).join("-") === want) return d;
+  }
+  return null;
+}
