@@ -15,6 +15,7 @@ struct Unsupported {
   static constexpr Param<std::string> contract{1};
   static constexpr Param<std::string> operation{2};
   static constexpr Param<std::string> note{3};
+  static constexpr Param<std::string> message{4};
 
   // "VPL service 'Sound Player' (http://...) operation 'Play'", and the note.
   static std::string what(SetupContext& s) {
@@ -27,6 +28,16 @@ struct Unsupported {
 
   // W080 when the diagram is checked or shown, E081 when it is to run (CompileOptions).
   static bool setup(SetupContext& s) {
+    // The message's type, when someone knows it: the blocks that read its fields are checked.
+    auto t = Type::parse(s[message]);
+    if (!t) {
+      SourceLoc at = s.param_loc(message);
+      s.error("E037", "unknown type '" + s[message] + "'",
+              "a Formica type, e.g. {Confidence: number, Text: string} (docs/diagram-format.md)",
+              &at);
+      return false;
+    }
+    s.set_output_type(out, *t);
     const std::string block =
         "block '" + s.path() + "' stands for " + what(s) + ", which Formica has no equivalent for";
     const std::string hint =
@@ -48,13 +59,17 @@ struct Unsupported {
                      "A VPL service operation that Formica has no equivalent for, kept by the "
                      "importer: `formica check` warns (W080), and nothing runs the diagram (E081)")
         .optional_input(in, "in", Type::any(), "the message the operation was sent")
-        .output(out, "out", Type::any(), "never emits")
+        .output(out, "out", Type::any(), "never emits; typed by `message`")
         .param(service, "service", Type::string(), Value(), "", "the VPL service's name")
         .param(contract, "contract", Type::string(), Value(""), "",
                "the service's contract URI; empty when unknown")
         .param(operation, "operation", Type::string(), Value(), "", "the operation called")
         .param(note, "note", Type::string(), Value(""), "",
                "why there is no equivalent (\"works on the LEGO NXT only\")")
+        .param(message, "message", Type::string(), Value("any"), "",
+               "the type of the message the operation answers or notifies, when known "
+               "({Confidence: number, Text: string}): the blocks that read its fields are "
+               "checked against it; \"any\" leaves them unchecked (E051, E052)")
         .on_setup(setup)
         .on_fire([](FireContext&) {});
   }

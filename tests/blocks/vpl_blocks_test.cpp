@@ -368,6 +368,37 @@ TEST(VplUnsupported, RunningRefusesNamingEveryBlock) {
   EXPECT_NE(e[1]->message.find("'Play'"), std::string::npos) << e[1]->message;
 }
 
+// A speech recognizer's notification, read as VPL read it: `Confidence > 0.7` on its message.
+// Untyped (the default), the If cannot check the field; given the message's type, it can,
+// and a field the type does not have is named.
+std::string speech(const std::string& message) {
+  return R"({"format": "formica-diagram/1", "name": "speech", "blocks": [
+    {"id": "heard", "type": "vpl.unsupported", "params": {"service": "SpeechRecognizer",
+     "operation": "SpeechRecognized")" +
+         message + R"(}},
+    {"id": "sure", "type": "flow.if", "params": {"condition": "Confidence > 0.7"}}],
+    "wires": [{"from": "heard.out", "to": "sure.in"}]})";
+}
+
+std::vector<std::string> codes_of(const std::string& text) {
+  Diagnostics diags;
+  auto spec = load_diagram_text(text, "speech.diagram.json", diags);
+  if (spec) compile(*spec, standard_library(), diags);
+  std::vector<std::string> codes;
+  for (const auto& d : diags.items()) codes.push_back(d.code);
+  return codes;
+}
+
+TEST(VplUnsupported, ItsMessageTypeLetsTheBlocksAfterItBeChecked) {
+  EXPECT_EQ(codes_of(speech("")), (std::vector<std::string>{"W080", "E051"}));
+  // Checked, and warned of only: the If never fires here, for the notification never comes.
+  EXPECT_EQ(codes_of(speech(R"(, "message": "{Confidence: number, Text: string}")")),
+            (std::vector<std::string>{"W080", "W044"}));
+  EXPECT_EQ(codes_of(speech(R"(, "message": "{Text: string}")")),
+            (std::vector<std::string>{"W080", "E051"}));
+  EXPECT_EQ(codes_of(speech(R"(, "message": "{Confidence: numbr}")"))[0], "E037");
+}
+
 TEST(VplUnsupported, NeverEmits) {
   BlockHarness h(standard_library(), "vpl.unsupported",
                  json{{"service", "Sound Player"}, {"operation", "Play"}});
