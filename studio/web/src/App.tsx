@@ -1,6 +1,6 @@
 // Formica Studio, one page: the project on the left, the world in the middle with the
 // run's controls and its events, the selected robot on the right.
-import { useCallback, useEffect, useRef, useState } from "react";
+import { useCallback, useEffect, useMemo, useRef, useState } from "react";
 import * as api from "./api";
 import { dirname, fromView, joinPath, loadRobotDiagram, registerDiagram, type DiagramFile } from "./diagram/load";
 import { Editor } from "./editor/Editor";
@@ -135,6 +135,9 @@ export function App({ inlined }: { inlined?: RunTexts }) {
     setDiagram({ path: null, error: null, probes: [] });
     setMode("fit");
   };
+
+  // The project's diagrams, for the README tabs' pictures: once per listing, not per frame.
+  const diagramPaths = useMemo(() => project?.files.filter((f) => f.kind === "diagram").map((f) => f.path) ?? [], [project]);
 
   // A README's link to a scenario: the world tab, and a run of it (paused, as from the list).
   const runFromReadme = (path: string) => {
@@ -283,7 +286,7 @@ export function App({ inlined }: { inlined?: RunTexts }) {
         }} />}
         {tabs.map((t) => (
           <div key={t} className="editor-tab" style={{ display: tab === t ? "flex" : "none" }}>
-            {t.endsWith(".md") ? <Readme path={t} onOpen={openTab} diagrams={project?.files.filter((f) => f.kind === "diagram").map((f) => f.path) ?? []} onRun={runFromReadme} /> : <Editor path={t} active={tab === t} onOpen={openTab} onDirty={onDirty} live={live && live.finished === null ? { runId: live.id, uses: runFiles.has(t) || [...runFiles].some((f) => dirname(f) && t.startsWith(dirname(f) + "/")) } : null} />}
+            {t.endsWith(".md") ? <Readme path={t} onOpen={openTab} diagrams={diagramPaths} onRun={runFromReadme} /> : <Editor path={t} active={tab === t} onOpen={openTab} onDirty={onDirty} live={live && live.finished === null ? { runId: live.id, uses: runFiles.has(t) || [...runFiles].some((f) => dirname(f) && t.startsWith(dirname(f) + "/")) } : null} />}
           </div>
         ))}
         {creating && <NewDiagram onCancel={() => setCreating(false)} onDone={(p) => {

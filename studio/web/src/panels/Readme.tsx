@@ -70,7 +70,7 @@ export function Readme({ path, onOpen, diagrams, onRun }: Props) {
     }
     scrollTo(pending.get(path));
     pending.delete(path);
-  }, [html, path, diagrams.join("\n")]);
+  }, [html, path, diagrams]);
 
   const scrollTo = (anchor: string | undefined) => {
     if (!anchor) return;
