@@ -180,23 +180,21 @@ TEST(FaultScenario, AJammedSegmentLeavesTheOtherSegmentsFelt) {
   runner.finish();
   auto first = [&](auto&& matches) -> const RunEvent* {
     for (const auto& e : run.events) {
-      if (e.json.value("robot", "") == "leader" && matches(e.json)) return &e;
+      if (e.json.value("robot", "") == "leader" && matches(e)) return &e;
     }
     return nullptr;
   };
-  const RunEvent* jammed = first([](const nlohmann::ordered_json& j) {
-    return j.value("message", "").find("jammed: going on by the laser") != std::string::npos;
+  const RunEvent* jammed = first([](const RunEvent& e) {
+    return e.json.value("message", "").find("jammed: going on by the laser") != std::string::npos;
   });
   ASSERT_TRUE(jammed) << run.events_jsonl();
   const Time since = jammed->t;
-  const RunEvent* side = first([&](const nlohmann::ordered_json& j) {
-    return j.value("kind", "") == "bumper_pressed" && j.value("segment", -1) != 2 &&
-           from_seconds(j.value("t", 0.0)) >= since;
+  const RunEvent* side = first([&](const RunEvent& e) {
+    return e.kind() == "bumper_pressed" && e.json.value("segment", -1) != 2 && e.t >= since;
   });
   ASSERT_TRUE(side) << "the leader never met the crate\n" << run.events_jsonl();
-  const RunEvent* stopped = first([&](const nlohmann::ordered_json& j) {
-    return j.value("message", "") == "safety: stopped by the bumper" &&
-           from_seconds(j.value("t", 0.0)) >= side->t;
+  const RunEvent* stopped = first([&](const RunEvent& e) {
+    return e.json.value("message", "") == "safety: stopped by the bumper" && e.t >= side->t;
   });
   ASSERT_TRUE(stopped) << "the contact on segment " << side->json.value("segment", -1)
                        << " was not felt\n"
